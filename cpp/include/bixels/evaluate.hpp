@@ -1,0 +1,36 @@
+// Evaluating a bixel image anywhere (spec sections 1 and 5). Points are in sample
+// coordinates: sample (x, y) sits at (x, y); points outside [0, W-1] x [0, H-1] take the
+// value at the nearest point of that rectangle. A NaN coordinate gives NaN values.
+#pragma once
+
+#include <cstddef>
+#include <vector>
+
+#include "bixels/image.hpp"
+#include "bixels/patch.hpp"
+
+namespace bixels {
+
+// The tile holding a (clamped) point and the point's local coordinates in it.
+struct TilePoint {
+    int tx = 0, ty = 0;
+    double dx = 0, dy = 0;
+};
+// Requires an image of at least 2 x 2 samples and finite coordinates.
+TilePoint locate(const Image& img, double px, double py);
+
+// Value at (px, py) into out[0 .. channels). Allocation-free.
+void evaluate(const Image& img, double px, double py, float* out);
+
+// Values at n points (x0, y0, x1, y1, ...) into out (n x channels). Large batches run on
+// `threads` threads (0: all cores).
+void evaluate(const Image& img, const double* points, std::size_t n, float* out, int threads = 0);
+std::vector<float> evaluate(const Image& img, const std::vector<double>& points, int threads = 0);
+
+// The same image with every side intact: plain bilinear interpolation of the samples.
+void evaluate_bilinear(const Image& img, double px, double py, float* out);
+
+// The patch of the region holding (px, py): what evaluate uses there. Also gives the tile.
+TilePoint patch_at(const Image& img, double px, double py, PatchMatrix& out, Region* region = nullptr);
+
+}  // namespace bixels

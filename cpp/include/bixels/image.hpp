@@ -1,0 +1,68 @@
+// The bixel image: W x H samples of C float channels, each with one code byte.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "bixels/code.hpp"
+
+namespace bixels {
+
+class Image {
+public:
+    Image() = default;
+    // Samples zero, every code 0xC0 (no boundaries). Channel names default by count:
+    // Y; Y,A; R,G,B; R,G,B,A; otherwise c0, c1, ...
+    Image(int width, int height, int channels);
+    // Takes ownership of row-major (y, x, c) samples and (y, x) codes; sizes are checked.
+    Image(int width, int height, int channels, std::vector<float> samples,
+          std::vector<std::uint8_t> codes);
+
+    int width() const { return width_; }
+    int height() const { return height_; }
+    int channels() const { return channels_; }
+    std::size_t sample_count() const { return std::size_t(width_) * std::size_t(height_); }
+
+    float* samples() { return samples_.data(); }
+    const float* samples() const { return samples_.data(); }
+    std::uint8_t* codes() { return codes_.data(); }
+    const std::uint8_t* codes() const { return codes_.data(); }
+
+    const float* sample(int x, int y) const {
+        return samples_.data() + (std::size_t(y) * width_ + x) * channels_;
+    }
+    float* sample(int x, int y) {
+        return samples_.data() + (std::size_t(y) * width_ + x) * channels_;
+    }
+    Code code(int x, int y) const { return Code(codes_[std::size_t(y) * width_ + x]); }
+    void set_code(int x, int y, Code c) { codes_[std::size_t(y) * width_ + x] = c.bits; }
+
+    bool contains(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
+
+    // Is the sample edge (x,y)-(x+1,y) intact? Edges leaving the image count as intact,
+    // so that a reader treats H of the last column as 1 (spec section 2).
+    bool h_intact(int x, int y) const { return x + 1 >= width_ || code(x, y).h_intact(); }
+    // Is the sample edge (x,y)-(x,y+1) intact? As above for V of the last row.
+    bool v_intact(int x, int y) const { return y + 1 >= height_ || code(x, y).v_intact(); }
+
+    // True when some sample edge is cut.
+    bool has_boundaries() const;
+
+    const std::vector<std::string>& channel_names() const { return channel_names_; }
+    void set_channel_names(std::vector<std::string> names);
+    static std::vector<std::string> default_channel_names(int channels);
+
+    // Writers' form of the codes (spec section 2): V of the last row and H of the last
+    // column set, point bits zero where they carry no meaning.
+    void canonicalize_codes();
+
+private:
+    int width_ = 0, height_ = 0, channels_ = 0;
+    std::vector<float> samples_;
+    std::vector<std::uint8_t> codes_;
+    std::vector<std::string> channel_names_;
+};
+
+}  // namespace bixels

@@ -1,0 +1,53 @@
+// Display: bixels to anti-aliased pixels at any scale (spec section 6, paper section 5).
+//
+// Output pixel (u, v) of a render at scale s has its centre at sample coordinate
+// ((u + 0.5) / s - 0.5, (v + 0.5) / s - 0.5). The output is the boundary-free (bilinear)
+// image at the pixel centres plus the residue (with-boundaries minus bilinear, taken at
+// q x q supersamples per output pixel) filtered down to the output grid.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <vector>
+
+#include "bixels/image.hpp"
+
+namespace bixels {
+
+enum class RenderFilter {
+    Tent,  // tent of one output pixel radius (default)
+    Box,   // box over the output pixel's footprint: what area-sampled renders do
+};
+
+struct RenderOptions {
+    double scale = 1.0;        // > 0; output is round(W * scale) x round(H * scale)
+    int supersample = 4;       // q: q x q residue samples per output pixel
+    bool antialias = true;     // false: point-sample the bixel image at pixel centres
+    RenderFilter filter = RenderFilter::Tent;
+    int threads = 0;           // 0: all cores
+};
+
+// An output pixel window [x0, x1) x [y0, y1).
+struct RenderRoi {
+    int x0 = 0, y0 = 0, x1 = 0, y1 = 0;
+    int width() const { return x1 - x0; }
+    int height() const { return y1 - y0; }
+};
+
+// Output size of a render at `scale`; throws bixels::Error for a scale that is not
+// positive and finite or an output too large to address.
+void render_size(const Image& img, double scale, int& width, int& height);
+
+// Write-into form: renders `roi` (inside the output size) into out, row-major
+// (roi.height, roi.width, channels).
+void render(const Image& img, const RenderOptions& opt, const RenderRoi& roi, float* out);
+
+// Result-returning form: the whole output, (height, width, channels).
+std::vector<float> render(const Image& img, const RenderOptions& opt);
+
+// Strip by strip, for outputs too large to hold: calls sink(y0, rows, data) for
+// consecutive strips of at most strip_rows output rows, in order, top to bottom.
+void render_strips(const Image& img, const RenderOptions& opt, int strip_rows,
+                   const std::function<void(int y0, int rows, const float* data)>& sink);
+
+}  // namespace bixels

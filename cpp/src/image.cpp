@@ -1,0 +1,98 @@
+#include "bixels/image.hpp"
+
+#include <limits>
+#include <utility>
+
+#include "bixels/error.hpp"
+
+namespace bixels {
+
+namespace {
+
+void check_size(int width, int height, int channels) {
+    if (width < 1 || height < 1)
+        throw Error("bixel image size " + std::to_string(width) + " x " + std::to_string(height) +
+                    " is empty");
+    if (channels < 1) throw Error("bixel image needs at least one channel");
+    const double floats = double(width) * double(height) * double(channels);
+    if (floats > double(std::numeric_limits<std::ptrdiff_t>::max() / 8))
+        throw Error("bixel image " + std::to_string(width) + " x " + std::to_string(height) +
+                    " x " + std::to_string(channels) + " is too large for this machine");
+}
+
+}  // namespace
+
+Image::Image(int width, int height, int channels) {
+    check_size(width, height, channels);
+    width_ = width;
+    height_ = height;
+    channels_ = channels;
+    samples_.assign(sample_count() * std::size_t(channels), 0.0f);
+    codes_.assign(sample_count(), Code::kNoBoundary);
+    channel_names_ = default_channel_names(channels);
+}
+
+Image::Image(int width, int height, int channels, std::vector<float> samples,
+             std::vector<std::uint8_t> codes) {
+    check_size(width, height, channels);
+    width_ = width;
+    height_ = height;
+    channels_ = channels;
+    if (samples.size() != sample_count() * std::size_t(channels))
+        throw Error("bixel image samples hold " + std::to_string(samples.size()) +
+                    " values, expected " + std::to_string(sample_count() * channels));
+    if (codes.empty()) codes.assign(sample_count(), Code::kNoBoundary);
+    if (codes.size() != sample_count())
+        throw Error("bixel image codes hold " + std::to_string(codes.size()) +
+                    " values, expected " + std::to_string(sample_count()));
+    samples_ = std::move(samples);
+    codes_ = std::move(codes);
+    channel_names_ = default_channel_names(channels);
+}
+
+bool Image::has_boundaries() const {
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x)
+            if (!h_intact(x, y) || !v_intact(x, y)) return true;
+    return false;
+}
+
+void Image::set_channel_names(std::vector<std::string> names) {
+    if (int(names.size()) != channels_)
+        throw Error("bixel image has " + std::to_string(channels_) + " channels but " +
+                    std::to_string(names.size()) + " channel names were given");
+    channel_names_ = std::move(names);
+}
+
+std::vector<std::string> Image::default_channel_names(int channels) {
+    switch (channels) {
+        case 1: return {"Y"};
+        case 2: return {"Y", "A"};
+        case 3: return {"R", "G", "B"};
+        case 4: return {"R", "G", "B", "A"};
+        default: {
+            std::vector<std::string> names;
+            for (int c = 0; c < channels; ++c) names.push_back("c" + std::to_string(c));
+            return names;
+        }
+    }
+}
+
+void Image::canonicalize_codes() {
+    std::vector<std::uint8_t> out(codes_.size());
+    for (int y = 0; y < height_; ++y)
+        for (int x = 0; x < width_; ++x) {
+            const bool v = v_intact(x, y), h = h_intact(x, y);
+            // The point bits belong to tile (x, y): keep them only where that tile exists
+            // and has a cut side.
+            bool has_point = false;
+            if (x + 1 < width_ && y + 1 < height_)
+                has_point = !h || !v || !v_intact(x + 1, y) || !h_intact(x, y + 1);
+            const Code c = code(x, y);
+            out[std::size_t(y) * width_ + x] =
+                Code::make(v, h, has_point ? c.i() : 0, has_point ? c.j() : 0).bits;
+        }
+    codes_ = std::move(out);
+}
+
+}  // namespace bixels

@@ -1,0 +1,204 @@
+// BixelImage: the C++ bixels::Image with numpy arrays in and out, and evaluation.
+#include <cmath>
+#include <string>
+
+#include <pybind11/stl.h>
+
+#include "bindings.hpp"
+#include "bixels/error.hpp"
+#include "bixels/evaluate.hpp"
+
+namespace bixels::python {
+
+namespace {
+
+std::string shape_text(const py::array& a) {
+    std::string s = "(";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
+    return s + (a.ndim() == 1 ? ",)" : ")");
+}
+
+// Samples: any real number array of shape (H, W) or (H, W, C), converted to float32.
+py::array_t<float, py::array::c_style> samples_array(const py::array& raw) {
+    const char kind = raw.dtype().kind();
+    if (kind != 'f' && kind != 'i' && kind != 'u')
+        throw Error("samples must be a real number array (float32 preferred), got dtype " +
+                    std::string(py::str(raw.dtype())));
+    if (raw.ndim() != 2 && raw.ndim() != 3)
+        throw Error("samples must have shape (H, W) or (H, W, C), got " + shape_text(raw));
+    return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(raw);
+}
+
+// Codes: an integer array of shape (H, W) with values 0-255.
+py::array_t<std::uint8_t, py::array::c_style> codes_array(const py::array& raw, py::ssize_t h,
+                                                          py::ssize_t w) {
+    const char kind = raw.dtype().kind();
+    if (kind != 'i' && kind != 'u')
+        throw Error("codes must be an integer array (uint8 preferred), got dtype " +
+                    std::string(py::str(raw.dtype())));
+    if (raw.ndim() != 2 || raw.shape(0) != h || raw.shape(1) != w)
+        throw Error("codes must have shape (" + std::to_string(h) + ", " + std::to_string(w) +
+                    ") to match the samples, got " + shape_text(raw));
+    if (!(kind == 'u' && raw.dtype().itemsize() == 1)) {
+        auto wide = py::array_t<long long, py::array::forcecast>::ensure(raw);
+        auto r = wide.unchecked();
+        for (py::ssize_t y = 0; y < h; ++y)
+            for (py::ssize_t x = 0; x < w; ++x)
+                if (r(y, x) < 0 || r(y, x) > 255)
+                    throw Error("codes must lie in 0-255, found " + std::to_string(r(y, x)) +
+                                " at row " + std::to_string(y) + ", column " + std::to_string(x));
+    }
+    return py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(raw);
+}
+
+// np.asarray for the bindings: anything array-like, else a clear error.
+py::array as_array(const py::object& obj, const char* what) {
+    py::array a = py::array::ensure(obj);
+    if (!a) throw Error(std::string(what) + " must be array-like");
+    return a;
+}
+
+Image make_image(const py::object& samples_in, const py::object& codes_in,
+                 const py::object& channel_names) {
+    auto samples = samples_array(as_array(samples_in, "samples"));
+    const py::ssize_t h = samples.shape(0), w = samples.shape(1);
+    const py::ssize_t c = samples.ndim() == 3 ? samples.shape(2) : 1;
+    if (h > INT32_MAX || w > INT32_MAX || c > INT32_MAX) throw Error("samples are too large");
+    std::vector<float> s(samples.data(), samples.data() + samples.size());
+    std::vector<std::uint8_t> codes;
+    if (!codes_in.is_none()) {
+        auto a = codes_array(as_array(codes_in, "codes"), h, w);
+        codes.assign(a.data(), a.data() + a.size());
+    }
+    Image img(int(w), int(h), int(c), std::move(s), std::move(codes));
+    if (!channel_names.is_none()) img.set_channel_names(channel_names.cast<std::vector<std::string>>());
+    return img;
+}
+
+// Points: (..., 2) float64; the leading shape carries over to the result.
+py::array_t<float> evaluate_points(const Image& img, const py::object& points_in, int threads,
+                                   bool bilinear) {
+    const py::array raw = as_array(points_in, "points");
+    if (raw.dtype().kind() != 'f' && raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u')
+        throw Error("points must be real numbers, got dtype " + std::string(py::str(raw.dtype())));
+    auto points = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
+    if (points.ndim() < 1 || points.shape(points.ndim() - 1) != 2)
+        throw Error("points must have shape (N, 2) of (x, y) sample coordinates, got " +
+                    shape_text(raw));
+    std::vector<py::ssize_t> shape(points.shape(), points.shape() + points.ndim() - 1);
+    shape.push_back(img.channels());
+    py::array_t<float> out(shape);
+    const std::size_t n = std::size_t(points.size() / 2);
+    const double* p = points.data();
+    float* o = out.mutable_data();
+    {
+        py::gil_scoped_release release;
+        if (bilinear) {
+            const std::size_t C = std::size_t(img.channels());
+            for (std::size_t i = 0; i < n; ++i) evaluate_bilinear(img, p[2 * i], p[2 * i + 1], o + i * C);
+        } else {
+            evaluate(img, p, n, o, threads);
+        }
+    }
+    return out;
+}
+
+}  // namespace
+
+py::array_t<float> samples_view(Image& img, py::handle owner) {
+    const py::ssize_t C = img.channels();
+    return py::array_t<float>({py::ssize_t(img.height()), py::ssize_t(img.width()), C},
+                              {py::ssize_t(img.width()) * C * 4, C * 4, py::ssize_t(4)},
+                              img.samples(), owner);
+}
+
+void bind_image(py::module_& m) {
+    py::class_<Image>(m, "BixelImage", R"doc(
+A bixel image: W x H samples of C float32 channels, each with one code byte that places
+sharp boundaries between samples (see the spec, section 2).
+
+BixelImage(samples, codes=None, channel_names=None)
+
+samples: array (H, W) or (H, W, C) of real numbers, stored as float32.
+codes: integer array (H, W) of code bytes 0-255; default all 0xC0 (no boundaries).
+channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1, ...
+)doc")
+        .def(py::init(&make_image), py::arg("samples"), py::arg("codes") = py::none(),
+             py::arg("channel_names") = py::none())
+        .def_property_readonly("width", &Image::width, "Number of sample columns W.")
+        .def_property_readonly("height", &Image::height, "Number of sample rows H.")
+        .def_property_readonly("channels", &Image::channels, "Number of channels C.")
+        .def_property_readonly(
+            "samples", [](py::object self) { return samples_view(self.cast<Image&>(), self); },
+            "The samples as a float32 (H, W, C) array viewing the image's memory.")
+        .def_property_readonly(
+            "codes",
+            [](py::object self) {
+                Image& img = self.cast<Image&>();
+                return py::array_t<std::uint8_t>({py::ssize_t(img.height()), py::ssize_t(img.width())},
+                                                 {py::ssize_t(img.width()), py::ssize_t(1)},
+                                                 img.codes(), self);
+            },
+            "The code bytes as a uint8 (H, W) array viewing the image's memory.")
+        .def_property(
+            "channel_names", [](const Image& img) { return img.channel_names(); },
+            [](Image& img, std::vector<std::string> names) { img.set_channel_names(std::move(names)); },
+            "Channel names, used when writing files.")
+        .def("has_boundaries", &Image::has_boundaries, "True when some sample edge is cut.")
+        .def("evaluate",
+             [](const Image& img, const py::object& points, int threads) {
+                 return evaluate_points(img, points, threads, false);
+             },
+             py::arg("points"), py::arg("threads") = 0, R"doc(
+Values of the image at points (..., 2) of (x, y) sample coordinates, as float32 (..., C).
+Sample (x, y) sits at (x, y), y down; points outside the samples take the value at the
+nearest point of the sample rectangle; NaN coordinates give NaN. threads: 0 = all cores.
+)doc")
+        .def("evaluate_bilinear",
+             [](const Image& img, const py::object& points) {
+                 return evaluate_points(img, points, 1, true);
+             },
+             py::arg("points"),
+             "Values as if no side were cut: plain bilinear interpolation of the samples.")
+        .def("patch_at",
+             [](const Image& img, double x, double y) {
+                 PatchMatrix m;
+                 Region r;
+                 const TilePoint t = patch_at(img, x, y, m, &r);
+                 py::array_t<double> coeff({4, 4, 4});
+                 auto c = coeff.mutable_unchecked<3>();
+                 for (int n = 0; n < kNeighbourhood; ++n)
+                     for (int b = 0; b < 4; ++b) c(n >> 2, n & 3, b) = m.coeff[n][b];
+                 py::dict d;
+                 d["tile"] = py::make_tuple(t.tx, t.ty);
+                 d["local"] = py::make_tuple(t.dx, t.dy);
+                 d["corners"] = r.corners;
+                 d["dangling_side"] = r.dangling ? py::object(py::int_(r.side)) : py::object(py::none());
+                 d["dangling_corner"] = r.dangling ? py::object(py::int_(r.corner)) : py::object(py::none());
+                 d["coefficients"] = coeff;
+                 return d;
+             },
+             py::arg("x"), py::arg("y"), R"doc(
+The patch evaluate uses at point (x, y), for inspection and tests. Returns a dict:
+tile (tx, ty); local (dx, dy); corners, a bit mask of the tile corners the region holds
+(A=1, B=2, C=4, D=8); dangling_side and dangling_corner (0-3 for AB/BC/CD/DA and A/B/C/D)
+in the near half of a tile with one cut side, else None; coefficients, float64 (4, 4, 4):
+[oy + 1, ox + 1, :] are the coefficients of [1, dx, dy, dx*dy] weighting the sample at
+offset (ox, oy) from the tile origin, so the value is the sum of sample * (coeff . basis).
+)doc")
+        .def("canonicalize_codes", &Image::canonicalize_codes, R"doc(
+Rewrites the codes in the form writers store: V of the last row and H of the last column
+set, point bits zero where no tile uses them. Evaluation is unchanged.
+)doc")
+        .def("copy", [](const Image& img) { return Image(img); }, "A deep copy.")
+        .def("__copy__", [](const Image& img) { return Image(img); })
+        .def("__deepcopy__", [](const Image& img, py::dict) { return Image(img); }, py::arg("memo"))
+        .def("__repr__", [](const Image& img) {
+            std::string names;
+            for (const auto& n : img.channel_names()) names += (names.empty() ? "" : ",") + n;
+            return "<BixelImage " + std::to_string(img.width()) + "x" + std::to_string(img.height()) +
+                   " " + names + (img.has_boundaries() ? " with boundaries>" : " no boundaries>");
+        });
+}
+
+}  // namespace bixels::python
