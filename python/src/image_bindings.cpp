@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "bixels/boundary_stats.hpp"
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
 
@@ -145,6 +146,26 @@ channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1,
             [](Image& img, std::vector<std::string> names) { img.set_channel_names(std::move(names)); },
             "Channel names, used when writing files.")
         .def("has_boundaries", &Image::has_boundaries, "True when some sample edge is cut.")
+        .def("boundary_stats",
+             [](const Image& img) {
+                 const BoundaryStats s = boundary_stats(img);
+                 py::dict d;
+                 d["tiles"] = s.tiles;
+                 d["points"] = s.points;
+                 d["segments"] = s.segments;
+                 d["junctions"] = s.junctions;
+                 d["dangling_ends"] = s.dangling_ends;
+                 d["edge_exits"] = s.edge_exits;
+                 d["closed_loops"] = s.closed_loops;
+                 d["tile_share"] = s.tile_share();
+                 return d;
+             },
+             R"doc(
+Counts describing the boundary graph, as a dict: tiles; points (tiles holding a boundary
+point); segments (cut sample edges); junctions (points with 3-4 segments); dangling_ends
+(points with one segment); edge_exits (segments leaving at the image edge); closed_loops
+(independent cycles); tile_share (points / tiles).
+)doc")
         .def("evaluate",
              [](const Image& img, const py::object& points, int threads) {
                  return evaluate_points(img, points, threads, false);

@@ -1,0 +1,23 @@
+// Counts that describe the boundary graph of a code image: what `bixels info` prints.
+#pragma once
+
+#include <cstdint>
+
+#include "bixels/image.hpp"
+
+namespace bixels {
+
+struct BoundaryStats {
+    std::int64_t tiles = 0;            // (W - 1) x (H - 1)
+    std::int64_t points = 0;           // tiles holding a boundary point (some side cut)
+    std::int64_t segments = 0;         // cut sample edges: one segment crosses each
+    std::int64_t junctions = 0;        // points with 3 or 4 segments
+    std::int64_t dangling_ends = 0;    // points with one segment
+    std::int64_t edge_exits = 0;       // segments leaving the tile grid at the image edge
+    std::int64_t closed_loops = 0;     // independent cycles of the graph
+    double tile_share() const { return tiles ? double(points) / double(tiles) : 0.0; }
+};
+
+BoundaryStats boundary_stats(const Image& img);
+
+}  // namespace bixels
