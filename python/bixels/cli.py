@@ -1,0 +1,373 @@
+"""The ``bixels`` command: every operation of the package on files.
+
+Each subcommand reads its inputs, calls the library and writes its outputs atomically
+(a temporary file renamed into place). Errors print one line naming the file and the
+problem and exit with status 1; ``--debug`` shows the traceback instead.
+"""
+
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+from pathlib import Path
+from typing import Callable, Optional, Sequence
+
+import numpy as np
+
+import bixels
+
+# Outputs larger than this many pixels are rendered and written strip by strip.
+STRIP_THRESHOLD = 16_000_000
+STREAMED_FORMATS = (".tif", ".tiff")
+
+
+class Progress:
+    """A tqdm bar on a terminal, nothing otherwise (or with --quiet)."""
+
+    def __init__(self, quiet: bool, total: Optional[int], desc: str, unit: str = "it"):
+        self.bar = None
+        if not quiet and sys.stderr.isatty():
+            from tqdm import tqdm
+
+            self.bar = tqdm(total=total, desc=desc, unit=unit, leave=False, file=sys.stderr)
+
+    def update(self, n: int = 1, **postfix) -> None:
+        if self.bar is not None:
+            self.bar.update(n)
+            if postfix:
+                self.bar.set_postfix(postfix, refresh=False)
+
+    def close(self) -> None:
+        if self.bar is not None:
+            self.bar.close()
+
+
+def say(args: argparse.Namespace, text: str) -> None:
+    if not args.quiet:
+        print(text)
+
+
+def positive_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"'{text}' is not a number") from None
+    if not np.isfinite(value) or value <= 0:
+        raise argparse.ArgumentTypeError(f"must be a positive number, got {text}")
+    return value
+
+
+def roi_type(text: str) -> tuple[int, int, int, int]:
+    parts = text.split(",")
+    try:
+        x0, y0, x1, y1 = (int(p) for p in parts)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"ROI must be X0,Y0,X1,Y1 in output pixels, got '{text}'") from None
+    return x0, y0, x1, y1
+
+
+# --- make ---------------------------------------------------------------------------
+
+def labels_from_image(path: str) -> np.ndarray:
+    """Integer labels from a label image: each distinct colour is one label."""
+    pixels = bixels.read_pixels(path)
+    flat = pixels.reshape(-1, pixels.shape[2])
+    _, labels = np.unique(flat, axis=0, return_inverse=True)
+    return labels.reshape(pixels.shape[:2]).astype(np.int32)
+
+
+def mask_from_image(path: str) -> np.ndarray:
+    """The alpha channel of a grey+alpha or RGBA image, else its first channel."""
+    pixels = bixels.read_pixels(path)
+    return pixels[:, :, -1] if pixels.shape[2] in (2, 4) else pixels[:, :, 0]
+
+
+def print_raster_report(args: argparse.Namespace, report) -> None:
+    say(args, f"boundaries: {report.tiles_used} tiles with points, {report.junctions} junctions, "
+              f"{report.merged_pieces} merged pieces, {report.dropped_loops} dropped loops, "
+              f"max deviation {report.max_distance:.3f} px")
+
+
+def cmd_make(args: argparse.Namespace) -> None:
+    pixels = bixels.read_pixels(args.pixels)
+    height, width = pixels.shape[:2]
+    if args.boundaries:
+        raster = bixels.rasterize(args.boundaries, width, height)
+        print_raster_report(args, raster.report)
+        codes = raster.codes
+    elif args.labels:
+        labels = labels_from_image(args.labels)
+        factor = labels.shape[1] // width
+        if factor < 1 or labels.shape != (height * factor, width * factor):
+            raise bixels.BixelsError(
+                f"label image '{args.labels}' is {labels.shape[1]}x{labels.shape[0]}; it must be "
+                f"the pixels' {width}x{height} times a whole number")
+        raster = bixels.codes_from_labels(labels, factor)
+        print_raster_report(args, raster.report)
+        codes = raster.codes
+    else:
+        raster = bixels.codes_from_mask(mask_from_image(args.mask))
+        print_raster_report(args, raster.report)
+        codes = raster.codes
+    bar = Progress(args.quiet, args.max_iter, "make", "iter")
+    try:
+        img, report = bixels.make(
+            pixels, codes, method=args.solver, tol=args.tol, max_iter=args.max_iter,
+            filter=args.filter, progress=lambda i, r: bar.update(residual=f"{r:.2e}"),
+            return_report=True)
+    finally:
+        bar.close()
+    bixels.write(args.output, img, half=args.half)
+    say(args, f"solver {report.method}: final residual {report.final_residual:.3g} after "
+              f"{report.iterations} iterations, {report.operator_applications} operator "
+              f"applications, {report.seconds:.2f} s")
+    say(args, f"wrote {args.output} ({width}x{height}, {img.channels} channels)")
+
+
+# --- render ---------------------------------------------------------------------------
+
+def render_options(args: argparse.Namespace) -> dict:
+    return dict(scale=args.scale, supersample=args.supersample, antialias=not args.no_antialias,
+                threads=args.threads, filter=args.filter)
+
+
+def cmd_render(args: argparse.Namespace) -> None:
+    img = bixels.read(args.input)
+    out_w, out_h = round(img.width * args.scale), round(img.height * args.scale)
+    suffix = Path(args.output).suffix.lower()
+    if args.roi is None and out_w * out_h > STRIP_THRESHOLD:
+        if suffix not in STREAMED_FORMATS:
+            raise bixels.BixelsError(
+                f"a {out_w}x{out_h} render is written strip by strip, which needs a TIFF output; "
+                f"'{args.output}' is not one (or render a --roi)")
+        write_tiff_strips(args, img, out_w, out_h)
+    else:
+        pixels = bixels.render(img, roi=args.roi, **render_options(args))
+        bixels.write_pixels(args.output, pixels, depth=args.depth)
+        out_h, out_w = pixels.shape[:2]
+    say(args, f"wrote {args.output} ({out_w}x{out_h})")
+
+
+def write_tiff_strips(args: argparse.Namespace, img, out_w: int, out_h: int) -> None:
+    """Renders and writes a huge output strip by strip, never holding it whole."""
+    import queue
+    import threading
+
+    import tifffile
+
+    depth = args.depth or "uint16"
+    dtype = {"uint8": np.uint8, "uint16": np.uint16, "float": np.float32}[depth]
+    top = {"uint8": 255, "uint16": 65535, "float": None}[depth]
+    rows = 256
+    strips: "queue.Queue" = queue.Queue(maxsize=2)
+    bar = Progress(args.quiet, out_h, "render", "rows")
+
+    def produce() -> None:
+        def sink(y0: int, strip: np.ndarray) -> None:
+            strips.put(strip if top is None else
+                       np.rint(np.clip(np.nan_to_num(strip), 0, 1) * top).astype(dtype))
+        try:
+            bixels.render_strips(img, sink, strip_rows=rows, **render_options(args))
+            strips.put(None)
+        except BaseException as e:  # handed to the writer, which raises it
+            strips.put(e)
+
+    def consume():
+        while True:
+            item = strips.get()
+            if item is None:
+                return
+            if isinstance(item, BaseException):
+                raise item
+            bar.update(item.shape[0])
+            yield item
+
+    worker = threading.Thread(target=produce, daemon=True)
+    worker.start()
+    path = Path(args.output)
+    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
+    try:
+        tifffile.imwrite(tmp, consume(), shape=(out_h, out_w, img.channels), dtype=dtype,
+                         rowsperstrip=rows, photometric="rgb" if img.channels >= 3 else "minisblack",
+                         extrasamples=["unassalpha"] * (img.channels - 3) if img.channels > 3 else None,
+                         bigtiff=True)
+        os.replace(tmp, path)
+    except BaseException:
+        tmp.unlink(missing_ok=True)
+        raise
+    finally:
+        bar.close()
+        worker.join(timeout=1)
+
+
+# --- info, boundaries, overlay, plugin-path --------------------------------------------
+
+def cmd_info(args: argparse.Namespace) -> None:
+    header = bixels.read_info(args.input)
+    img = bixels.read(args.input)
+    s = img.boundary_stats()
+    types = ", ".join(f"{n} {t}" for n, t in zip(header["channel_names"], header["channel_types"]))
+    lines = [
+        f"{args.input}: {img.width} x {img.height} bixels"
+        + ("" if header["has_codes"] else " (a plain OpenEXR file: no boundaries)"),
+        f"  channels: {types}",
+        f"  compression: {header['compression']}",
+        f"  boundary points: {s['points']} in {s['tile_share']:.1%} of {s['tiles']} tiles",
+        f"  segments: {s['segments']} ({s['edge_exits']} leaving the image)",
+        f"  junctions: {s['junctions']}",
+        f"  dangling ends: {s['dangling_ends']}",
+        f"  closed loops: {s['closed_loops']}",
+    ]
+    print("\n".join(lines))
+
+
+def cmd_boundaries(args: argparse.Namespace) -> None:
+    img = bixels.read(args.input)
+    bixels.boundaries_to_svg(img, args.output)
+    say(args, f"wrote {args.output} ({len(bixels.boundaries(img))} polylines)")
+
+
+def cmd_overlay(args: argparse.Namespace) -> None:
+    img = bixels.read(args.input)
+    bixels.overlay(img, args.output, scale=args.scale)
+    say(args, f"wrote {args.output}")
+
+
+def cmd_plugin_path(args: argparse.Namespace) -> None:
+    print(bixels.plugin_path())
+
+
+def cmd_demo(args: argparse.Namespace) -> None:
+    from .demo import run_demo
+
+    run_demo(Path(args.output), quiet=args.quiet)
+
+
+# --- the parser -------------------------------------------------------------------------
+
+EXAMPLES = {
+    "make": "bixels make photo.png -b outlines.svg -o photo.bxl",
+    "render": "bixels render photo.bxl --scale 8 -o big.png",
+    "info": "bixels info photo.bxl",
+    "boundaries": "bixels boundaries photo.bxl -o outlines.svg",
+    "overlay": "bixels overlay photo.bxl --scale 8 -o overlay.png",
+    "plugin-path": "OIIO_LIBRARY_PATH=$(bixels plugin-path) oiiotool --iconfig bixel:scale 8 photo.bxl -o big.png",
+    "demo": "bixels demo -o bixels-demo",
+}
+
+
+def build_parser() -> argparse.ArgumentParser:
+    def common_options(default) -> argparse.ArgumentParser:
+        common = argparse.ArgumentParser(add_help=False)
+        common.add_argument("--quiet", "-q", action="store_true", default=default,
+                            help="print nothing but errors")
+        common.add_argument("--debug", action="store_true", default=default,
+                            help="show tracebacks of errors")
+        return common
+
+    # Accepted before and after the command; the command's copy must not reset the other.
+    common = common_options(argparse.SUPPRESS)
+    parser = argparse.ArgumentParser(
+        prog="bixels", parents=[common_options(False)],
+        description="Bixels: picture samples with sharp embedded boundaries.")
+    parser.add_argument("--version", action="version", version=f"bixels {bixels.__version__}")
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    def command(name: str, run: Callable, help: str, description: str) -> argparse.ArgumentParser:
+        p = sub.add_parser(name, parents=[common], help=help,
+                           description=f"{description}\n\nexample:\n  {EXAMPLES[name]}",
+                           formatter_class=argparse.RawDescriptionHelpFormatter)
+        p.set_defaults(run=run)
+        return p
+
+    p = command("make", cmd_make, "make bixels from pixels and boundaries",
+                "Makes bixels whose display reproduces the pixels, with the given boundaries\n"
+                "(spec section 7), and prints the rasteriser's report and the final residual.")
+    p.add_argument("pixels", help="PNG, JPEG, TIFF or EXR pixels")
+    given = p.add_mutually_exclusive_group(required=True)
+    given.add_argument("-b", "--boundaries", metavar="SVG", help="boundaries as SVG, in pixel units")
+    given.add_argument("--labels", metavar="IMAGE", help="a label image: each colour one region "
+                       "(at the pixels' size or a whole multiple of it)")
+    given.add_argument("--mask", metavar="IMAGE", help="a soft mask: boundaries at its 0.5 level "
+                       "(the alpha channel if it has one)")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
+    p.add_argument("--solver", choices=["gmres", "cg", "paper"], default="gmres",
+                   help="gmres (default, fastest), cg (normal equations) or the paper's iteration")
+    p.add_argument("--tol", type=positive_float, default=1e-6,
+                   help="stop at max |display - pixels| <= tol * value range (default 1e-6)")
+    p.add_argument("--max-iter", type=int, default=None, help="iteration limit")
+    p.add_argument("--filter", choices=["box", "tent"], default="box",
+                   help="the filter that formed the pixels: box for area-sampled renders and "
+                        "cameras (default), tent")
+    p.add_argument("--half", action="store_true", help="store samples as HALF")
+
+    p = command("render", cmd_render, "display bixels as anti-aliased pixels at any scale",
+                f"Renders the bixel image enlarged (or reduced) by --scale, anti-aliased (spec\n"
+                f"section 6). Outputs over {STRIP_THRESHOLD // 1_000_000} megapixels are written "
+                f"strip by strip (TIFF).")
+    p.add_argument("input", metavar="IN.bxl")
+    p.add_argument("--scale", type=positive_float, default=1.0)
+    p.add_argument("--no-antialias", action="store_true", help="point-sample: sharp and aliased")
+    p.add_argument("--supersample", type=int, default=4, help="q x q samples per pixel near boundaries")
+    p.add_argument("--filter", choices=["tent", "box"], default="tent")
+    p.add_argument("--roi", type=roi_type, metavar="X0,Y0,X1,Y1",
+                   help="render only these output pixels [X0, X1) x [Y0, Y1)")
+    p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
+                   help="stored pixel type (default: the format's usual one)")
+    p.add_argument("--threads", type=int, default=0, help="0: all cores")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.png|.exr|.tif")
+
+    p = command("info", cmd_info, "describe a bixel file",
+                "Prints size, channels and sample types, and the boundary graph: points,\n"
+                "segments, junctions, dangling ends, closed loops and the share of tiles with\n"
+                "boundaries.")
+    p.add_argument("input", metavar="IN.bxl")
+
+    p = command("boundaries", cmd_boundaries, "export the boundary graph as SVG",
+                "Writes the boundaries as SVG polylines in pixel units (pixel (i, j) covers\n"
+                "[i, i+1] x [j, j+1]); `bixels make -b` reads them back to the same codes.")
+    p.add_argument("input", metavar="IN.bxl")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.svg")
+
+    p = command("overlay", cmd_overlay, "the image with its boundaries drawn over it",
+                "Writes the image enlarged by --scale with the boundary segments and points\n"
+                "drawn on it, as a PNG.")
+    p.add_argument("input", metavar="IN.bxl")
+    p.add_argument("--scale", type=int, default=8)
+    p.add_argument("-o", "--output", required=True, metavar="OUT.png")
+
+    command("plugin-path", cmd_plugin_path, "the folder holding the OpenImageIO plugin",
+            "Prints the folder holding bixel.imageio.so, for OIIO_LIBRARY_PATH (OpenImageIO\n"
+            "2.x) or OPENIMAGEIO_PLUGIN_PATH (3.x).")
+
+    p = command("demo", cmd_demo, "the main job on the bundled example",
+                "Builds the bundled example scene, makes bixels from its pixels and exact\n"
+                "boundaries, and writes the .bxl, an 8x comparison against bilinear and bicubic\n"
+                "enlargement and the truth, the overlay and the boundaries SVG; prints the\n"
+                "edge-band PSNR of each method.")
+    p.add_argument("-o", "--output", default="bixels-demo", metavar="DIR",
+                   help="output folder (default bixels-demo)")
+    return parser
+
+
+def main(argv: Optional[Sequence[str]] = None) -> int:
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        args.run(args)
+    except (bixels.BixelsError, OSError) as e:
+        if args.debug:
+            raise
+        message = str(e) if isinstance(e, bixels.BixelsError) or not e.filename else \
+            f"{e.filename}: {e.strerror}"
+        print(f"bixels: error: {message}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("bixels: interrupted", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
