@@ -7,6 +7,14 @@ happens in the C++ core, ``bixels._core``; this package re-exports it.
 
 from ._core import BixelImage, BixelsError, BixelsFileError, __version__
 from .codes import decode_codes, encode_codes
+from ._core import COMPRESSIONS, read, read_info, write
+from .pixels import read_pixels, write_pixels
+from .plugin import plugin_path
+from ._core import MakeReport, render, render_strips
+from ._core import RasterReport, Rasterized, boundaries, codes_from_labels, codes_from_mask
+from .boundary_io import boundaries_to_svg, rasterize
+from .overlay import overlay
+from .making import make
 
 __all__ = [
     "BixelImage",
@@ -15,4 +23,23 @@ __all__ = [
     "__version__",
     "decode_codes",
     "encode_codes",
+    "COMPRESSIONS",
+    "read",
+    "read_info",
+    "write",
+    "read_pixels",
+    "write_pixels",
+    "plugin_path",
+    "MakeReport",
+    "make",
+    "render",
+    "render_strips",
+    "RasterReport",
+    "Rasterized",
+    "boundaries",
+    "boundaries_to_svg",
+    "codes_from_labels",
+    "codes_from_mask",
+    "overlay",
+    "rasterize",
 ]

@@ -12,6 +12,9 @@ namespace bixels::python {
 namespace py = pybind11;
 
 void bind_image(py::module_& m);
+void bind_io(py::module_& m);
+void bind_render(py::module_& m);
+void bind_boundaries(py::module_& m);
 
 // A float32 (H, W, C) numpy view of the image's samples that keeps `owner` alive.
 py::array_t<float> samples_view(Image& img, py::handle owner);

@@ -18,6 +18,9 @@ PYBIND11_MODULE(_core, m) {
     file_error.doc() = "Raised when a file cannot be read or written; the message names it.";
 
     bind_image(m);
+    bind_io(m);
+    bind_render(m);
+    bind_boundaries(m);
 }
 
 }  // namespace bixels::python

@@ -38,6 +38,9 @@ struct RenderRoi {
 // positive and finite or an output too large to address.
 void render_size(const Image& img, double scale, int& width, int& height);
 
+// Throws bixels::Error unless roi is a non-empty window inside the output at `scale`.
+void check_render_roi(const Image& img, double scale, const RenderRoi& roi);
+
 // Write-into form: renders `roi` (inside the output size) into out, row-major
 // (roi.height, roi.width, channels).
 void render(const Image& img, const RenderOptions& opt, const RenderRoi& roi, float* out);

@@ -1,0 +1,60 @@
+// Making bixels from pixels and boundaries (spec section 7, paper section 6): given pixels
+// P and boundaries as codes, find samples S whose display at scale 1 reproduces P,
+// D(S) = P. D is linear and sparse for fixed codes (bixels/display_operator.hpp), and
+// D(S) = S wherever a pixel's filter footprint meets no boundary tile, so S = P there and
+// only the samples near boundaries are unknowns of a small sparse system.
+#pragma once
+
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "bixels/image.hpp"
+#include "bixels/render.hpp"
+
+namespace bixels {
+
+enum class MakeMethod {
+    Gmres,              // restarted GMRES: the default, fewest products with D
+    ConjugateGradient,  // CG on the normal equations (CGLS): two products per iteration
+    Paper,              // the paper's S <- S - step * (D(S) - P) from S = P
+};
+
+struct MakeOptions {
+    MakeMethod method = MakeMethod::Gmres;
+    RenderFilter filter = RenderFilter::Tent;  // the filter that formed the pixels
+    int supersample = 4;                       // as in render
+    // Stop once max |D(S) - P| <= tolerance * (max P - min P), over all channels.
+    double tolerance = 1e-6;
+    int max_iterations = 0;  // 0: the method's default (see default_max_iterations)
+    double step = 1.0;       // the paper's lambda, in (0, 2)
+    int threads = 0;         // 0: all cores
+    // Called after each iteration with its number (1, 2, ...) and relative residual.
+    std::function<void(int iteration, double residual)> progress;
+};
+
+// What the solver did. Residuals are max |D(S) - P| relative to the value range.
+struct MakeReport {
+    MakeMethod method = MakeMethod::Gmres;
+    std::vector<double> residuals;          // [0] at S = P, then after each iteration
+    std::size_t operator_applications = 0;  // products with D or its transpose, in the solve
+    std::size_t unknowns = 0;               // samples whose display reads a boundary
+    double seconds = 0;                     // assembling D and solving
+    // Of the returned samples: float32 rounding can leave it above the tolerance when the
+    // value range is small next to the values.
+    double final_residual = 0;
+    bool converged = false;  // the solve reached the tolerance within max_iterations
+};
+
+int default_max_iterations(MakeMethod method);
+std::string method_name(MakeMethod method);
+
+// Write-into form: dst becomes the bixel image (pixels' codes and channel names, solved
+// samples). `pixels` holds P as samples and the boundaries as codes.
+MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt = {});
+
+// Result-returning form.
+Image make(const Image& pixels, const MakeOptions& opt = {}, MakeReport* report = nullptr);
+
+}  // namespace bixels

@@ -1,0 +1,64 @@
+// Rasterising vector boundaries into code bytes (spec sections 2-3, paper rules 1-3).
+//
+// Cuts. A sample edge is cut exactly when the input boundaries separate its two samples:
+// an open polyline separates every edge it crosses, however many times; a closed loop
+// (last point repeating the first) the edges whose samples lie on different sides of it,
+// that is, those it crosses an odd number of times. So a loop bulging over an edge and
+// back leaves it intact, and a tiny loop enclosing no sample cuts nothing and is dropped.
+// Where several crossings share one cut edge (a polyline crossing it twice, two polylines
+// crossing it) they share its one segment: the pieces merge, and the report counts them.
+// Positions are exact except for a fixed tie rule: a boundary lying exactly on a sample
+// row or column counts as lying infinitesimally below or right of it, so a polyline that
+// passes exactly through a sample point goes through the tile it would enter first when
+// moved that way. Crossings are taken in the order they happen along each polyline, so the
+// tiles it visits are always 4-adjacent.
+//
+// Points. Each tile with a cut side holds one point, chosen from what passes through it,
+// first match wins: where pieces meet or cross (a junction), where a polyline ends, the
+// sharpest corner (a vertex turning by more than corner_angle); these are rounded to the
+// nearest point of the 8 x 8 grid. Otherwise the target is the middle of the (longest)
+// piece or, where the boundary leaves the tile grid, its exit (the stored boundary can only
+// leave perpendicular to the grid's edge), moved to the polyline vertex inside the tile
+// nearest it if there is one; the point is the grid point near the target lying closest
+// to the pieces, so a polyline through grid points comes back exactly. A second
+// pass moves such free points by a grid step or two where that brings the stored segments
+// around the tile closer to the input (chords of a curve otherwise all cut inside it).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "bixels/polyline.hpp"
+
+namespace bixels {
+
+struct RasterizeOptions {
+    // Vertices turning by more than this (radians) are corners: the tile keeps them.
+    double corner_angle = 0.5235987755982988;  // 30 degrees
+};
+
+struct RasterReport {
+    long long tiles_used = 0;       // tiles holding a boundary point
+    long long junctions = 0;        // tiles with three or four cut sides
+    long long cut_edges = 0;        // sample edges cut
+    long long merged_pieces = 0;    // crossings beyond one per cut edge, and loops' even crossings
+    long long dropped_loops = 0;    // closed loops cutting no edge (enclosing no sample, or all)
+    long long uncut_polylines = 0;  // polylines crossing no sample edge (inside one tile or outside)
+    // Largest distance, in sample units (pixels), between the kept input boundaries inside
+    // the tile grid and the stored segments, both ways (a symmetric Hausdorff distance,
+    // measured on points at most 1/32 apart).
+    double max_distance = 0;
+};
+
+struct Rasterized {
+    int width = 0, height = 0;
+    std::vector<std::uint8_t> codes;  // row-major (height, width), in the writers' canonical form
+    RasterReport report;
+};
+
+// Codes for a width x height image (at least 2 x 2) from polylines in sample coordinates.
+// Throws bixels::Error for non-finite coordinates or inputs too complex to rasterise.
+Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int height,
+                     const RasterizeOptions& options = {});
+
+}  // namespace bixels

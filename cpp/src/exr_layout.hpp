@@ -1,0 +1,24 @@
+// Shared by the bixel file reader and writer: the names the layout gives OpenEXR's
+// compressions and the form of file error messages.
+#pragma once
+
+#include <string>
+
+#include <OpenEXR/ImfCompression.h>
+
+#include "bixels/error.hpp"
+
+namespace bixels::exr_layout {
+
+// The name for an OpenEXR compression ("zip", ...); throws bixels::Error for an unknown name.
+Imf::Compression compression_from_name(const std::string& name);
+std::string compression_name(Imf::Compression c);
+
+inline FileError read_error(const std::string& path, const std::string& problem) {
+    return FileError("cannot read bixel file '" + path + "': " + problem);
+}
+inline FileError write_error(const std::string& path, const std::string& problem) {
+    return FileError("cannot write bixel file '" + path + "': " + problem);
+}
+
+}  // namespace bixels::exr_layout

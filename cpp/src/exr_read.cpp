@@ -1,0 +1,250 @@
+// Reading bixel files: the header is parsed and checked on its own before OpenEXR sets up
+// the pixel reader, so that absurd sizes are refused before anything is allocated.
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <tuple>
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfPartType.h>
+#include <OpenEXR/ImfStdIO.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfTileDescriptionAttribute.h>
+#include <OpenEXR/ImfVersion.h>
+
+#include "bixels/exr_io.hpp"
+#include "exr_layout.hpp"
+
+namespace bixels {
+
+namespace {
+
+using exr_layout::read_error;
+
+// R, G, B, Y, A first within each layer (the part of a name before its last dot), as
+// OpenImageIO orders them; EXR itself stores channels sorted by name.
+bool display_order(const std::string& a, const std::string& b) {
+    auto key = [](const std::string& n) {
+        const std::size_t dot = n.rfind('.');
+        const std::string layer = dot == std::string::npos ? "" : n.substr(0, dot);
+        const std::string base = dot == std::string::npos ? n : n.substr(dot + 1);
+        static const char* const first[] = {"R", "G", "B", "Y", "A"};
+        int rank = 5;
+        for (int r = 0; r < 5; ++r)
+            if (base == first[r]) rank = r;
+        return std::make_tuple(layer, rank, n);
+    };
+    return key(a) < key(b);
+}
+
+std::string type_name(Imf::PixelType t) {
+    switch (t) {
+        case Imf::UINT: return "UINT";
+        case Imf::HALF: return "HALF";
+        case Imf::FLOAT: return "FLOAT";
+        default: return "unknown";
+    }
+}
+
+// The open stream positioned after the header, and what the header says.
+struct Opened {
+    std::unique_ptr<Imf::StdIFStream> stream;
+    Imf::Header header;
+    FileInfo info;
+};
+
+void check_openable(const std::string& path) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0) throw read_error(path, std::strerror(errno));
+    if (S_ISDIR(st.st_mode)) throw read_error(path, "it is a folder");
+    std::ifstream probe(path, std::ios::binary);
+    if (!probe) throw read_error(path, std::strerror(errno));
+    char magic[4] = {};
+    probe.read(magic, 4);
+    if (probe.gcount() < 4)
+        throw read_error(path, "not an OpenEXR file (" + std::to_string(probe.gcount()) + " bytes long)");
+    if (!Imf::isImfMagic(magic)) throw read_error(path, "not an OpenEXR file");
+}
+
+Metadata read_metadata(const Imf::Header& header) {
+    Metadata out;
+    for (auto it = header.begin(); it != header.end(); ++it) {
+        const std::string name = it.name();
+        if (reserved_attribute(name)) continue;
+        const Imf::Attribute& a = it.attribute();
+        if (auto* i = dynamic_cast<const Imf::IntAttribute*>(&a)) out.emplace_back(name, i->value());
+        else if (auto* f = dynamic_cast<const Imf::FloatAttribute*>(&a)) out.emplace_back(name, f->value());
+        else if (auto* d = dynamic_cast<const Imf::DoubleAttribute*>(&a)) out.emplace_back(name, d->value());
+        else if (auto* s = dynamic_cast<const Imf::StringAttribute*>(&a)) out.emplace_back(name, s->value());
+    }
+    return out;
+}
+
+int int_attribute(const std::string& path, const Imf::Header& header, const char* name) {
+    const Imf::Attribute* a = header.findTypedAttribute<Imf::IntAttribute>(name);
+    if (!a && header.find(name) != header.end())
+        throw read_error(path, std::string("attribute ") + name + " is not an int");
+    return a ? static_cast<const Imf::IntAttribute*>(a)->value() : 0;
+}
+
+FileInfo check_header(const std::string& path, const Imf::Header& header) {
+    FileInfo info;
+    if (header.hasType() && Imf::isDeepData(header.type()))
+        throw read_error(path, "it holds deep data, which bixel images cannot");
+
+    const Imath::Box2i dw = header.dataWindow();
+    if (dw.min.x != 0 || dw.min.y != 0)
+        throw read_error(path, "its data window starts at (" + std::to_string(dw.min.x) + ", " +
+                                   std::to_string(dw.min.y) +
+                                   "), not (0, 0); move it with `oiiotool in.exr --origin +0+0 -o out.exr`");
+    const long long w = (long long)dw.max.x - dw.min.x + 1, h = (long long)dw.max.y - dw.min.y + 1;
+    if (w < 1 || h < 1) throw read_error(path, "its data window is empty");
+
+    int channels = 0;
+    for (auto it = header.channels().begin(); it != header.channels().end(); ++it) {
+        const std::string name = it.name();
+        const Imf::Channel& ch = it.channel();
+        if (ch.xSampling != 1 || ch.ySampling != 1)
+            throw read_error(path, "channel " + name + " is sub-sampled (" + std::to_string(ch.xSampling) +
+                                       " x " + std::to_string(ch.ySampling) + "); bixel channels hold every sample");
+        if (name == kCodeChannel) {
+            if (ch.type != Imf::UINT)
+                throw read_error(path, std::string("channel ") + kCodeChannel + " is " + type_name(ch.type) +
+                                           "; it must be UINT");
+            info.has_codes = true;
+            continue;
+        }
+        if (ch.type != Imf::HALF && ch.type != Imf::FLOAT)
+            throw read_error(path, "channel " + name + " is " + type_name(ch.type) +
+                                       "; bixel samples are HALF or FLOAT");
+        info.channel_names.push_back(name);
+        ++channels;
+    }
+    if (channels == 0) throw read_error(path, "it has no sample channels");
+    const double samples = double(w) * double(h);
+    if (samples > double(kMaxFileSamples) || samples * channels > double(kMaxFileValues))
+        throw read_error(path, std::to_string(w) + " x " + std::to_string(h) + " samples of " +
+                                   std::to_string(channels) + " channels is more than this reader accepts (" +
+                                   std::to_string(kMaxFileSamples) + " samples, " +
+                                   std::to_string(kMaxFileValues) + " values)");
+    if (header.hasTileDescription()) {
+        // OpenEXR allocates one offset per tile and a buffer per tile: bound both.
+        const Imf::TileDescription& td = header.tileDescription();
+        const double tiles =
+            std::ceil(double(w) / std::max(1u, td.xSize)) * std::ceil(double(h) / std::max(1u, td.ySize));
+        if (td.xSize < 1 || td.ySize < 1 || double(td.xSize) * td.ySize > double(kMaxFileSamples) ||
+            tiles > double(kMaxFileSamples) / 16)
+            throw read_error(path, "its tiles of " + std::to_string(td.xSize) + " x " + std::to_string(td.ySize) +
+                                       " samples are more than this reader accepts");
+    }
+    info.width = int(w);
+    info.height = int(h);
+    std::sort(info.channel_names.begin(), info.channel_names.end(), display_order);
+    for (const auto& n : info.channel_names)
+        info.channel_types.push_back(header.channels().findChannel(n)->type == Imf::HALF ? SampleType::Half
+                                                                                       : SampleType::Float);
+
+    info.version = int_attribute(path, header, kVersionAttribute);
+    if (info.version > kFileVersion)
+        throw read_error(path, "bixel:version " + std::to_string(info.version) +
+                                   " is newer than this reader (" + std::to_string(kFileVersion) + ")");
+    const int point_bits = int_attribute(path, header, kPointBitsAttribute);
+    if (point_bits != 0 && point_bits != Code::kPointBits)
+        throw read_error(path, "bixel:pointBits is " + std::to_string(point_bits) + ", this reader knows " +
+                                   std::to_string(Code::kPointBits));
+    info.compression = exr_layout::compression_name(header.compression());
+    info.metadata = read_metadata(header);
+    return info;
+}
+
+Opened open_checked(const std::string& path) {
+    check_openable(path);
+    Opened o;
+    try {
+        o.stream = std::make_unique<Imf::StdIFStream>(path.c_str());
+        char magic[4];
+        o.stream->read(magic, 4);
+        int version = 0;
+        o.stream->read(reinterpret_cast<char*>(&version), 4);  // little-endian, like the file
+        if (!Imf::supportsFlags(Imf::getFlags(version)))
+            throw read_error(path, "it uses OpenEXR features this reader does not know (version field " +
+                                       std::to_string(version) + ")");
+        o.header.readFrom(*o.stream, version);
+    } catch (const FileError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw read_error(path, std::string("its header is truncated or corrupt (") + e.what() + ")");
+    }
+    o.info = check_header(path, o.header);
+    return o;
+}
+
+// Rows read at once: bounds the temporary UINT code buffer to about 4 MiB.
+int strip_rows(int width) { return std::max(1, (1 << 20) / width); }
+
+}  // namespace
+
+FileInfo read_info(const std::string& path) { return open_checked(path).info; }
+
+bool is_openexr_file(const std::string& path) {
+    std::ifstream f(path, std::ios::binary);
+    char magic[4] = {};
+    return f.read(magic, 4) && Imf::isImfMagic(magic);
+}
+
+Image read(const std::string& path, FileInfo* info_out) {
+    Opened o = open_checked(path);
+    const FileInfo& info = o.info;
+    const int W = info.width, H = info.height, C = int(info.channel_names.size());
+    Image img(W, H, C);
+    img.set_channel_names(info.channel_names);
+    try {
+        o.stream->seekg(0);
+        Imf::InputFile file(*o.stream);
+        const std::size_t pixel_stride = sizeof(float) * std::size_t(C);
+        std::vector<std::uint32_t> codes;
+        const int rows = strip_rows(W);
+        for (int y0 = 0; y0 < H; y0 += rows) {
+            const int y1 = std::min(H, y0 + rows);
+            const Imath::Box2i strip(Imath::V2i(0, y0), Imath::V2i(W - 1, y1 - 1));
+            Imf::FrameBuffer fb;
+            for (int c = 0; c < C; ++c)
+                fb.insert(info.channel_names[std::size_t(c)],
+                          Imf::Slice::Make(Imf::FLOAT, img.sample(0, y0) + c, strip, pixel_stride,
+                                           pixel_stride * std::size_t(W)));
+            if (info.has_codes) {
+                codes.assign(std::size_t(W) * std::size_t(y1 - y0), 0);
+                fb.insert(kCodeChannel, Imf::Slice::Make(Imf::UINT, codes.data(), strip));
+            }
+            file.setFrameBuffer(fb);
+            file.readPixels(y0, y1 - 1);
+            for (std::size_t k = 0; k < codes.size(); ++k) {
+                if (codes[k] > 255)
+                    throw read_error(path, std::string(kCodeChannel) + " holds " + std::to_string(codes[k]) +
+                                               " at column " + std::to_string(k % std::size_t(W)) + ", row " +
+                                               std::to_string(y0 + int(k / std::size_t(W))) +
+                                               "; codes are bytes, 0-255");
+                img.codes()[std::size_t(y0) * W + k] = std::uint8_t(codes[k]);
+            }
+        }
+    } catch (const FileError&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw read_error(path, std::string("its pixel data is truncated or corrupt (") + e.what() + ")");
+    }
+    if (info_out) *info_out = o.info;
+    return img;
+}
+
+}  // namespace bixels

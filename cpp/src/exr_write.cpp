@@ -1,0 +1,187 @@
+// Writing bixel files: OpenEXR writes into a temporary file, created exclusively in the
+// destination folder, through a stream that records any failed write (OpenEXR's
+// OutputFile destructor swallows errors of its last writes); the file is synced and only
+// then renamed over the destination.
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <random>
+#include <set>
+#include <stdexcept>
+
+#include <OpenEXR/ImfChannelList.h>
+#include <OpenEXR/ImfDoubleAttribute.h>
+#include <OpenEXR/ImfFloatAttribute.h>
+#include <OpenEXR/ImfFrameBuffer.h>
+#include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfIO.h>
+#include <OpenEXR/ImfIntAttribute.h>
+#include <OpenEXR/ImfOutputFile.h>
+#include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfThreading.h>
+#include <Imath/half.h>
+
+#include "bixels/exr_io.hpp"
+#include "exr_layout.hpp"
+
+namespace bixels {
+
+namespace {
+
+using exr_layout::write_error;
+
+// An OpenEXR output stream on a file descriptor that remembers the first failure.
+class FdOStream : public Imf::OStream {
+public:
+    FdOStream(int fd, const std::string& name) : Imf::OStream(name.c_str()), fd_(fd) {}
+
+    void write(const char c[], int n) override {
+        while (n > 0) {
+            const ssize_t k = ::pwrite(fd_, c, std::size_t(n), off_t(pos_));
+            if (k < 0 && errno == EINTR) continue;
+            if (k <= 0) {
+                error_ = k < 0 ? errno : ENOSPC;
+                throw std::runtime_error(std::strerror(error_));
+            }
+            c += k;
+            n -= int(k);
+            pos_ += std::uint64_t(k);
+        }
+    }
+    std::uint64_t tellp() override { return pos_; }
+    void seekp(std::uint64_t pos) override { pos_ = pos; }
+    int error() const { return error_; }
+
+private:
+    int fd_;
+    std::uint64_t pos_ = 0;
+    int error_ = 0;
+};
+
+// A new file beside `path`, opened exclusively; the mode follows the umask like any new file.
+int create_temporary(const std::string& path, std::string& tmp) {
+    const std::size_t slash = path.rfind('/');
+    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
+    const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
+    std::random_device rd;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+        char suffix[16];
+        std::snprintf(suffix, sizeof suffix, "%08x", unsigned(rd()));
+        tmp = dir + "." + base + ".tmp-" + suffix;
+        const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+        if (fd >= 0) return fd;
+        if (errno != EEXIST)
+            throw write_error(path, "cannot create a file in folder '" + (dir.empty() ? "." : dir) +
+                                        "': " + std::strerror(errno));
+    }
+    throw write_error(path, "cannot find a free temporary file name");
+}
+
+void check_options(const Image& img, const WriteOptions& options) {
+    if (img.width() < 1 || img.height() < 1) throw Error("cannot write an empty bixel image");
+    if (img.sample_count() > kMaxFileSamples || img.sample_count() * img.channels() > kMaxFileValues)
+        throw Error("bixel image is larger than bixel files hold (" + std::to_string(kMaxFileSamples) +
+                    " samples, " + std::to_string(kMaxFileValues) + " values)");
+    std::set<std::string> seen;
+    for (const auto& n : img.channel_names()) {
+        if (n.empty()) throw Error("cannot write a channel with an empty name");
+        if (n == kCodeChannel) throw Error(std::string("a sample channel cannot be named ") + kCodeChannel);
+        if (!seen.insert(n).second) throw Error("channel name '" + n + "' is given twice");
+    }
+    for (const auto& [name, value] : options.metadata)
+        if (name.empty() || reserved_attribute(name))
+            throw Error("attribute name '" + name + "' is reserved for the file layout");
+}
+
+Imf::Header make_header(const Image& img, const WriteOptions& options) {
+    Imf::Header header(img.width(), img.height());
+    header.compression() = exr_layout::compression_from_name(options.compression);
+    for (const auto& n : img.channel_names())
+        header.channels().insert(n, Imf::Channel(options.half ? Imf::HALF : Imf::FLOAT));
+    header.channels().insert(kCodeChannel, Imf::Channel(Imf::UINT));
+    header.insert(kVersionAttribute, Imf::IntAttribute(kFileVersion));
+    header.insert(kPointBitsAttribute, Imf::IntAttribute(Code::kPointBits));
+    for (const auto& [name, value] : options.metadata) {
+        if (auto* i = std::get_if<int>(&value)) header.insert(name, Imf::IntAttribute(*i));
+        else if (auto* f = std::get_if<float>(&value)) header.insert(name, Imf::FloatAttribute(*f));
+        else if (auto* d = std::get_if<double>(&value)) header.insert(name, Imf::DoubleAttribute(*d));
+        else header.insert(name, Imf::StringAttribute(std::get<std::string>(value)));
+    }
+    return header;
+}
+
+// Canonical codes of rows [y0, y1) as UINT. Image::canonicalize_codes looks one row down,
+// so it runs on the strip plus the row below it.
+std::vector<std::uint32_t> canonical_codes(const Image& img, int y0, int y1) {
+    const int W = img.width(), rows = std::min(img.height(), y1 + 1) - y0;
+    const std::uint8_t* first = img.codes() + std::size_t(y0) * W;
+    Image strip(W, rows, 1, std::vector<float>(std::size_t(W) * rows),
+                std::vector<std::uint8_t>(first, first + std::size_t(W) * rows));
+    strip.canonicalize_codes();
+    return std::vector<std::uint32_t>(strip.codes(), strip.codes() + std::size_t(W) * (y1 - y0));
+}
+
+void write_pixels(Imf::OStream& os, const Image& img, const Imf::Header& header, bool half) {
+    const int W = img.width(), H = img.height(), C = img.channels();
+    Imf::OutputFile out(os, header, Imf::globalThreadCount());
+    const std::size_t pixel_stride = sizeof(float) * std::size_t(C);
+    const int rows = std::max(1, (1 << 20) / W);
+    std::vector<Imath::half> halves;
+    for (int y0 = 0; y0 < H; y0 += rows) {
+        const int y1 = std::min(H, y0 + rows);
+        const Imath::Box2i strip(Imath::V2i(0, y0), Imath::V2i(W - 1, y1 - 1));
+        Imf::FrameBuffer fb;
+        // OpenEXR converts no types on output: HALF channels are written from a half copy.
+        if (half) {
+            const float* first = img.sample(0, y0);
+            halves.assign(first, first + std::size_t(W) * std::size_t(y1 - y0) * std::size_t(C));
+        }
+        for (int c = 0; c < C; ++c) {
+            const std::string& name = img.channel_names()[std::size_t(c)];
+            if (half)
+                fb.insert(name, Imf::Slice::Make(Imf::HALF, halves.data() + c, strip, sizeof(Imath::half) * C,
+                                                 sizeof(Imath::half) * C * std::size_t(W)));
+            else
+                fb.insert(name, Imf::Slice::Make(Imf::FLOAT, img.sample(0, y0) + c, strip, pixel_stride,
+                                                 pixel_stride * std::size_t(W)));
+        }
+        const std::vector<std::uint32_t> codes = canonical_codes(img, y0, y1);
+        fb.insert(kCodeChannel, Imf::Slice::Make(Imf::UINT, codes.data(), strip));
+        out.setFrameBuffer(fb);
+        out.writePixels(y1 - y0);
+    }
+}
+
+}  // namespace
+
+void write(const std::string& path, const Image& img, const WriteOptions& options) {
+    check_options(img, options);
+    const Imf::Header header = make_header(img, options);
+    std::string tmp;
+    int fd = create_temporary(path, tmp);
+    try {
+        FdOStream os(fd, tmp);
+        try {
+            write_pixels(os, img, header, options.half);
+        } catch (const std::exception& e) {
+            throw write_error(path, os.error() ? std::strerror(os.error()) : e.what());
+        }
+        if (os.error()) throw write_error(path, std::strerror(os.error()));
+        if (::fsync(fd) != 0) throw write_error(path, std::strerror(errno));
+        const int closed = ::close(fd);
+        fd = -1;
+        if (closed != 0) throw write_error(path, std::strerror(errno));
+        if (::rename(tmp.c_str(), path.c_str()) != 0) throw write_error(path, std::strerror(errno));
+    } catch (...) {
+        if (fd >= 0) ::close(fd);
+        ::unlink(tmp.c_str());
+        throw;
+    }
+}
+
+}  // namespace bixels

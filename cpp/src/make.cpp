@@ -1,0 +1,282 @@
+// Solving D(S) = P on the samples near boundaries (band_system.hpp): A x = b, A = I + R_BB
+// not symmetric. GMRES (the default) takes one product per iteration; conjugate gradients
+// on the normal equations A^T A x = A^T b (CGLS) two; the paper's iteration
+// x <- x + step (b - A x) one. All start from S = P and stop on the same residual,
+// max |b - A x| over the range of P.
+#include "bixels/make.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <string>
+
+#include "band_system.hpp"
+#include "bixels/display_operator.hpp"
+#include "bixels/error.hpp"
+
+namespace bixels {
+
+namespace {
+
+double max_abs(const std::vector<double>& v) {
+    double m = 0.0;
+    for (double x : v) m = std::max(m, std::abs(x));
+    return m;
+}
+
+// Per channel dot products of unknown-major vectors.
+void channel_dots(const std::vector<double>& a, const std::vector<double>& b, std::size_t C,
+                  double* out) {
+    std::fill(out, out + C, 0.0);
+    for (std::size_t i = 0; i < a.size(); i += C)
+        for (std::size_t c = 0; c < C; ++c) out[c] += a[i + c] * b[i + c];
+}
+
+// y = x * scale[c] + y * keep, channel by channel (keep 0 overwrites y).
+void channel_axpy(const double* scale, const std::vector<double>& x, double keep,
+                  std::vector<double>& y, std::size_t C) {
+    for (std::size_t i = 0; i < x.size(); i += C)
+        for (std::size_t c = 0; c < C; ++c) y[i + c] = keep * y[i + c] + scale[c] * x[i + c];
+}
+
+constexpr int kGmresRestart = 10;
+
+class Solver {
+public:
+    Solver(const BandSystem& sys, const MakeOptions& opt, double range, MakeReport& report)
+        : sys_(sys), opt_(opt), range_(range), report_(report),
+          max_iter_(opt.max_iterations > 0 ? opt.max_iterations : default_max_iterations(opt.method)) {}
+
+    std::vector<double> solve() {
+        std::vector<double> x = sys_.pixels_in_band();
+        std::vector<double> r = residual(x);
+        if (record(0, r)) return x;
+        switch (opt_.method) {
+            case MakeMethod::Paper: return paper(x, r);
+            case MakeMethod::ConjugateGradient: return cgls(x, r);
+            default: return gmres(x, r);
+        }
+    }
+
+private:
+    std::vector<double> residual(const std::vector<double>& x) {
+        std::vector<double> ax;
+        sys_.multiply(x, ax, opt_.threads);
+        ++report_.operator_applications;
+        std::vector<double> r = sys_.rhs();
+        for (std::size_t i = 0; i < r.size(); ++i) r[i] -= ax[i];
+        return r;
+    }
+    // Records the residual after `iteration`; true when it is small enough.
+    bool record(int iteration, const std::vector<double>& r) {
+        const double res = max_abs(r) / range_;
+        report_.residuals.push_back(res);
+        if (iteration > 0 && opt_.progress) opt_.progress(iteration, res);
+        return res <= opt_.tolerance;
+    }
+
+    std::vector<double> paper(std::vector<double>& x, std::vector<double>& r) {
+        for (int it = 1; it <= max_iter_; ++it) {
+            for (std::size_t i = 0; i < x.size(); ++i) x[i] += opt_.step * r[i];
+            r = residual(x);
+            if (record(it, r)) break;
+        }
+        return x;
+    }
+
+    // GMRES(m), one Krylov process per channel sharing the products with A. Each step
+    // minimises the 2-norm residual over the Krylov space, so per product it does at least
+    // as well as any fixed-step iteration. The residual vector after each step is
+    // V (Q^T g_last e_last), which gives the max-norm without another product.
+    std::vector<double> gmres(std::vector<double>& x, std::vector<double>& r) {
+        constexpr int m = kGmresRestart;
+        const std::size_t C = std::size_t(sys_.channels()), N = x.size();
+        std::vector<double> w(N);
+        std::vector<std::vector<double>> v(m + 1, std::vector<double>(N));
+        std::vector<double> h(std::size_t(m + 1) * m * C), cs(std::size_t(m) * C), sn(std::size_t(m) * C),
+            g(std::size_t(m + 1) * C), y(std::size_t(m) * C), z(std::size_t(m + 1) * C), dots(C);
+        auto H = [&](int i, int k, std::size_t c) -> double& { return h[(std::size_t(i) * m + k) * C + c]; };
+        int it = 0;
+        while (it < max_iter_) {
+            channel_dots(r, r, C, dots.data());
+            for (std::size_t c = 0; c < C; ++c) {
+                const double beta = std::sqrt(dots[c]);
+                g[c] = beta;
+                dots[c] = beta > 0 ? 1.0 / beta : 0.0;
+            }
+            channel_axpy(dots.data(), r, 0.0, v[0], C);
+            int k = 0;
+            bool done = false;
+            for (; k < m && it < max_iter_ && !done; ++k) {
+                sys_.multiply(v[std::size_t(k)], w, opt_.threads);
+                ++report_.operator_applications;
+                for (int i = 0; i <= k; ++i) {  // modified Gram-Schmidt
+                    channel_dots(w, v[std::size_t(i)], C, dots.data());
+                    for (std::size_t c = 0; c < C; ++c) {
+                        H(i, k, c) = dots[c];
+                        dots[c] = -dots[c];
+                    }
+                    channel_axpy(dots.data(), v[std::size_t(i)], 1.0, w, C);
+                }
+                channel_dots(w, w, C, dots.data());
+                for (std::size_t c = 0; c < C; ++c) {
+                    const double norm = std::sqrt(dots[c]);
+                    H(k + 1, k, c) = norm;
+                    dots[c] = norm > 0 ? 1.0 / norm : 0.0;
+                }
+                channel_axpy(dots.data(), w, 0.0, v[std::size_t(k + 1)], C);
+                for (std::size_t c = 0; c < C; ++c) {
+                    for (int i = 0; i < k; ++i) {  // earlier rotations on the new column
+                        const double a = H(i, k, c), b = H(i + 1, k, c);
+                        H(i, k, c) = cs[std::size_t(i) * C + c] * a + sn[std::size_t(i) * C + c] * b;
+                        H(i + 1, k, c) = -sn[std::size_t(i) * C + c] * a + cs[std::size_t(i) * C + c] * b;
+                    }
+                    const double a = H(k, k, c), b = H(k + 1, k, c), rho = std::hypot(a, b);
+                    const double cc = rho > 0 ? a / rho : 1.0, ss = rho > 0 ? b / rho : 0.0;
+                    cs[std::size_t(k) * C + c] = cc;
+                    sn[std::size_t(k) * C + c] = ss;
+                    H(k, k, c) = rho;
+                    H(k + 1, k, c) = 0.0;
+                    g[std::size_t(k + 1) * C + c] = -ss * g[std::size_t(k) * C + c];
+                    g[std::size_t(k) * C + c] *= cc;
+                    // The residual's coordinates in V: the rotations undone on g_{k+1} e_{k+1}.
+                    z[std::size_t(k + 1) * C + c] = g[std::size_t(k + 1) * C + c];
+                    for (int i = k; i >= 0; --i) {
+                        const double top = 0.0, bottom = z[std::size_t(i + 1) * C + c];
+                        z[std::size_t(i) * C + c] = cs[std::size_t(i) * C + c] * top - sn[std::size_t(i) * C + c] * bottom;
+                        z[std::size_t(i + 1) * C + c] = sn[std::size_t(i) * C + c] * top + cs[std::size_t(i) * C + c] * bottom;
+                    }
+                }
+                std::fill(r.begin(), r.end(), 0.0);
+                for (int i = 0; i <= k + 1; ++i) channel_axpy(&z[std::size_t(i) * C], v[std::size_t(i)], 1.0, r, C);
+                done = record(++it, r);
+            }
+            // x += V y with R y = g.
+            for (std::size_t c = 0; c < C; ++c)
+                for (int i = k - 1; i >= 0; --i) {
+                    double sum = g[std::size_t(i) * C + c];
+                    for (int j = i + 1; j < k; ++j) sum -= H(i, j, c) * y[std::size_t(j) * C + c];
+                    y[std::size_t(i) * C + c] = H(i, i, c) != 0 ? sum / H(i, i, c) : 0.0;
+                }
+            for (int i = 0; i < k; ++i) channel_axpy(&y[std::size_t(i) * C], v[std::size_t(i)], 1.0, x, C);
+            if (done) break;
+            r = residual(x);  // restart from the true residual
+        }
+        return x;
+    }
+
+    std::vector<double> cgls(std::vector<double>& x, std::vector<double>& r) {
+        const std::size_t C = std::size_t(sys_.channels());
+        std::vector<double> s, q;
+        sys_.multiply_transpose(r, s, opt_.threads);
+        ++report_.operator_applications;
+        std::vector<double> p = s;
+        std::vector<double> gamma(C), next(C), delta(C);
+        channel_dots(s, s, C, gamma.data());
+        for (int it = 1; it <= max_iter_; ++it) {
+            sys_.multiply(p, q, opt_.threads);
+            ++report_.operator_applications;
+            channel_dots(q, q, C, delta.data());
+            for (std::size_t c = 0; c < C; ++c) delta[c] = delta[c] > 0 ? gamma[c] / delta[c] : 0.0;
+            channel_axpy(delta.data(), p, 1.0, x, C);
+            for (std::size_t c = 0; c < C; ++c) delta[c] = -delta[c];
+            channel_axpy(delta.data(), q, 1.0, r, C);
+            if (record(it, r)) break;
+            sys_.multiply_transpose(r, s, opt_.threads);
+            ++report_.operator_applications;
+            channel_dots(s, s, C, next.data());
+            for (std::size_t c = 0; c < C; ++c) {
+                gamma[c] = gamma[c] > 0 ? next[c] / gamma[c] : 0.0;  // beta, for the update
+                std::swap(gamma[c], next[c]);
+            }
+            for (std::size_t i = 0; i < x.size(); i += C)
+                for (std::size_t c = 0; c < C; ++c) p[i + c] = s[i + c] + next[c] * p[i + c];
+        }
+        return x;
+    }
+
+    const BandSystem& sys_;
+    const MakeOptions& opt_;
+    double range_;
+    MakeReport& report_;
+    int max_iter_;
+};
+
+void check_options(const Image& pixels, const MakeOptions& opt) {
+    if (opt.method != MakeMethod::Gmres && opt.method != MakeMethod::ConjugateGradient &&
+        opt.method != MakeMethod::Paper)
+        throw Error("make method must be Gmres, ConjugateGradient or Paper");
+    if (!(opt.tolerance > 0.0) || !std::isfinite(opt.tolerance))
+        throw Error("make tolerance must be positive and finite, got " + std::to_string(opt.tolerance));
+    if (opt.max_iterations < 0)
+        throw Error("make max_iterations must be 0 (the method's default) or more, got " +
+                    std::to_string(opt.max_iterations));
+    if (!(opt.step > 0.0 && opt.step < 2.0))
+        throw Error("make step (the paper's lambda) must lie in (0, 2), got " + std::to_string(opt.step));
+    const float* s = pixels.samples();
+    for (std::size_t i = 0; i < pixels.sample_count() * std::size_t(pixels.channels()); ++i)
+        if (!std::isfinite(s[i]))
+            throw Error("make needs finite pixels; pixel " + std::to_string(i / pixels.channels()) +
+                        " holds " + std::to_string(s[i]));
+}
+
+double value_range(const Image& pixels) {
+    const float* s = pixels.samples();
+    const std::size_t n = pixels.sample_count() * std::size_t(pixels.channels());
+    const auto mm = std::minmax_element(s, s + n);
+    const double range = double(*mm.second) - double(*mm.first);
+    return range > 0.0 ? range : 1.0;
+}
+
+}  // namespace
+
+int default_max_iterations(MakeMethod method) { return method == MakeMethod::Paper ? 20000 : 2000; }
+
+std::string method_name(MakeMethod method) {
+    switch (method) {
+        case MakeMethod::Paper: return "paper";
+        case MakeMethod::ConjugateGradient: return "cg";
+        default: return "gmres";
+    }
+}
+
+MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
+    check_options(pixels, opt);
+    const auto t0 = std::chrono::steady_clock::now();
+    MakeReport report;
+    report.method = opt.method;
+    const DisplayOperator op(pixels, opt.filter, opt.supersample, opt.threads);
+    Image out = pixels;
+    if (op.rows() > 0) {
+        const BandSystem sys(op, pixels);
+        report.unknowns = sys.size();
+        const double range = value_range(pixels);
+        const std::vector<double> x = Solver(sys, opt, range, report).solve();
+        const std::size_t C = std::size_t(pixels.channels());
+        for (std::size_t i = 0; i < sys.size(); ++i)
+            for (std::size_t c = 0; c < C; ++c)
+                out.samples()[std::size_t(sys.pixel(i)) * C + c] = float(x[i * C + c]);
+        // The residual of what is returned: the float samples through D.
+        std::vector<float> shown(pixels.sample_count() * C);
+        op.apply(out.samples(), pixels.channels(), shown.data());
+        double worst = 0.0;
+        for (std::size_t i = 0; i < shown.size(); ++i)
+            worst = std::max(worst, std::abs(double(shown[i]) - double(pixels.samples()[i])));
+        report.final_residual = worst / range;
+    } else {
+        report.residuals.push_back(0.0);
+    }
+    report.converged = report.residuals.back() <= opt.tolerance;
+    report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    dst = std::move(out);
+    return report;
+}
+
+Image make(const Image& pixels, const MakeOptions& opt, MakeReport* report) {
+    Image out;
+    const MakeReport r = make(out, pixels, opt);
+    if (report) *report = r;
+    return out;
+}
+
+}  // namespace bixels

@@ -1,0 +1,339 @@
+// Display (spec section 6). The output is the bilinear image at the pixel centres plus the
+// residue filtered from the supersample grid. The residue is zero outside boundary tiles,
+// so supersample rows are walked only across the boundary tiles of their tile row. Along
+// a row, a region's residue is linear in x, and the filters are symmetric: an output
+// column whose footprint lies inside one run of one region gets the run's line at its
+// centre, and only the supersamples at the ends of runs are filtered one by one. Each
+// worker owns a band of output rows; a supersample row feeds at most two output rows, so
+// two accumulator rows carry the filter's vertical overlap.
+#include "bixels/render.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "bixels/error.hpp"
+#include "bixels/evaluate.hpp"
+#include "bixels/parallel.hpp"
+#include "filter_axis.hpp"
+#include "residue.hpp"
+
+namespace bixels {
+
+namespace {
+
+void check_options(const RenderOptions& opt) {
+    if (!(opt.scale > 0.0) || !std::isfinite(opt.scale))
+        throw Error("render scale must be positive and finite, got " + std::to_string(opt.scale));
+    if (opt.supersample < 1 || opt.supersample > kMaxSupersample)
+        throw Error("render supersample must lie in 1-" + std::to_string(kMaxSupersample) +
+                    ", got " + std::to_string(opt.supersample));
+    if (opt.threads < 0)
+        throw Error("render threads must be 0 (all cores) or more, got " +
+                    std::to_string(opt.threads));
+    if (opt.filter != RenderFilter::Tent && opt.filter != RenderFilter::Box)
+        throw Error("render filter must be Tent or Box");
+}
+
+class Renderer {
+public:
+    Renderer(const Image& img, const RenderOptions& opt, const RenderRoi& roi)
+        : img_(img), opt_(opt), roi_(roi),
+          ax_(opt.scale, opt.supersample, opt.filter), ay_(opt.scale, opt.supersample, opt.filter),
+          px_(img, true, roi.x0, roi.x1, [&](std::int64_t u) { return ax_.pixel_centre(u); }),
+          py_(img, false, roi.y0, roi.y1, [&](std::int64_t v) { return ay_.pixel_centre(v); }),
+          sx_(img, true, ax_.first_supersample(roi.x0), ax_.end_supersample(roi.x1 - 1),
+              [&](std::int64_t j) { return ax_.supersample_position(j); }),
+          sy_(img, false, ay_.first_supersample(roi.y0), ay_.end_supersample(roi.y1 - 1),
+              [&](std::int64_t k) { return ay_.supersample_position(k); }) {
+        if (!opt.antialias || img.width() < 2 || img.height() < 2) return;
+        tx0_ = sx_.cell.front();
+        const int tx1 = sx_.cell.back() + 1;
+        tiles_ = BoundaryTiles(img, tx0_, tx1, sy_.cell.front(), sy_.cell.back() + 1);
+        tile_first_ = sx_.cell_starts(tx0_, tx1);
+        ax_.unclamped_pixels(roi.x0, roi.x1, img.width(), lin0_, lin1_);
+    }
+
+    // Output rows [v0, v1) of the roi (absolute output rows) into out, the roi's row v0.
+    void rows(int v0, int v1, float* out) const {
+        const std::size_t row_floats = std::size_t(roi_.width()) * img_.channels();
+        if (!opt_.antialias) return point_sampled_rows(v0, v1, out, row_floats);
+        if (tiles_.empty()) {
+            for (int v = v0; v < v1; ++v) finish_row(v, nullptr, out + (v - v0) * row_floats);
+            return;
+        }
+        Workspace ws(*this);
+        int next = v0;  // next row to finish
+        for (std::int64_t k = ay_.first_supersample(v0); k < ay_.end_supersample(v1 - 1); ++k) {
+            const int ph = ay_.phase_of(k);
+            const std::int64_t own = ay_.pixel_of(k), nb = own + ay_.neighbour_step(ph);
+            const bool feeds_neighbour = ay_.neighbour_weight(ph) > 0.0;
+            const std::int64_t lowest = feeds_neighbour ? std::min(own, nb) : own;
+            for (; next < v1 && next < lowest; ++next) ws.finish(next, out + (next - v0) * row_floats);
+            Target targets[2];
+            int n = 0;
+            if (own >= v0 && own < v1) targets[n++] = {&ws.acc[own & 1], ay_.own_weight(ph)};
+            if (feeds_neighbour && nb >= v0 && nb < v1)
+                targets[n++] = {&ws.acc[nb & 1], ay_.neighbour_weight(ph)};
+            if (n) supersample_row(ws, k, targets, n);
+        }
+        for (; next < v1; ++next) ws.finish(next, out + (next - v0) * row_floats);
+    }
+
+private:
+    // Filtered residue of one output row over the roi's columns, with the touched window.
+    struct Accumulator {
+        std::vector<double> sum;
+        std::int64_t lo = std::numeric_limits<std::int64_t>::max(), hi = 0;  // output columns
+    };
+    struct Target {
+        Accumulator* acc = nullptr;
+        double weight = 0;
+    };
+    // A boundary tile of the current tile row, with the residue of each region as
+    // coefficients of (1, dx, dy, dx dy) per channel.
+    struct CachedTile {
+        int row = -1;
+        TileLayout layout;
+    };
+
+    // One worker's scratch, allocated once per band of rows.
+    struct Workspace {
+        const Renderer& r;
+        Accumulator acc[2];
+        std::vector<CachedTile> tiles;
+        std::vector<double> polys;
+
+        explicit Workspace(const Renderer& rr)
+            : r(rr), tiles(std::size_t(rr.tiles_.longest_row())),
+              polys(tiles.size() * kMaxResidueRegions * rr.img_.channels() * 4) {
+            for (auto& a : acc) a.sum.assign(std::size_t(rr.roi_.width()) * rr.img_.channels(), 0.0);
+        }
+        double* column(Accumulator& a, std::int64_t u) const {
+            return a.sum.data() + std::size_t(u - r.roi_.x0) * r.img_.channels();
+        }
+        void finish(int v, float* out) {
+            Accumulator& a = acc[v & 1];
+            if (a.lo >= a.hi) return r.finish_row(v, nullptr, out);
+            r.finish_row(v, &a, out);
+            std::fill(column(a, a.lo), column(a, a.hi), 0.0);
+            a.lo = std::numeric_limits<std::int64_t>::max();
+            a.hi = 0;
+        }
+    };
+
+    // Bilinear at the pixel centres of row v, plus the accumulated residue if any.
+    void finish_row(int v, const Accumulator* acc, float* out) const {
+        const int C = img_.channels(), W = img_.width();
+        const int ty = py_.cell[std::size_t(v - roi_.y0)];
+        const double fy = py_.frac[std::size_t(v - roi_.y0)];
+        const float* row0 = img_.sample(0, ty);
+        const float* row1 = img_.sample(0, std::min(ty + 1, img_.height() - 1));
+        const std::int64_t lo = acc ? acc->lo : 0, hi = acc ? acc->hi : 0;
+        for (int u = roi_.x0; u < roi_.x1; ++u) {
+            const int tx = px_.cell[std::size_t(u - roi_.x0)], x1 = std::min(tx + 1, W - 1);
+            const double fx = px_.frac[std::size_t(u - roi_.x0)];
+            const float *a = row0 + std::size_t(tx) * C, *b = row0 + std::size_t(x1) * C;
+            const float *c = row1 + std::size_t(x1) * C, *d = row1 + std::size_t(tx) * C;
+            const double wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy), wc = fx * fy, wd = (1 - fx) * fy;
+            float* o = out + std::size_t(u - roi_.x0) * C;
+            if (u >= lo && u < hi) {
+                const double* s = acc->sum.data() + std::size_t(u - roi_.x0) * C;
+                for (int ch = 0; ch < C; ++ch)
+                    o[ch] = float(wa * a[ch] + wb * b[ch] + wc * c[ch] + wd * d[ch] + s[ch]);
+            } else {
+                for (int ch = 0; ch < C; ++ch)
+                    o[ch] = float(wa * a[ch] + wb * b[ch] + wc * c[ch] + wd * d[ch]);
+            }
+        }
+    }
+
+    void point_sampled_rows(int v0, int v1, float* out, std::size_t row_floats) const {
+        const int C = img_.channels();
+        for (int v = v0; v < v1; ++v) {
+            const double y = ay_.pixel_centre(v);
+            float* o = out + (v - v0) * row_floats;
+            for (int u = roi_.x0; u < roi_.x1; ++u)
+                evaluate(img_, ax_.pixel_centre(u), y, o + std::size_t(u - roi_.x0) * C);
+        }
+    }
+
+    // The tile in cache slot `slot`, its layout and region residues computed on first use
+    // in this tile row.
+    const TileLayout& cached_tile(Workspace& ws, std::size_t slot, int tx, int ty) const {
+        CachedTile& t = ws.tiles[slot];
+        if (t.row == ty) return t.layout;
+        t.row = ty;
+        t.layout = TileLayout(tile_geometry(img_, tx, ty));
+        const int C = img_.channels();
+        for (int i = 0; i < t.layout.region_count(); ++i) {
+            PatchMatrix m;
+            residue_patch(img_, tx, ty, t.layout.geometry(), t.layout.region(i), m);
+            double* p = region_poly(ws, slot, i);
+            std::fill(p, p + C * 4, 0.0);
+            for (int n = 0; n < kNeighbourhood; ++n) {
+                if (!(m.used & (1u << n))) continue;
+                const float* s = img_.sample(tx + (n & 3) - 1, ty + (n >> 2) - 1);
+                for (int ch = 0; ch < C; ++ch)
+                    for (int b = 0; b < 4; ++b) p[ch * 4 + b] += m.coeff[n][b] * s[ch];
+            }
+        }
+        return t.layout;
+    }
+    double* region_poly(Workspace& ws, std::size_t slot, int region) const {
+        const std::size_t C = std::size_t(img_.channels());
+        return ws.polys.data() + (slot * kMaxResidueRegions + std::size_t(region)) * C * 4;
+    }
+
+    // Supersample row k across the boundary tiles of its tile row, into the target rows.
+    void supersample_row(Workspace& ws, std::int64_t k, const Target* targets, int n_targets) const {
+        const std::size_t ki = std::size_t(k - sy_.first);
+        const int ty = sy_.cell[ki];
+        if (!tiles_.row_has_boundaries(ty)) return;
+        const double dy = sy_.frac[ki];
+        const int C = img_.channels();
+        const int* begin = tiles_.row_begin(ty);
+        for (const int* it = begin; it != tiles_.row_end(ty); ++it) {
+            const int tx = *it;
+            const std::size_t jb = tile_first_[tx - tx0_], je = tile_first_[tx - tx0_ + 1];
+            if (jb == je) continue;
+            const std::size_t slot = std::size_t(it - begin);
+            cached_tile(ws, slot, tx, ty)
+                .for_each_run(dy, sx_.frac.data(), jb, je, [&](std::size_t a, std::size_t b, int region) {
+                    const double* p = region_poly(ws, slot, region);
+                    for (int c0 = 0; c0 < C; c0 += kChannelBlock)
+                        run(ws, a, b, p, dy, tx, c0, std::min(kChannelBlock, C - c0), targets, n_targets);
+                });
+            const std::int64_t u_lo = ax_.pixel_of(sx_.first + std::int64_t(jb)) - 1;
+            const std::int64_t u_hi = ax_.pixel_of(sx_.first + std::int64_t(je) - 1) + 2;
+            for (int t = 0; t < n_targets; ++t) {
+                Accumulator& a = *targets[t].acc;
+                a.lo = std::min(a.lo, std::max<std::int64_t>(u_lo, roi_.x0));
+                a.hi = std::max(a.hi, std::min<std::int64_t>(u_hi, roi_.x1));
+            }
+        }
+    }
+
+    // One run of supersample columns [a, b) in one region, channels [c0, c0 + nc), where
+    // the residue is alpha + beta dx.
+    static constexpr int kChannelBlock = 16;  // channels per pass, so scratch is on the stack
+    void run(Workspace& ws, std::size_t a, std::size_t b, const double* poly, double dy, int tx,
+             int c0, int nc, const Target* targets, int n_targets) const {
+        switch (nc) {  // the common channel counts as constants, for tight inner loops
+            case 1: return run_channels<1>(ws, a, b, poly, dy, tx, c0, nc, targets, n_targets);
+            case 3: return run_channels<3>(ws, a, b, poly, dy, tx, c0, nc, targets, n_targets);
+            case 4: return run_channels<4>(ws, a, b, poly, dy, tx, c0, nc, targets, n_targets);
+            default: return run_channels<0>(ws, a, b, poly, dy, tx, c0, nc, targets, n_targets);
+        }
+    }
+    template <int kN>  // kN channels, or nc when 0
+    void run_channels(Workspace& ws, std::size_t a, std::size_t b, const double* poly, double dy,
+                      int tx, int c0, int nc, const Target* targets, int n_targets) const {
+        const int n = kN ? kN : nc;
+        double alpha[kChannelBlock], beta[kChannelBlock], value[kChannelBlock];
+        for (int c = 0; c < n; ++c) {
+            const double* pc = poly + (c0 + c) * 4;
+            alpha[c] = pc[0] + pc[2] * dy;
+            beta[c] = pc[1] + pc[3] * dy;
+        }
+        // The first target's weight folds into alpha and beta, the second's relative to it.
+        const std::size_t C = std::size_t(img_.channels());
+        double* row0 = ws.column(*targets[0].acc, roi_.x0) + c0;
+        double* row1 = n_targets > 1 ? ws.column(*targets[1].acc, roi_.x0) + c0 : nullptr;
+        const double w_first = targets[0].weight, w_second = n_targets > 1 ? targets[1].weight / w_first : 0.0;
+        for (int c = 0; c < n; ++c) {
+            alpha[c] *= w_first;
+            beta[c] *= w_first;
+        }
+        ax_.for_each_pixel(sx_.first + std::int64_t(a), sx_.first + std::int64_t(b), roi_.x0, roi_.x1,
+                           lin0_, lin1_, tx, sx_, [&](std::int64_t u, double w0, double w1) {
+                               for (int c = 0; c < n; ++c) value[c] = alpha[c] * w0 + beta[c] * w1;
+                               double* h0 = row0 + std::size_t(u - roi_.x0) * C;
+                               for (int c = 0; c < n; ++c) h0[c] += value[c];
+                               if (!row1) return;
+                               double* h1 = row1 + std::size_t(u - roi_.x0) * C;
+                               for (int c = 0; c < n; ++c) h1[c] += w_second * value[c];
+                           });
+    }
+
+    const Image& img_;
+    RenderOptions opt_;
+    RenderRoi roi_;
+    FilterAxis ax_, ay_;
+    AxisCells px_, py_;  // pixel centres of the roi's columns and rows
+    AxisCells sx_, sy_;  // the supersample columns and rows feeding them
+    BoundaryTiles tiles_;
+    int tx0_ = 0;
+    std::vector<std::size_t> tile_first_;  // per tile column from tx0_: its first entry of sx_
+    std::int64_t lin0_ = 0, lin1_ = 0;     // columns whose footprint is not clamped
+};
+
+}  // namespace
+
+void render_size(const Image& img, double scale, int& width, int& height) {
+    if (!(scale > 0.0) || !std::isfinite(scale))
+        throw Error("render scale must be positive and finite, got " + std::to_string(scale));
+    const double w = std::round(img.width() * scale), h = std::round(img.height() * scale);
+    if (w < 1 || h < 1)
+        throw Error("render scale " + std::to_string(scale) + " leaves no output pixels for a " +
+                    std::to_string(img.width()) + " x " + std::to_string(img.height()) + " image");
+    if (w > std::numeric_limits<int>::max() / kMaxSupersample ||
+        h > std::numeric_limits<int>::max() / kMaxSupersample)
+        throw Error("render scale " + std::to_string(scale) + " gives an output too large to address");
+    width = int(w);
+    height = int(h);
+}
+
+void check_render_roi(const Image& img, double scale, const RenderRoi& roi) {
+    int width, height;
+    render_size(img, scale, width, height);
+    if (roi.x0 < 0 || roi.y0 < 0 || roi.x1 > width || roi.y1 > height || roi.x0 >= roi.x1 ||
+        roi.y0 >= roi.y1)
+        throw Error("render roi (x0, y0, x1, y1) = (" + std::to_string(roi.x0) + ", " +
+                    std::to_string(roi.y0) + ", " + std::to_string(roi.x1) + ", " +
+                    std::to_string(roi.y1) + ") must be a non-empty window inside the output of " +
+                    std::to_string(width) + " x " + std::to_string(height) + " pixels");
+}
+
+void render(const Image& img, const RenderOptions& opt, const RenderRoi& roi, float* out) {
+    check_options(opt);
+    check_render_roi(img, opt.scale, roi);
+    const Renderer r(img, opt, roi);
+    const std::size_t row_floats = std::size_t(roi.width()) * img.channels();
+    parallel_for(std::size_t(roi.y0), std::size_t(roi.y1), opt.threads, 8,
+                 [&](std::size_t v0, std::size_t v1) {
+                     r.rows(int(v0), int(v1), out + (v0 - roi.y0) * row_floats);
+                 });
+}
+
+std::vector<float> render(const Image& img, const RenderOptions& opt) {
+    int width, height;
+    render_size(img, opt.scale, width, height);
+    const double floats = double(width) * double(height) * img.channels();
+    if (floats > double(std::numeric_limits<std::ptrdiff_t>::max() / 8))
+        throw Error("render output " + std::to_string(width) + " x " + std::to_string(height) +
+                    " is too large to hold; render it in strips");
+    std::vector<float> out(static_cast<std::size_t>(floats));
+    render(img, opt, RenderRoi{0, 0, width, height}, out.data());
+    return out;
+}
+
+void render_strips(const Image& img, const RenderOptions& opt, int strip_rows,
+                   const std::function<void(int y0, int rows, const float* data)>& sink) {
+    check_options(opt);
+    if (strip_rows < 1)
+        throw Error("render strip rows must be at least 1, got " + std::to_string(strip_rows));
+    int width, height;
+    render_size(img, opt.scale, width, height);
+    const int rows = std::min(strip_rows, height);
+    std::vector<float> strip(std::size_t(rows) * width * img.channels());
+    for (int y0 = 0; y0 < height; y0 += rows) {
+        const int n = std::min(rows, height - y0);
+        render(img, opt, RenderRoi{0, y0, width, y0 + n}, strip.data());
+        sink(y0, n, strip.data());
+    }
+}
+
+}  // namespace bixels

@@ -1,0 +1,153 @@
+// Writing bixel files through OpenImageIO, with the bixels writer (OpenImageIO's own
+// openexr writer would drop the bixel:* attributes).
+//
+// A spec with a bixel.code channel is stored as bixels; without one the pixels become
+// bixels with no boundaries. Samples are stored HALF when every sample channel asks for
+// HALF, else FLOAT (lossless for 8- and 16-bit input). The code channel arrives in
+// OpenImageIO's usual way (UINT, or normalized like any integer channel) and must hold
+// 0-255. The data window's origin is not stored: bixel files start at (0, 0).
+// The rows are gathered in memory and the file is written, atomically, on close().
+#include <cstring>
+#include <memory>
+
+#include "bixels/error.hpp"
+#include "plugin.hpp"
+
+namespace bixels::oiio {
+
+namespace {
+
+class BixelOutput final : public OIIO::ImageOutput {
+public:
+    ~BixelOutput() override { close(); }
+    const char* format_name() const override { return "bixel"; }
+    int supports(OIIO::string_view feature) const override {
+        return feature == "arbitrary_metadata" || feature == "channelformats" || feature == "alpha" ||
+               feature == "nchannels" || feature == "origin";
+    }
+
+    bool open(const std::string& name, const OIIO::ImageSpec& spec, OpenMode mode = Create) override;
+    bool close() override;
+
+    using OIIO::ImageOutput::write_scanline;
+    bool write_scanline(int y, int z, OIIO::TypeDesc format, const void* data,
+                        OIIO::stride_t xstride = OIIO::AutoStride) override;
+
+private:
+    std::string path_;
+    int code_channel_ = -1;  // index of bixel.code in the spec, -1 without one
+    WriteOptions options_;
+    std::unique_ptr<Image> image_;
+    std::vector<unsigned char> scratch_;
+};
+
+bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, OpenMode mode) {
+    close();
+    if (mode != Create) {
+        errorfmt("bixel files hold one image; cannot append subimages or MIP levels to {}", name);
+        return false;
+    }
+    if (spec.width < 1 || spec.height < 1 || spec.depth != 1 || spec.nchannels < 1) {
+        errorfmt("cannot write {}: a bixel image is 2D with at least one pixel and one channel", name);
+        return false;
+    }
+    try {
+        std::vector<std::string> names;
+        bool all_half = true;
+        code_channel_ = -1;
+        for (int c = 0; c < spec.nchannels; ++c) {
+            if (spec.channel_name(c) == kCodeChannel) {
+                code_channel_ = c;
+                continue;
+            }
+            names.emplace_back(spec.channel_name(c));
+            all_half = all_half && spec.channelformat(c) == OIIO::TypeHalf;
+        }
+        if (names.empty()) {
+            errorfmt("cannot write {}: there is no sample channel besides {}", name, kCodeChannel);
+            return false;
+        }
+        if (std::size_t(spec.width) * std::size_t(spec.height) > kMaxFileSamples ||
+            std::size_t(spec.width) * std::size_t(spec.height) * names.size() > kMaxFileValues) {
+            errorfmt("cannot write {}: {} x {} x {} is larger than bixel files hold", name, spec.width,
+                     spec.height, names.size());
+            return false;
+        }
+        options_ = WriteOptions();
+        options_.half = all_half;
+        const std::string compression = spec.get_string_attribute("compression", "zip");
+        options_.compression = compression.substr(0, compression.find(':'));  // drop a ":level"
+        if (options_.compression.empty()) options_.compression = "zip";
+        options_.metadata = metadata_of(spec);
+
+        auto img = std::make_unique<Image>(spec.width, spec.height, int(names.size()));
+        img->set_channel_names(names);
+        // Native layout: a float per sample channel and a uint32 code, 4 bytes each.
+        m_spec = spec;
+        m_spec.set_format(OIIO::TypeFloat);
+        if (code_channel_ >= 0) {
+            m_spec.channelformats.assign(std::size_t(spec.nchannels), OIIO::TypeFloat);
+            m_spec.channelformats[std::size_t(code_channel_)] = OIIO::TypeUInt32;
+        }
+        image_ = std::move(img);
+        path_ = name;
+        return true;
+    } catch (const std::exception& e) {
+        errorfmt("cannot write {}: {}", name, e.what());
+        return false;
+    }
+}
+
+bool BixelOutput::write_scanline(int y, int z, OIIO::TypeDesc format, const void* data, OIIO::stride_t xstride) {
+    if (!image_) {
+        errorfmt("write_scanline called without an open bixel file");
+        return false;
+    }
+    const int row = y - m_spec.y;
+    if (z != m_spec.z || row < 0 || row >= m_spec.height) {
+        errorfmt("scanline {} is outside the image", y);
+        return false;
+    }
+    const auto* native = static_cast<const unsigned char*>(
+        to_native_scanline(format, data, xstride, scratch_, 0, y, z));
+    const int N = m_spec.nchannels;
+    for (int x = 0; x < m_spec.width; ++x) {
+        float* sample = image_->sample(x, row);
+        for (int c = 0; c < N; ++c) {
+            const unsigned char* v = native + (std::size_t(x) * N + c) * 4;
+            if (c != code_channel_) {
+                std::memcpy(sample++, v, sizeof(float));
+                continue;
+            }
+            std::uint32_t code;
+            std::memcpy(&code, v, sizeof code);
+            if (code > 255) {
+                errorfmt("cannot write {}: {} holds {} at column {}, row {}; codes are bytes, 0-255", path_,
+                         kCodeChannel, code, x, row);
+                image_.reset();  // nothing is written for a refused image
+                return false;
+            }
+            image_->set_code(x, row, Code(std::uint8_t(code)));
+        }
+    }
+    return true;
+}
+
+bool BixelOutput::close() {
+    if (!image_) return true;
+    bool ok = true;
+    try {
+        write(path_, *image_, options_);
+    } catch (const std::exception& e) {
+        errorfmt("{}", e.what());
+        ok = false;
+    }
+    image_.reset();
+    return ok;
+}
+
+}  // namespace
+
+OIIO::ImageOutput* create_output() { return new BixelOutput; }
+
+}  // namespace bixels::oiio

@@ -1,0 +1,52 @@
+"""Boundaries in and out: vector drawings and polylines to codes, codes back to polylines."""
+
+from __future__ import annotations
+
+import os
+from typing import Sequence, Union
+
+import numpy as np
+
+from . import _core
+from .svg import read_svg, write_svg
+
+Polylines = Sequence[np.ndarray]
+
+
+def rasterize(boundaries: Union[str, os.PathLike, Polylines], width: int, height: int, *,
+              scale: float | None = None, corner_angle: float | None = None) -> _core.Rasterized:
+    """Codes for a width x height image from vector boundaries, following the spec's rules
+    (one boundary point per tile, segments between 4-adjacent tiles, every sample edge the
+    boundaries cross cut and no other).
+
+    boundaries: an SVG file (see bixels.svg for its coordinate convention; scale overrides
+    fitting its canvas to the image) or a list of (N, 2) arrays of (x, y) sample coordinates,
+    closed where the last point repeats the first.
+    corner_angle: vertices turning by more than this (radians, default 30 degrees) are kept
+    as boundary points.
+
+    Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport)."""
+    if isinstance(boundaries, (str, os.PathLike)):
+        polylines = read_svg(boundaries, width, height, scale)
+    elif scale is not None:
+        raise _core.BixelsError("scale applies to SVG files only; scale polylines yourself")
+    else:
+        polylines = boundaries
+    extra = {} if corner_angle is None else {"corner_angle": corner_angle}
+    return _core.rasterize_polylines(polylines, width, height, **extra)
+
+
+def boundaries_to_svg(img_or_polylines: Union[_core.BixelImage, Polylines], path: Union[str, os.PathLike],
+                      width: int | None = None, height: int | None = None) -> None:
+    """Writes the boundary graph of a BixelImage (or given polylines in sample coordinates)
+    as an SVG in the pixel-unit convention rasterize reads, so that rasterising the file
+    gives back the same codes. width and height default to the image's."""
+    if isinstance(img_or_polylines, _core.BixelImage):
+        polylines = _core.boundaries(img_or_polylines)
+        width = img_or_polylines.width if width is None else width
+        height = img_or_polylines.height if height is None else height
+    else:
+        polylines = list(img_or_polylines)
+        if width is None or height is None:
+            raise _core.BixelsError("boundaries_to_svg needs width and height when given polylines")
+    write_svg(path, polylines, int(width), int(height))

@@ -1,0 +1,118 @@
+// Bixel files: bixels.read, bixels.write and bixels.read_info on the C++ reader and writer.
+#include <climits>
+#include <filesystem>
+
+#include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
+
+#include "bindings.hpp"
+#include "bixels/error.hpp"
+#include "bixels/exr_io.hpp"
+
+namespace bixels::python {
+
+namespace {
+
+py::dict metadata_dict(const Metadata& metadata) {
+    py::dict d;
+    for (const auto& [name, value] : metadata)
+        std::visit([&](const auto& v) { d[py::str(name)] = v; }, value);
+    return d;
+}
+
+// str, int and float values; a Python float becomes a double attribute, so it comes back exact.
+Metadata metadata_from(const py::object& attributes) {
+    Metadata out;
+    if (attributes.is_none()) return out;
+    for (const auto& item : attributes.cast<py::dict>()) {
+        const std::string name = py::str(item.first);
+        const py::handle v = item.second;
+        if (py::isinstance<py::bool_>(v) || !(py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v) ||
+                                              py::isinstance<py::str>(v)))
+            throw Error("attribute '" + name + "' must be a str, int or float, got " +
+                        std::string(py::str(py::type::of(v).attr("__name__"))));
+        if (py::isinstance<py::str>(v)) {
+            out.emplace_back(name, v.cast<std::string>());
+        } else if (py::isinstance<py::float_>(v)) {
+            out.emplace_back(name, v.cast<double>());
+        } else {
+            const long long i = v.cast<long long>();
+            if (i < INT_MIN || i > INT_MAX) throw Error("attribute '" + name + "' does not fit a 32-bit int");
+            out.emplace_back(name, int(i));
+        }
+    }
+    return out;
+}
+
+py::dict info_dict(const FileInfo& info) {
+    py::dict d;
+    d["width"] = info.width;
+    d["height"] = info.height;
+    d["channel_names"] = info.channel_names;
+    py::list types;
+    for (SampleType t : info.channel_types) types.append(t == SampleType::Half ? "half" : "float");
+    d["channel_types"] = types;
+    d["has_codes"] = info.has_codes;
+    d["version"] = info.version;
+    d["compression"] = info.compression;
+    d["attributes"] = metadata_dict(info.metadata);
+    return d;
+}
+
+}  // namespace
+
+void bind_io(py::module_& m) {
+    m.def(
+        "read",
+        [](const std::filesystem::path& path) {
+            py::gil_scoped_release release;
+            return read(path.string());
+        },
+        py::arg("path"), R"doc(
+Reads a bixel file (spec section 8) into a BixelImage. A plain OpenEXR file without a
+bixel.code channel gives an image with no boundaries. Samples come back as float32 (HALF
+values exactly), codes as stored. Raises BixelsFileError naming the file and the problem:
+missing, not OpenEXR, truncated or corrupt, bixel.code not UINT or over 255, sub-sampled
+channels, a data window not starting at (0, 0), more than 2**28 samples.
+)doc");
+    m.def(
+        "write",
+        [](const std::filesystem::path& path, const Image& img, bool half, const std::string& compression,
+           const py::object& attributes) {
+            WriteOptions opt;
+            opt.half = half;
+            opt.compression = compression;
+            opt.metadata = metadata_from(attributes);
+            py::gil_scoped_release release;
+            write(path.string(), img, opt);
+        },
+        py::arg("path"), py::arg("img"), py::arg("half") = false, py::arg("compression") = "zip",
+        py::arg("attributes") = py::none(), R"doc(
+Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
+a UINT bixel.code channel with the canonicalized codes, bixel:version 1 and
+bixel:pointBits 3. compression: none, rle, zips, zip (default), piz (lossless); pxr24,
+b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
+extra header attributes (str, int or float). The file is written beside the destination
+and renamed into place, so a failed write keeps any old file. Raises BixelsFileError when
+the file cannot be written, BixelsError for bad arguments.
+)doc");
+    m.def(
+        "read_info",
+        [](const std::filesystem::path& path) {
+            FileInfo info;
+            {
+                py::gil_scoped_release release;
+                info = read_info(path.string());
+            }
+            return info_dict(info);
+        },
+        py::arg("path"), R"doc(
+The header of a bixel (or plain OpenEXR) file, checked as read() checks it, without
+reading the pixels: a dict with width, height, channel_names, channel_types ("half" or
+"float" per sample channel), has_codes, version (0 for a plain EXR), compression and
+attributes (the other str/int/float header attributes).
+)doc");
+    m.attr("COMPRESSIONS") = py::tuple(py::cast(compression_names()));
+}
+
+}  // namespace bixels::python

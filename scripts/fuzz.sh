@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Builds the libFuzzer harnesses of tests/fuzz with clang, AddressSanitizer and
+# UndefinedBehaviorSanitizer, and runs each for a bounded time (default 60 s; by hand:
+# `bash scripts/fuzz.sh 3600`). Prints the executions each ran; an input that crashes a
+# harness is saved under tests/fuzz/regressions/<harness>/ (replayed by CTest from then
+# on) and makes this script fail.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+seconds=${1:-${FUZZ_SECONDS:-60}}
+
+need=()
+for p in clang libclang-rt-14-dev; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || need+=("$p")
+done
+if [ ${#need[@]} -gt 0 ]; then
+  sudo=(); [ "$(id -u)" -eq 0 ] || sudo=(sudo)
+  "${sudo[@]}" apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive "${sudo[@]}" apt-get install -y -qq --no-install-recommends "${need[@]}" >/dev/null
+fi
+
+build=build/fuzz
+CC=clang CXX=clang++ cmake -S . -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo \
+  -DBIXELS_FUZZ=ON -DBIXELS_PYTHON=OFF -DBIXELS_TESTS=OFF -DBIXELS_OIIO_PLUGIN=OFF >/dev/null
+cmake --build "$build"
+
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# The EXR reader starts from valid files: every compression, HALF and FLOAT, with codes.
+mkdir -p "$work/exr_read" "$work/evaluate_render" "$work/rasterize"
+.venv/bin/python - "$work/exr_read" <<'PY'
+import sys
+import numpy as np
+import bixels
+rng = np.random.default_rng(0)
+for k, compression in enumerate(bixels.COMPRESSIONS):
+    h, w, c = 3 + k % 5, 2 + k % 7, 1 + k % 4
+    img = bixels.BixelImage(rng.random((h, w, c), np.float32), rng.integers(0, 256, (h, w)).astype(np.uint8))
+    bixels.write(f"{sys.argv[1]}/seed-{compression}.bxl", img, half=bool(k % 2), compression=compression)
+PY
+
+status=0
+for name in exr_read evaluate_render rasterize; do
+  crashes="$work/crashes-$name/"
+  mkdir -p "$crashes"
+  log="$work/$name.log"
+  if ! TMPDIR="$work" "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 \
+      -rss_limit_mb=2048 -artifact_prefix="$crashes" -print_final_stats=1 "$work/$name" >"$log" 2>&1; then
+    status=1
+  fi
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  found=$(find "$crashes" -type f | wc -l)
+  echo "fuzz $name: $runs executions in ${seconds} s, $found crashes"
+  if [ "$found" -gt 0 ]; then
+    cp "$crashes"* "tests/fuzz/regressions/$name/"
+    grep -E "ERROR|SUMMARY" "$log" | head -5
+    status=1
+  fi
+done
+exit $status

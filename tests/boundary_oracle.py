@@ -1,0 +1,99 @@
+"""Independent geometry for the boundary tests: which sample edges a set of polylines
+separates, found by plain segment intersection and point-in-polygon tests rather than the
+library's lattice walk."""
+
+from __future__ import annotations
+
+import numpy as np
+
+import bixels
+
+
+def _orient(ax, ay, bx, by, cx, cy):
+    return (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
+
+
+def _edges(w: int, h: int):
+    """Endpoints of every V edge (x,y)-(x,y+1) and H edge (x,y)-(x+1,y) of a w x h image."""
+    vy, vx = np.mgrid[0:h - 1, 0:w]
+    hy, hx = np.mgrid[0:h, 0:w - 1]
+    return (vx, vy, vx, vy + 1), (hx, hy, hx + 1, hy)
+
+
+def _crossings(line: np.ndarray, edge) -> np.ndarray:
+    """How many segments of the polyline properly cross each edge."""
+    ax, ay, bx, by = (np.asarray(e, dtype=float) for e in edge)
+    count = np.zeros(ax.shape, dtype=int)
+    for (px, py), (qx, qy) in zip(line[:-1], line[1:]):
+        o1 = _orient(px, py, qx, qy, ax, ay)
+        o2 = _orient(px, py, qx, qy, bx, by)
+        o3 = _orient(ax, ay, bx, by, px, py)
+        o4 = _orient(ax, ay, bx, by, qx, qy)
+        count += (o1 * o2 < 0) & (o3 * o4 < 0)
+    return count
+
+
+def inside(loop: np.ndarray, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """Even-odd point-in-polygon by casting rays towards +x."""
+    result = np.zeros(np.shape(x), dtype=bool)
+    for (ax, ay), (bx, by) in zip(loop[:-1], loop[1:]):
+        if ay == by:
+            continue
+        straddles = (ay > y) != (by > y)
+        x_at = ax + (y - ay) * (bx - ax) / (by - ay)
+        result ^= straddles & (x < x_at)
+    return result
+
+
+def is_closed(line: np.ndarray) -> bool:
+    return len(line) >= 3 and np.array_equal(line[0], line[-1])
+
+
+def separated_edges(polylines, w: int, h: int):
+    """(v_cut, h_cut) bool (h, w) arrays: the edges the boundaries separate. An open
+    polyline separates every edge it crosses; a closed loop the edges whose two samples lie
+    on different sides of it."""
+    v_edge, h_edge = _edges(w, h)
+    v_cut = np.zeros((h, w), dtype=bool)
+    h_cut = np.zeros((h, w), dtype=bool)
+    ys, xs = np.mgrid[0:h, 0:w]
+    for line in polylines:
+        line = np.asarray(line, dtype=float)
+        if is_closed(line):
+            ins = inside(line, xs.astype(float), ys.astype(float))
+            v_cut[:-1, :] |= ins[:-1, :] != ins[1:, :]
+            h_cut[:, :-1] |= ins[:, :-1] != ins[:, 1:]
+        else:
+            v_cut[:-1, :] |= _crossings(line, v_edge) > 0
+            h_cut[:, :-1] |= _crossings(line, h_edge) > 0
+    return v_cut, h_cut
+
+
+def cut_edges(codes: np.ndarray):
+    """(v_cut, h_cut) from code bytes, leaving out edges that would leave the image."""
+    f = bixels.decode_codes(codes)
+    v_cut = ~f["v_intact"]
+    h_cut = ~f["h_intact"]
+    v_cut[-1, :] = False
+    h_cut[:, -1] = False
+    return v_cut, h_cut
+
+
+def tile_cut_counts(codes: np.ndarray) -> np.ndarray:
+    """Cut sides of each tile, (h - 1, w - 1)."""
+    v_cut, h_cut = cut_edges(codes)
+    return (h_cut[:-1, :-1].astype(int) + h_cut[1:, :-1] + v_cut[:-1, :-1] + v_cut[:-1, 1:])
+
+
+def boundary_points(codes: np.ndarray) -> dict[tuple[int, int], tuple[float, float]]:
+    """Tile (tx, ty) -> its boundary point in sample coordinates, for tiles with a cut side."""
+    f = bixels.decode_codes(codes)
+    counts = tile_cut_counts(codes)
+    return {(tx, ty): (tx + f["xp"][ty, tx], ty + f["yp"][ty, tx])
+            for ty, tx in zip(*np.nonzero(counts))}
+
+
+def canonical(codes: np.ndarray) -> np.ndarray:
+    img = bixels.BixelImage(np.zeros(codes.shape, dtype=np.float32), codes)
+    img.canonicalize_codes()
+    return img.codes.copy()

@@ -1,0 +1,118 @@
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <random>
+
+#include "bixels/display_operator.hpp"
+#include "bixels/error.hpp"
+#include "bixels/make.hpp"
+#include "bixels/render.hpp"
+
+using namespace bixels;
+
+namespace {
+
+Image random_bixels(int w, int h, int c, unsigned seed) {
+    std::mt19937 rng(seed);
+    std::uniform_real_distribution<float> value(0, 1);
+    std::uniform_int_distribution<int> byte(0, 255);
+    Image img(w, h, c);
+    for (std::size_t k = 0; k < img.sample_count() * std::size_t(c); ++k) img.samples()[k] = value(rng);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) img.set_code(x, y, Code(std::uint8_t(byte(rng))));
+    return img;
+}
+
+float max_difference(const std::vector<float>& a, const std::vector<float>& b) {
+    float m = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) m = std::max(m, std::abs(a[i] - b[i]));
+    return m;
+}
+
+}  // namespace
+
+TEST(Render, StripsEqualTheWholeRender) {
+    const Image img = random_bixels(13, 9, 3, 1);
+    RenderOptions opt;
+    opt.scale = 4.3;
+    const std::vector<float> whole = render(img, opt);
+    std::vector<float> joined;
+    int next = 0;
+    render_strips(img, opt, 5, [&](int y0, int rows, const float* data) {
+        EXPECT_EQ(y0, next);
+        EXPECT_LE(rows, 5);
+        next += rows;
+        int w, h;
+        render_size(img, opt.scale, w, h);
+        joined.insert(joined.end(), data, data + std::size_t(rows) * w * 3);
+    });
+    EXPECT_EQ(joined, whole);
+}
+
+TEST(Render, RoiWritesTheCropOfTheWholeRender) {
+    const Image img = random_bixels(8, 6, 2, 2);
+    RenderOptions opt;
+    opt.scale = 2.5;
+    opt.filter = RenderFilter::Box;
+    int w, h;
+    render_size(img, opt.scale, w, h);
+    const std::vector<float> whole = render(img, opt);
+    const RenderRoi roi{3, 2, 17, 11};
+    std::vector<float> part(std::size_t(roi.width()) * roi.height() * 2);
+    render(img, opt, roi, part.data());
+    for (int y = roi.y0; y < roi.y1; ++y)
+        for (int x = roi.x0; x < roi.x1; ++x)
+            for (int c = 0; c < 2; ++c)
+                EXPECT_EQ(part[(std::size_t(y - roi.y0) * roi.width() + (x - roi.x0)) * 2 + c],
+                          whole[(std::size_t(y) * w + x) * 2 + c]);
+}
+
+TEST(Render, RejectsBadOptions) {
+    const Image img = random_bixels(4, 4, 1, 3);
+    RenderOptions opt;
+    opt.scale = -1;
+    EXPECT_THROW(render(img, opt), Error);
+    opt.scale = 2;
+    opt.supersample = 0;
+    EXPECT_THROW(render(img, opt), Error);
+    opt.supersample = 4;
+    std::vector<float> out(4);
+    EXPECT_THROW(render(img, opt, RenderRoi{0, 0, 9, 1}, out.data()), Error);
+    EXPECT_THROW(render_strips(img, opt, 0, [](int, int, const float*) {}), Error);
+}
+
+TEST(DisplayOperator, AppliesAsRenderAtScaleOne) {
+    for (RenderFilter filter : {RenderFilter::Tent, RenderFilter::Box})
+        for (int q : {1, 3, 4}) {
+            const Image img = random_bixels(11, 10, 3, 4 + unsigned(q));
+            const DisplayOperator op(img, filter, q);
+            EXPECT_GT(op.rows(), 0u);
+            std::vector<float> applied(img.sample_count() * 3);
+            op.apply(img.samples(), 3, applied.data());
+            RenderOptions opt;
+            opt.filter = filter;
+            opt.supersample = q;
+            EXPECT_LT(max_difference(applied, render(img, opt)), 2e-6f);
+        }
+}
+
+TEST(DisplayOperator, IsEmptyWithoutBoundaries) {
+    Image img(6, 5, 1);
+    EXPECT_EQ(DisplayOperator(img).rows(), 0u);
+}
+
+TEST(Make, DisplayOfTheResultReproducesThePixels) {
+    for (MakeMethod method : {MakeMethod::Gmres, MakeMethod::ConjugateGradient, MakeMethod::Paper}) {
+        const Image pixels = random_bixels(12, 9, 2, 9);
+        MakeOptions opt;
+        opt.method = method;
+        MakeReport report;
+        const Image made = make(pixels, opt, &report);
+        EXPECT_TRUE(report.converged);
+        const std::vector<float> shown = render(made, RenderOptions{});
+        const std::vector<float> target(pixels.samples(), pixels.samples() + shown.size());
+        EXPECT_LT(max_difference(shown, target), 1e-5f);
+        EXPECT_GT(report.residuals.size(), 1u);
+    }
+}

@@ -1,0 +1,15 @@
+# Fuzz harnesses. With BIXELS_FUZZ (clang) they link libFuzzer; otherwise each is built with
+# replay_main.cpp and CTest runs it over its regression inputs: every crash a fuzzer found
+# stays a test.
+set(harnesses exr_read evaluate_render rasterize)
+foreach(name IN LISTS harnesses)
+  if(BIXELS_FUZZ)
+    add_executable(fuzz_${name} fuzz_${name}.cpp)
+    target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
+  else()
+    add_executable(fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
+    add_test(NAME fuzz_regressions_${name}
+             COMMAND fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+  endif()
+  target_link_libraries(fuzz_${name} PRIVATE bixels)
+endforeach()

@@ -1,0 +1,151 @@
+"""bixels.make (spec section 7): samples whose display at scale 1 reproduces the pixels."""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import bixels
+from strategies import bixel_arrays
+
+methods = ["gmres", "cg", "paper"]
+
+
+def disk_scene(size=48, channels=3, seed=0):
+    """Pixels of two smooth gradients split by circles, and the circles as polylines."""
+    rng = np.random.default_rng(seed)
+    y, x = np.mgrid[0:size, 0:size].astype(np.float64)
+    inside = np.zeros((size, size), bool)
+    lines = []
+    for cx, cy, r in rng.uniform([8, 8, 4], [size - 8, size - 8, 10], (3, 3)):
+        inside |= np.hypot(x - cx, y - cy) < r
+        t = np.linspace(0, 2 * np.pi, 97)
+        lines.append(np.column_stack([cx + r * np.cos(t), cy + r * np.sin(t)]))
+    ramp = np.stack([x / size, y / size, (x + y) / (2 * size)][:channels], axis=-1)
+    pixels = np.where(inside[..., None], 0.9 - 0.3 * ramp, 0.1 + 0.4 * ramp).astype(np.float32)
+    return pixels, lines
+
+
+def value_range(p):
+    return float(p.max() - p.min()) or 1.0
+
+
+def test_without_boundaries_make_returns_the_pixels():
+    p = np.random.default_rng(1).uniform(0, 1, (9, 13, 3)).astype(np.float32)
+    img, report = bixels.make(p, np.full((9, 13), 0xC0, np.uint8), return_report=True)
+    np.testing.assert_array_equal(img.samples, p)
+    assert report.unknowns == 0 and report.operator_applications == 0 and report.converged
+
+
+@settings(max_examples=40)
+@given(bixel_arrays(min_size=3, max_size=10), st.sampled_from(methods), st.sampled_from(["tent", "box"]))
+def test_display_of_made_bixels_reproduces_the_pixels(arrays, method, filt):
+    pixels, codes = arrays
+    img, report = bixels.make(pixels, codes, method=method, filter=filt, return_report=True)
+    shown = bixels.render(img, 1.0, filter=filt)
+    assert np.abs(shown - pixels).max() <= 1e-4 * value_range(pixels)
+    assert report.converged and report.residuals[-1] <= 1e-6
+    float_floor = 2e-7 * float(np.abs(img.samples).max()) / value_range(pixels)
+    assert report.final_residual <= 1e-6 + float_floor
+    np.testing.assert_array_equal(img.codes, codes)
+
+
+@pytest.mark.parametrize("filt", ["tent", "box"])
+def test_made_from_rasterised_circles_reproduces_and_sharpens(filt):
+    pixels, lines = disk_scene()
+    img, report = bixels.make(pixels, boundaries=lines, filter=filt, tol=1e-6, return_report=True)
+    assert report.unknowns > 0 and report.converged
+    assert np.abs(bixels.render(img, 1.0, filter=filt) - pixels).max() <= 1e-4 * value_range(pixels)
+    # The samples differ from the pixels only where the display reads a boundary.
+    assert 0 < np.count_nonzero(np.any(img.samples != pixels, axis=2)) <= report.unknowns
+
+
+def test_solvers_agree():
+    pixels, lines = disk_scene(seed=3)
+    raster = bixels.rasterize(lines, 48, 48)
+    made = {m: bixels.make(pixels, boundaries=raster, method=m, tol=1e-7) for m in methods}
+    for m in methods[1:]:
+        np.testing.assert_allclose(made[m].samples, made["gmres"].samples, atol=2e-5 * value_range(pixels))
+
+
+def test_codes_boundaries_and_labels_give_the_same_bixels():
+    pixels, _ = disk_scene(size=24, channels=1)
+    labels = (pixels[:, :, 0] > 0.5).astype(np.int32)
+    via_labels = bixels.make(pixels, labels=labels)
+    codes = bixels.codes_from_labels(labels).codes
+    np.testing.assert_array_equal(bixels.make(pixels, codes).samples, via_labels.samples)
+    np.testing.assert_array_equal(via_labels.codes, codes)
+
+
+def test_report_records_the_solve():
+    pixels, lines = disk_scene(seed=5)
+    seen = []
+    img, report = bixels.make(pixels, boundaries=lines, method="paper", tol=1e-5,
+                              progress=lambda it, res: seen.append((it, res)), return_report=True)
+    assert report.method == "paper" and report.iterations == len(seen) >= 2
+    assert [it for it, _ in seen] == list(range(1, report.iterations + 1))
+    assert report.residuals[1:] == [res for _, res in seen]
+    assert report.residuals[0] > 1e-3 and report.residuals[-1] <= 1e-5
+    assert report.operator_applications == report.iterations + 1  # one per step, one at S = P
+    assert report.seconds > 0 and report.final_residual <= 2e-5
+    assert "paper" in repr(report)
+    _, cg = bixels.make(pixels, boundaries=lines, method="cg", tol=1e-5, return_report=True)
+    assert cg.operator_applications == 2 * cg.iterations + 1  # A and A^T per step, A^T not after the last
+
+
+def test_residuals_of_the_paper_iteration_shrink_geometrically():
+    pixels, lines = disk_scene(seed=6)
+    _, report = bixels.make(pixels, boundaries=lines, method="paper", step=0.5, tol=1e-6, return_report=True)
+    r = np.array(report.residuals)
+    assert np.all(r[1:] < r[:-1])
+
+
+def test_too_few_iterations_are_reported_not_hidden():
+    pixels, lines = disk_scene(seed=7)
+    img, report = bixels.make(pixels, boundaries=lines, method="paper", step=0.1, max_iter=3,
+                              return_report=True)
+    assert report.iterations == 3 and not report.converged and report.final_residual > 1e-6
+
+
+def test_progress_errors_propagate():
+    pixels, lines = disk_scene(seed=8)
+    def stop(it, res):
+        raise KeyError("stop here")
+    with pytest.raises(KeyError, match="stop here"):
+        bixels.make(pixels, boundaries=lines, progress=stop)
+
+
+@pytest.mark.parametrize("kwargs, message", [
+    ({"method": "lu"}, 'method must be "gmres", "cg" or "paper"'),
+    ({"tol": 0.0}, "tolerance must be positive"),
+    ({"tol": math.nan}, "tolerance must be positive"),
+    ({"max_iter": 0}, "max_iter must be at least 1"),
+    ({"step": 2.0}, r"step \(the paper's lambda\) must lie in \(0, 2\)"),
+    ({"filter": "lanczos"}, 'filter must be "tent" or "box"'),
+    ({"supersample": 0}, "supersample must lie in 1-64"),
+    ({"progress": 3}, "progress must be callable"),
+])
+def test_bad_arguments_raise_clear_errors(kwargs, message):
+    codes = np.full((4, 5), 0xC0, np.uint8)
+    codes[1, 1] = 0x80
+    with pytest.raises(bixels.BixelsError, match=message):
+        bixels.make(np.zeros((4, 5), np.float32), codes, **kwargs)
+
+
+def test_bad_inputs_raise_clear_errors():
+    p = np.zeros((4, 5), np.float32)
+    codes = np.full((4, 5), 0xC0, np.uint8)
+    with pytest.raises(bixels.BixelsError, match="exactly one of codes, boundaries or labels, got none"):
+        bixels.make(p)
+    with pytest.raises(bixels.BixelsError, match="got codes, labels"):
+        bixels.make(p, codes, labels=np.zeros((4, 5), int))
+    with pytest.raises(bixels.BixelsError, match=r"labels must have shape \(H \* f, W \* f\)"):
+        bixels.make(p, labels=np.zeros((5, 5), int))
+    with pytest.raises(bixels.BixelsError, match="finite pixels"):
+        bixels.make(np.full((4, 5), np.nan, np.float32), codes)
+    with pytest.raises(bixels.BixelsError, match=r"pixels must have shape \(H, W\) or \(H, W, C\)"):
+        bixels.make(np.zeros(5), codes)
+    with pytest.raises(bixels.BixelsError, match="codes must have shape"):
+        bixels.make(p, codes[:3])
