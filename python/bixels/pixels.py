@@ -12,17 +12,16 @@ Writes go to a temporary file beside the destination, renamed into place.
 
 from __future__ import annotations
 
-import contextlib
 import io
 import os
-import secrets
 from pathlib import Path
-from typing import Callable, Optional, Union
+from typing import Optional, Union
 
 import numpy as np
 
 from . import _core
 from ._core import BixelsError, BixelsFileError
+from .atomic import atomic_write
 
 PathLike = Union[str, "os.PathLike[str]"]
 
@@ -117,7 +116,7 @@ def write_pixels(path: PathLike, pixels: np.ndarray, depth: Optional[str] = None
         raise BixelsError(f"{fmt.upper()} stores {counts} channels, not {a.shape[2]}")
     a = a.astype(np.float32)
     if fmt == _EXR:
-        _atomic_write(name, lambda tmp: _write_exr(tmp, a, depth))
+        atomic_write(name, lambda tmp: _write_exr(tmp, a, depth), "pixel file")
         return
     stored = _quantize(a, depth)
     if fmt == _TIFF:
@@ -134,7 +133,7 @@ def write_pixels(path: PathLike, pixels: np.ndarray, depth: Optional[str] = None
             data = imagecodecs.png_encode(plane)
         else:
             data = imagecodecs.jpeg8_encode(plane, level=95, subsampling="444")
-    _atomic_write(name, lambda tmp: Path(tmp).write_bytes(data))
+    atomic_write(name, lambda tmp: Path(tmp).write_bytes(data), "pixel file")
 
 
 def _quantize(a: np.ndarray, depth: str) -> np.ndarray:
@@ -152,23 +151,3 @@ def _write_exr(tmp: str, a: np.ndarray, depth: str) -> None:
     channels = {n: np.ascontiguousarray(a[:, :, c].astype(store)) for c, n in enumerate(names)}
     header = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage}
     OpenEXR.File(header, channels).write(tmp)
-
-
-def _atomic_write(path: str, write: Callable[[str], object]) -> None:
-    """Calls write(tmp) on a new file beside path, then renames it over path."""
-    folder, base = os.path.split(path)
-    tmp = os.path.join(folder, f".{base}.tmp-{secrets.token_hex(4)}")
-    try:
-        os.close(os.open(tmp, os.O_WRONLY | os.O_CREAT | os.O_EXCL, 0o666))
-    except OSError as e:
-        raise BixelsFileError(f"cannot write pixel file '{path}': {e.strerror or e}") from None
-    try:
-        write(tmp)
-        with open(tmp, "rb+") as f:
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except Exception as e:
-        with contextlib.suppress(FileNotFoundError):
-            os.unlink(tmp)
-        reason = e.strerror if isinstance(e, OSError) and e.strerror else str(e)
-        raise BixelsFileError(f"cannot write pixel file '{path}': {reason}") from None
