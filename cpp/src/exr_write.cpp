@@ -115,15 +115,13 @@ Imf::Header make_header(const Image& img, const WriteOptions& options) {
     return header;
 }
 
-// Canonical codes of rows [y0, y1) as UINT. Image::canonicalize_codes looks one row down,
-// so it runs on the strip plus the row below it.
+// Canonical codes of rows [y0, y1) as UINT.
 std::vector<std::uint32_t> canonical_codes(const Image& img, int y0, int y1) {
-    const int W = img.width(), rows = std::min(img.height(), y1 + 1) - y0;
-    const std::uint8_t* first = img.codes() + std::size_t(y0) * W;
-    Image strip(W, rows, 1, std::vector<float>(std::size_t(W) * rows),
-                std::vector<std::uint8_t>(first, first + std::size_t(W) * rows));
-    strip.canonicalize_codes();
-    return std::vector<std::uint32_t>(strip.codes(), strip.codes() + std::size_t(W) * (y1 - y0));
+    std::vector<std::uint32_t> codes;
+    codes.reserve(std::size_t(img.width()) * (y1 - y0));
+    for (int y = y0; y < y1; ++y)
+        for (int x = 0; x < img.width(); ++x) codes.push_back(img.canonical_code(x, y).bits);
+    return codes;
 }
 
 void write_pixels(Imf::OStream& os, const Image& img, const Imf::Header& header, bool half) {

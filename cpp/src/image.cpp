@@ -78,20 +78,21 @@ std::vector<std::string> Image::default_channel_names(int channels) {
     }
 }
 
+Code Image::canonical_code(int x, int y) const {
+    const bool v = v_intact(x, y), h = h_intact(x, y);
+    // The point bits belong to tile (x, y): keep them only where that tile exists and has a
+    // cut side.
+    bool has_point = false;
+    if (x + 1 < width_ && y + 1 < height_)
+        has_point = !h || !v || !v_intact(x + 1, y) || !h_intact(x, y + 1);
+    const Code c = code(x, y);
+    return Code::make(v, h, has_point ? c.i() : 0, has_point ? c.j() : 0);
+}
+
 void Image::canonicalize_codes() {
     std::vector<std::uint8_t> out(codes_.size());
     for (int y = 0; y < height_; ++y)
-        for (int x = 0; x < width_; ++x) {
-            const bool v = v_intact(x, y), h = h_intact(x, y);
-            // The point bits belong to tile (x, y): keep them only where that tile exists
-            // and has a cut side.
-            bool has_point = false;
-            if (x + 1 < width_ && y + 1 < height_)
-                has_point = !h || !v || !v_intact(x + 1, y) || !h_intact(x, y + 1);
-            const Code c = code(x, y);
-            out[std::size_t(y) * width_ + x] =
-                Code::make(v, h, has_point ? c.i() : 0, has_point ? c.j() : 0).bits;
-        }
+        for (int x = 0; x < width_; ++x) out[std::size_t(y) * width_ + x] = canonical_code(x, y).bits;
     codes_ = std::move(out);
 }
 

@@ -54,8 +54,10 @@ public:
     void set_channel_names(std::vector<std::string> names);
     static std::vector<std::string> default_channel_names(int channels);
 
-    // Writers' form of the codes (spec section 2): V of the last row and H of the last
-    // column set, point bits zero where they carry no meaning.
+    // Writers' form of a code (spec section 2): V of the last row and H of the last column
+    // set, point bits zero where they carry no meaning. Evaluation reads it the same.
+    Code canonical_code(int x, int y) const;
+    // Rewrites every code in the writers' form.
     void canonicalize_codes();
 
 private:
