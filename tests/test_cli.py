@@ -76,6 +76,13 @@ def test_make_render_info_boundaries_overlay(scene: Path):
     assert bixels.read_pixels(scene / "overlay.png").shape == (HEIGHT * 3, WIDTH * 3, 3)
 
 
+def test_make_with_the_area_model(scene: Path):
+    run("make", "pixels.png", "-b", "disk.svg", "--model", "area", "-o", "area.bxl", cwd=scene)
+    img = bixels.read(scene / "area.bxl")
+    want = bixels.make(bixels.read_pixels(scene / "pixels.png"), img.codes, filter="box", model="area")
+    np.testing.assert_allclose(img.samples, want.samples, atol=1e-5)
+
+
 def test_make_from_mask_and_labels(scene: Path):
     run("make", "pixels.png", "--mask", "mask.png", "-o", "m.bxl", cwd=scene)
     run("make", "pixels.png", "--labels", "labels.png", "-o", "l.bxl", cwd=scene)

@@ -114,7 +114,8 @@ def cmd_make(args: argparse.Namespace) -> None:
     try:
         img, report = bixels.make(
             pixels, codes, method=args.solver, tol=args.tol, max_iter=args.max_iter,
-            filter=args.filter, progress=lambda i, r: bar.update(residual=f"{r:.2e}"),
+            filter=args.filter, model=args.model,
+            progress=lambda i, r: bar.update(residual=f"{r:.2e}"),
             return_report=True)
     finally:
         bar.close()
@@ -300,6 +301,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--filter", choices=["box", "tent"], default="box",
                    help="the filter that formed the pixels: box for area-sampled renders and "
                         "cameras (default), tent")
+    p.add_argument("--model", choices=["display", "area"], default="display",
+                   help="display (the spec: rendering at scale 1 gives back the pixels) or area "
+                        "(the filter's average of the bixel image gives the pixels: sharper "
+                        "edges from area-sampled pixels, outside the spec)")
     p.add_argument("--half", action="store_true", help="store samples as HALF")
 
     p = command("render", cmd_render, "display bixels as anti-aliased pixels at any scale",
