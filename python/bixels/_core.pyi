@@ -1,0 +1,292 @@
+"""
+Bixels: picture samples with sharp embedded boundaries (C++ core).
+"""
+from __future__ import annotations
+import collections.abc
+import numpy
+import numpy.typing
+import os
+import typing
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'MakeReport', 'RasterReport', 'Rasterized', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'render', 'render_strips', 'write']
+class BixelsError(ValueError):
+    """
+    Raised when a bixels operation cannot do what it was asked.
+    """
+class BixelsFileError(BixelsError, OSError):
+    """
+    Raised when a file cannot be read or written; the message names it.
+    """
+class BixelImage:
+    """
+    A bixel image: W x H samples of C float32 channels, each with one code byte that places
+    sharp boundaries between samples (see the spec, section 2).
+    
+    BixelImage(samples, codes=None, channel_names=None)
+    
+    samples: array (H, W) or (H, W, C) of real numbers, stored as float32.
+    codes: integer array (H, W) of code bytes 0-255; default all 0xC0 (no boundaries).
+    channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1, ...
+    """
+    def __copy__(self) -> BixelImage:
+        ...
+    def __deepcopy__(self, memo: dict) -> BixelImage:
+        ...
+    def __init__(self, samples: typing.Any, codes: typing.Any = None, channel_names: typing.Any = None) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def boundary_stats(self) -> dict:
+        """
+        Counts describing the boundary graph, as a dict: tiles; points (tiles holding a boundary
+        point); segments (cut sample edges); junctions (points with 3-4 segments); dangling_ends
+        (points with one segment); edge_exits (segments leaving at the image edge); closed_loops
+        (independent cycles); tile_share (points / tiles).
+        """
+    def canonicalize_codes(self) -> None:
+        """
+        Rewrites the codes in the form writers store: V of the last row and H of the last column
+        set, point bits zero where no tile uses them. Evaluation is unchanged.
+        """
+    def copy(self) -> BixelImage:
+        """
+        A deep copy.
+        """
+    def evaluate(self, points: typing.Any, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        Values of the image at points (..., 2) of (x, y) sample coordinates, as float32 (..., C).
+        Sample (x, y) sits at (x, y), y down; points outside the samples take the value at the
+        nearest point of the sample rectangle; NaN coordinates give NaN. threads: 0 = all cores.
+        """
+    def evaluate_bilinear(self, points: typing.Any) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        Values as if no side were cut: plain bilinear interpolation of the samples.
+        """
+    def has_boundaries(self) -> bool:
+        """
+        True when some sample edge is cut.
+        """
+    def patch_at(self, x: typing.SupportsFloat | typing.SupportsIndex, y: typing.SupportsFloat | typing.SupportsIndex) -> dict:
+        """
+        The patch evaluate uses at point (x, y), for inspection and tests. Returns a dict:
+        tile (tx, ty); local (dx, dy); corners, a bit mask of the tile corners the region holds
+        (A=1, B=2, C=4, D=8); dangling_side and dangling_corner (0-3 for AB/BC/CD/DA and A/B/C/D)
+        in the near half of a tile with one cut side, else None; coefficients, float64 (4, 4, 4):
+        [oy + 1, ox + 1, :] are the coefficients of [1, dx, dy, dx*dy] weighting the sample at
+        offset (ox, oy) from the tile origin, so the value is the sum of sample * (coeff . basis).
+        """
+    @property
+    def channel_names(self) -> list[str]:
+        """
+        Channel names, used when writing files.
+        """
+    @channel_names.setter
+    def channel_names(self, arg1: collections.abc.Sequence[str]) -> None:
+        ...
+    @property
+    def channels(self) -> int:
+        """
+        Number of channels C.
+        """
+    @property
+    def codes(self) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        The code bytes as a uint8 (H, W) array viewing the image's memory.
+        """
+    @property
+    def height(self) -> int:
+        """
+        Number of sample rows H.
+        """
+    @property
+    def samples(self) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        The samples as a float32 (H, W, C) array viewing the image's memory.
+        """
+    @property
+    def width(self) -> int:
+        """
+        Number of sample columns W.
+        """
+class MakeReport:
+    """
+    What bixels.make's solver did.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def converged(self) -> bool:
+        """
+        True when the solve reached tol within max_iter.
+        """
+    @property
+    def final_residual(self) -> float:
+        """
+        The residual of the returned float32 samples, relative to the value range; float32 rounding can leave it above tol when the range is small next to the values.
+        """
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def method(self) -> str:
+        """
+        "gmres", "cg" or "paper".
+        """
+    @property
+    def operator_applications(self) -> int:
+        """
+        Products with the display operator or its transpose in the solve.
+        """
+    @property
+    def residuals(self) -> list[float]:
+        """
+        max |render(S, 1) - P| over the value range of P: at S = P, then after each iteration.
+        """
+    @property
+    def seconds(self) -> float:
+        """
+        Time to assemble the operator and solve.
+        """
+    @property
+    def unknowns(self) -> int:
+        """
+        Samples whose display reads a boundary: the solve's unknowns per channel.
+        """
+class RasterReport:
+    """
+    What rasterising boundaries did: tiles_used (tiles holding a boundary point), junctions
+    (tiles with three or four cut sides), cut_edges, merged_pieces (crossings beyond one per
+    cut edge, which share its segment, and a closed loop's even crossings of an edge it does
+    not cut), dropped_loops (closed loops cutting no edge: enclosing no sample, or all),
+    uncut_polylines (polylines crossing no sample edge), max_distance (largest distance in
+    pixels between the input boundaries inside the tile grid and the stored segments).
+    """
+    def __repr__(self) -> str:
+        ...
+    def as_dict(self) -> dict:
+        """
+        The report's fields as a dict.
+        """
+    @property
+    def cut_edges(self) -> int:
+        ...
+    @property
+    def dropped_loops(self) -> int:
+        ...
+    @property
+    def junctions(self) -> int:
+        ...
+    @property
+    def max_distance(self) -> float:
+        ...
+    @property
+    def merged_pieces(self) -> int:
+        ...
+    @property
+    def tiles_used(self) -> int:
+        ...
+    @property
+    def uncut_polylines(self) -> int:
+        ...
+class Rasterized:
+    """
+    Codes made from boundaries, and the report of how.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def codes(self) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        The code bytes, uint8 (height, width), in the writers' canonical form.
+        """
+    @property
+    def height(self) -> int:
+        ...
+    @property
+    def report(self) -> RasterReport:
+        """
+        A RasterReport.
+        """
+    @property
+    def width(self) -> int:
+        ...
+def boundaries(img: BixelImage) -> list:
+    """
+    The boundary graph of a BixelImage as a list of float64 (N, 2) arrays of (x, y) sample
+    coordinates: chains between junctions and ends, then closed loops (first point repeated). A
+    side cut on the edge of the tile grid runs on perpendicular to the image's outer edge, half
+    a sample beyond the outermost samples.
+    """
+def codes_from_labels(labels: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988) -> Rasterized:
+    """
+    Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
+    samples of different labels is cut, and the boundary points follow the labels' boundaries
+    (at factor 1, midway between the samples; at higher factors, as the finer map places them).
+    Returns Rasterized for the W x H samples.
+    """
+def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988) -> Rasterized:
+    """
+    Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
+    found by marching squares with linear interpolation, rasterised as vector boundaries.
+    Returns Rasterized for the W x H samples.
+    """
+def make_bixels(pixels: BixelImage, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'tent', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'display', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> tuple:
+    """
+    The solver behind bixels.make: pixels is a BixelImage holding the pixels P as samples and
+    the boundaries as codes. Returns (BixelImage, MakeReport).
+    """
+def mask_contours(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> list:
+    """
+    The mask's level iso-contours as (N, 2) arrays in sample coordinates (what codes_from_mask rasterises).
+    """
+def rasterize_polylines(boundaries: collections.abc.Iterable, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988) -> Rasterized:
+    """
+    Codes for a width x height image from polylines: a list of (N, 2) arrays of (x, y) sample
+    coordinates; a polyline whose last point repeats its first is a closed loop. Vertices turning
+    by more than corner_angle (radians) are corners, kept as boundary points. Returns Rasterized.
+    """
+def read(path: os.PathLike | str | bytes) -> BixelImage:
+    """
+    Reads a bixel file (spec section 8) into a BixelImage. A plain OpenEXR file without a
+    bixel.code channel gives an image with no boundaries. Samples come back as float32 (HALF
+    values exactly), codes as stored. Raises BixelsFileError naming the file and the problem:
+    missing, not OpenEXR, truncated or corrupt, bixel.code not UINT or over 255, sub-sampled
+    channels, a data window not starting at (0, 0), more than 2**28 samples.
+    """
+def read_info(path: os.PathLike | str | bytes) -> dict:
+    """
+    The header of a bixel (or plain OpenEXR) file, checked as read() checks it, without
+    reading the pixels: a dict with width, height, channel_names, channel_types ("half" or
+    "float" per sample channel), has_codes, version (0 for a plain EXR), compression and
+    attributes (the other str/int/float header attributes).
+    """
+def render(img: BixelImage, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'tent', roi: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
+    """
+    Display a bixel image as pixels at any scale > 0 (spec section 6).
+    
+    Returns float32 (H', W', C) with W' = round(W * scale), H' = round(H * scale); output pixel
+    (u, v) has its centre at sample coordinate ((u + 0.5) / scale - 0.5, (v + 0.5) / scale - 0.5).
+    The value is the boundary-free bilinear image at the centre plus the residue (with
+    boundaries minus bilinear) taken at supersample x supersample points per output pixel and
+    filtered by `filter`: "tent" (one output pixel radius) or "box" (the pixel's footprint).
+    antialias=False point-samples the bixel image at the pixel centres instead (sharp, aliased).
+    roi=(x0, y0, x1, y1) renders only output pixels [x0, x1) x [y0, y1), exactly as the
+    corresponding crop of the whole render. threads: 0 = all cores.
+    """
+def render_strips(img: BixelImage, sink: collections.abc.Callable, strip_rows: typing.SupportsInt | typing.SupportsIndex = 256, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'tent') -> None:
+    """
+    Render strip by strip, for outputs too large to hold: calls sink(y0, strip) for consecutive
+    float32 strips (rows, W', C) of at most strip_rows output rows, top to bottom. The strips
+    put together equal render(img, ...) with the same options.
+    """
+def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None) -> None:
+    """
+    Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
+    a UINT bixel.code channel with the canonicalized codes, bixel:version 1 and
+    bixel:pointBits 3. compression: none, rle, zips, zip (default), piz (lossless); pxr24,
+    b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
+    extra header attributes (str, int or float). The file is written beside the destination
+    and renamed into place, so a failed write keeps any old file. Raises BixelsFileError when
+    the file cannot be written, BixelsError for bad arguments.
+    """
+COMPRESSIONS: tuple = ('none', 'rle', 'zips', 'zip', 'piz', 'pxr24', 'b44', 'b44a', 'dwaa', 'dwab')
+__version__: str = '0.1.0'
