@@ -23,6 +23,8 @@ foreach(property INTERFACE_INCLUDE_DIRECTORIES INTERFACE_SYSTEM_INCLUDE_DIRECTOR
     set_target_properties(OpenImageIO::OpenImageIO PROPERTIES ${property} "${existing}")
   endif()
 endforeach()
+# tests/cpp links OpenImageIO too (the plugin's thread-safety test).
+set_target_properties(OpenImageIO::OpenImageIO PROPERTIES IMPORTED_GLOBAL TRUE)
 
 add_library(bixel_imageio MODULE plugin.cpp bixel_input.cpp bixel_output.cpp)
 set_target_properties(bixel_imageio PROPERTIES PREFIX "" OUTPUT_NAME "bixel.imageio" SUFFIX ".so"

@@ -32,6 +32,17 @@ def footprint(n: int, scale: float, q: int, filt: str) -> tuple[np.ndarray, np.n
     return (j + 0.5) / q / scale - 0.5, w / w.sum(axis=1, keepdims=True)
 
 
+def area_average(img, q: int = 4, filt: str = "tent") -> np.ndarray:
+    """The filter's average of the bixel function over each pixel at scale 1 (the Area
+    pixel model of make), float64 (H, W, C)."""
+    xs, wx = footprint(img.width, 1.0, q, filt)
+    ys, wy = footprint(img.height, 1.0, q, filt)
+    px, py = np.meshgrid(xs.ravel(), ys.ravel())
+    values = img.evaluate(np.column_stack([px.ravel(), py.ravel()])).astype(np.float64)
+    values = values.reshape(img.height, ys.shape[1], img.width, xs.shape[1], img.channels)
+    return np.einsum("vk,uw,vkuwc->vuc", wy, wx, values)
+
+
 def display(img, scale: float, q: int = 4, filt: str = "tent") -> np.ndarray:
     """The spec's anti-aliased display of a BixelImage, float64 (H', W', C)."""
     wo, ho = output_size(img.width, img.height, scale)

@@ -4,10 +4,13 @@ and Debian's exrheader, and the pixel-image helpers."""
 from __future__ import annotations
 
 import os
+import re
 import shutil
+import signal
 import subprocess
 import sys
 import textwrap
+import time
 from pathlib import Path
 
 import numpy as np
@@ -365,6 +368,62 @@ def test_write_failing_midway_keeps_the_old_file(tmp_path):
     assert "refused:" in out.stdout and "a.bxl" in out.stdout
     assert (tmp_path / "a.bxl").read_bytes() == old
     assert [p.name for p in tmp_path.iterdir()] == ["a.bxl"]
+
+
+def test_a_writer_killed_midway_leaves_the_old_file_and_a_named_temporary(tmp_path):
+    """SIGKILL gives no chance to clean up: the old file stays whole, and the only leftover
+    is the hidden temporary beside it, named after it."""
+    bixels.write(tmp_path / "a.bxl", random_image(seed=1))
+    old = (tmp_path / "a.bxl").read_bytes()
+    # ZIP over random floats is slow enough (seconds) to be caught part way.
+    script = textwrap.dedent(f"""
+        import numpy as np, bixels
+        img = bixels.BixelImage(np.random.default_rng(0).random((1500, 1500, 4), dtype=np.float32))
+        bixels.write({str(tmp_path / "a.bxl")!r}, img, compression="zip")
+    """)
+    writer = subprocess.Popen([sys.executable, "-c", script])
+    try:
+        while not any(p.name != "a.bxl" and p.stat().st_size > 0 for p in tmp_path.iterdir()):
+            assert writer.poll() is None, "the writer ended before it could be killed"
+            time.sleep(0.001)
+        os.kill(writer.pid, signal.SIGKILL)
+    finally:
+        writer.kill()
+        writer.wait()
+    assert writer.returncode == -signal.SIGKILL
+    assert (tmp_path / "a.bxl").read_bytes() == old
+    leftovers = sorted(p.name for p in tmp_path.iterdir())
+    assert len(leftovers) == 2 and re.fullmatch(r"\.a\.bxl\.tmp-[0-9a-f]{8}", leftovers[0]), leftovers
+    bixels.write(tmp_path / "a.bxl", random_image(seed=2))  # a stale temporary is no obstacle
+    np.testing.assert_array_equal(bixels.read(tmp_path / "a.bxl").samples, random_image(seed=2).samples)
+
+
+@pytest.fixture
+def small_disk(tmp_path):
+    """A 1 MiB tmpfs, mounted for the test (root only)."""
+    folder = tmp_path / "small"
+    folder.mkdir()
+    if os.geteuid() != 0 or shutil.which("mount") is None:
+        pytest.skip("mounting a small tmpfs needs root and mount(8)")
+    r = subprocess.run(["mount", "-t", "tmpfs", "-o", "size=1m", "tmpfs", str(folder)],
+                       capture_output=True, text=True)
+    if r.returncode != 0:
+        pytest.skip(f"cannot mount a tmpfs here: {r.stderr.strip()}")
+    try:
+        yield folder
+    finally:
+        subprocess.run(["umount", str(folder)], check=True)
+
+
+def test_a_full_disk_fails_the_write_naming_the_file_and_keeps_the_old_one(small_disk):
+    bixels.write(small_disk / "a.bxl", random_image(seed=1))
+    old = (small_disk / "a.bxl").read_bytes()
+    big = bixels.BixelImage(np.random.default_rng(3).random((400, 400, 3), dtype=np.float32))  # 2.5 MB
+    with pytest.raises(bixels.BixelsFileError) as e:
+        bixels.write(small_disk / "a.bxl", big, compression="none")
+    assert str(small_disk / "a.bxl") in str(e.value) and "No space left on device" in str(e.value)
+    assert (small_disk / "a.bxl").read_bytes() == old
+    assert [p.name for p in small_disk.iterdir()] == ["a.bxl"]
 
 
 # Pixel images ------------------------------------------------------------------------

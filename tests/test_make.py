@@ -8,6 +8,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bixels
+import display_model
 from strategies import bixel_arrays
 
 methods = ["gmres", "cg", "paper"]
@@ -79,6 +80,27 @@ def test_codes_boundaries_and_labels_give_the_same_bixels():
     np.testing.assert_array_equal(via_labels.codes, codes)
 
 
+@settings(max_examples=30)
+@given(bixel_arrays(min_size=3, max_size=8), st.sampled_from(["tent", "box"]))
+def test_area_model_recovers_the_bixels_that_formed_the_pixels(arrays, filt):
+    truth = bixels.BixelImage(*arrays)
+    pixels = display_model.area_average(truth, 4, filt).astype(np.float32)
+    made = bixels.make(pixels, truth.codes, model="area", filter=filt, tol=1e-7, max_iter=500)
+    np.testing.assert_allclose(display_model.area_average(made, 4, filt), pixels, atol=2e-5)
+    # The spec's model solves another equation: its samples need not form these pixels.
+    spec = bixels.make(pixels, truth.codes, filter=filt)
+    np.testing.assert_allclose(bixels.render(spec, 1.0, filter=filt), pixels, atol=1e-4)
+
+
+def test_area_model_undoes_the_filtering_of_boundary_free_pixels():
+    rng = np.random.default_rng(4)
+    truth = bixels.BixelImage(rng.uniform(0, 1, (7, 9, 2)).astype(np.float32))
+    pixels = display_model.area_average(truth, 4, "box").astype(np.float32)
+    made = bixels.make(pixels, truth.codes, model="area", filter="box", tol=1e-7)
+    np.testing.assert_allclose(made.samples, truth.samples, atol=1e-4)
+    np.testing.assert_array_equal(bixels.make(pixels, truth.codes, filter="box").samples, pixels)
+
+
 def test_report_records_the_solve():
     pixels, lines = disk_scene(seed=5)
     seen = []
@@ -126,6 +148,7 @@ def test_progress_errors_propagate():
     ({"filter": "lanczos"}, 'filter must be "tent" or "box"'),
     ({"supersample": 0}, "supersample must lie in 1-64"),
     ({"progress": 3}, "progress must be callable"),
+    ({"model": "gauss"}, 'model must be "display" or "area"'),
 ])
 def test_bad_arguments_raise_clear_errors(kwargs, message):
     codes = np.full((4, 5), 0xC0, np.uint8)

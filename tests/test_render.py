@@ -52,6 +52,13 @@ def test_display_matches_the_spec_model(arrays, scale, filt, q):
     np.testing.assert_allclose(out, display_model.display(img, scale, q, filt), atol=2e-5)
 
 
+def test_many_channels_match_the_spec_model():
+    rng = np.random.default_rng(9)
+    img = bixels.BixelImage(rng.uniform(-1, 1, (5, 6, 20)).astype(np.float32),
+                            rng.integers(0, 256, (5, 6)).astype(np.uint8))
+    np.testing.assert_allclose(bixels.render(img, 2.5), display_model.display(img, 2.5), atol=2e-5)
+
+
 @given(bixel_arrays(max_size=8), scales, filters, st.floats(-3, 3), st.floats(-3, 3))
 def test_display_is_linear_in_the_samples(arrays, scale, filt, a, b):
     samples, codes = arrays

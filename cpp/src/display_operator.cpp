@@ -31,9 +31,26 @@ void fed_pixels(const FilterAxis& axis, std::int64_t ja, std::int64_t jb, int si
     hi = std::min<std::int64_t>(-axis.pixel_of(-(jb + axis.margin())), size);
 }
 
+// The filter's average of the bilinear interpolant along one axis: pixel u's weights on
+// samples u - 1, u, u + 1 (clamped positions put theirs on the edge sample).
+std::vector<double> bilinear_average(const FilterAxis& axis, const AxisCells& cells, int size) {
+    std::vector<double> k(std::size_t(size) * 3, 0.0);
+    for (int u = 0; u < size; ++u)
+        for (int t = 0; t < axis.footprint_length(); ++t) {
+            const std::size_t e = std::size_t(axis.first_supersample(u) + t - cells.first);
+            const int c = cells.cell[e], c1 = std::min(c + 1, size - 1);
+            const double w = axis.footprint_weight(t), f = cells.frac[e];
+            if (c < u - 1 || c1 > u + 1) throw std::logic_error("bixels: a bilinear average reaches too far");
+            k[std::size_t(u) * 3 + std::size_t(c - u + 1)] += w * (1.0 - f);
+            k[std::size_t(u) * 3 + std::size_t(c1 - u + 1)] += w * f;
+        }
+    return k;
+}
+
 }  // namespace
 
-DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supersample, int threads)
+DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supersample, int threads,
+                                 PixelModel model)
     : width_(img.width()), height_(img.height()) {
     if (supersample < 1 || supersample > kMaxSupersample)
         throw Error("display operator supersample must lie in 1-" + std::to_string(kMaxSupersample) +
@@ -42,16 +59,18 @@ DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supe
     if (std::size_t(width_) * std::size_t(height_) > std::size_t(UINT32_MAX))
         throw Error("display operator: image of " + std::to_string(width_) + " x " +
                     std::to_string(height_) + " samples is too large");
-    if (width_ < 2 || height_ < 2) return;  // no tiles, no boundaries
     const int W = width_, H = height_;
+    const bool area = model == PixelModel::Area;
+    const bool tiled = W >= 2 && H >= 2;  // no tiles, no boundaries
     const FilterAxis axis(1.0, supersample, filter);
     const AxisCells sx(img, true, axis.first_supersample(0), axis.end_supersample(W - 1),
                        [&](std::int64_t j) { return axis.supersample_position(j); });
     const AxisCells sy(img, false, axis.first_supersample(0), axis.end_supersample(H - 1),
                        [&](std::int64_t k) { return axis.supersample_position(k); });
-    const std::vector<std::size_t> xs = sx.cell_starts(0, W - 1), ys = sy.cell_starts(0, H - 1);
-    const BoundaryTiles tiles(img, 0, W - 1, 0, H - 1);
-    if (tiles.empty()) return;
+    const std::vector<std::size_t> xs = tiled ? sx.cell_starts(0, W - 1) : std::vector<std::size_t>{};
+    const std::vector<std::size_t> ys = tiled ? sy.cell_starts(0, H - 1) : std::vector<std::size_t>{};
+    const BoundaryTiles tiles = tiled ? BoundaryTiles(img, 0, W - 1, 0, H - 1) : BoundaryTiles();
+    if (tiles.empty() && !area) return;
     std::int64_t lin0, lin1;
     axis.unclamped_pixels(0, W, W, lin0, lin1);
 
@@ -62,9 +81,10 @@ DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supe
         if (hi - lo > kSlots) throw std::logic_error("bixels: a tile feeds too many pixels");
     };
 
-    // The rows of R: every pixel a boundary tile's supersamples feed.
-    std::vector<std::int32_t> index(std::size_t(W) * H, -1);
-    for (int ty = 0; ty < H - 1; ++ty) {
+    // The rows: every pixel for the area model, else every pixel a boundary tile's
+    // supersamples feed.
+    std::vector<std::int32_t> index(std::size_t(W) * H, area ? 0 : -1);
+    for (int ty = 0; ty < H - 1 && !area; ++ty) {
         if (!tiles.row_has_boundaries(ty)) continue;
         std::int64_t v0, v1;
         fed(sy, ys, ty, H, v0, v1);
@@ -81,6 +101,18 @@ DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supe
             pixels_.push_back(std::uint32_t(p));
         }
     std::vector<double> stencils(pixels_.size() * kStencil, 0.0);
+    if (area) {  // F - I, separable
+        const std::vector<double> kx = bilinear_average(axis, sx, W), ky = bilinear_average(axis, sy, H);
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                double* st = stencils.data() + std::size_t(index[std::size_t(y) * W + x]) * kStencil;
+                for (int oy = -1; oy <= 1; ++oy)
+                    for (int ox = -1; ox <= 1; ++ox)
+                        st[(oy + kRadius) * (2 * kRadius + 1) + ox + kRadius] +=
+                            ky[std::size_t(y) * 3 + std::size_t(oy + 1)] * kx[std::size_t(x) * 3 + std::size_t(ox + 1)];
+                st[kRadius * (2 * kRadius + 1) + kRadius] -= 1.0;
+            }
+    }
 
     // Output rows [r0, r1), from the tile rows that feed them.
     auto assemble = [&](std::int64_t r0, std::int64_t r1) {
@@ -147,8 +179,9 @@ DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supe
             }
         }
     };
-    parallel_for(0, std::size_t(H), threads, 16,
-                 [&](std::size_t r0, std::size_t r1) { assemble(std::int64_t(r0), std::int64_t(r1)); });
+    if (!tiles.empty())
+        parallel_for(0, std::size_t(H), threads, 16,
+                     [&](std::size_t r0, std::size_t r1) { assemble(std::int64_t(r0), std::int64_t(r1)); });
 
     // The stencils as sparse rows, without their zeros.
     starts_.reserve(pixels_.size() + 1);

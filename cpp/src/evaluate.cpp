@@ -38,8 +38,11 @@ inline void bilinear_at(const Image& img, const TilePoint& t, float* out) {
     const float* d = img.sample(t.tx, y1);
     const double wa = (1 - t.dx) * (1 - t.dy), wb = t.dx * (1 - t.dy), wc = t.dx * t.dy,
                  wd = (1 - t.dx) * t.dy;
+    // A sample of weight zero is not read, so that a NaN or infinite neighbour (0 * inf is
+    // NaN) cannot reach a point lying on a sample or a tile side.
+    auto term = [](double w, float s) { return w != 0.0 ? w * s : 0.0; };
     for (int ch = 0; ch < C; ++ch)
-        out[ch] = float(wa * a[ch] + wb * b[ch] + wc * c[ch] + wd * d[ch]);
+        out[ch] = float(term(wa, a[ch]) + term(wb, b[ch]) + term(wc, c[ch]) + term(wd, d[ch]));
 }
 
 inline void apply_patch(const Image& img, const TilePoint& t, const PatchMatrix& m, float* out) {

@@ -203,6 +203,8 @@ private:
 };
 
 void check_options(const Image& pixels, const MakeOptions& opt) {
+    if (opt.model != PixelModel::Display && opt.model != PixelModel::Area)
+        throw Error("make pixel model must be Display or Area");
     if (opt.method != MakeMethod::Gmres && opt.method != MakeMethod::ConjugateGradient &&
         opt.method != MakeMethod::Paper)
         throw Error("make method must be Gmres, ConjugateGradient or Paper");
@@ -214,10 +216,15 @@ void check_options(const Image& pixels, const MakeOptions& opt) {
     if (!(opt.step > 0.0 && opt.step < 2.0))
         throw Error("make step (the paper's lambda) must lie in (0, 2), got " + std::to_string(opt.step));
     const float* s = pixels.samples();
-    for (std::size_t i = 0; i < pixels.sample_count() * std::size_t(pixels.channels()); ++i)
-        if (!std::isfinite(s[i]))
-            throw Error("make needs finite pixels; pixel " + std::to_string(i / pixels.channels()) +
-                        " holds " + std::to_string(s[i]));
+    const std::size_t C = std::size_t(pixels.channels());
+    for (std::size_t i = 0; i < pixels.sample_count() * C; ++i)
+        if (!std::isfinite(s[i])) {
+            const std::size_t p = i / C;
+            throw Error("make needs finite pixels; the pixel at column " +
+                        std::to_string(p % std::size_t(pixels.width())) + ", row " +
+                        std::to_string(p / std::size_t(pixels.width())) + ", channel " +
+                        std::to_string(i % C) + " holds " + std::to_string(s[i]));
+        }
 }
 
 double value_range(const Image& pixels) {
@@ -245,7 +252,7 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     MakeReport report;
     report.method = opt.method;
-    const DisplayOperator op(pixels, opt.filter, opt.supersample, opt.threads);
+    const DisplayOperator op(pixels, opt.filter, opt.supersample, opt.threads, opt.model);
     Image out = pixels;
     if (op.rows() > 0) {
         const BandSystem sys(op, pixels);

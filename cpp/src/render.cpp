@@ -1,9 +1,9 @@
 // Display (spec section 6). The output is the bilinear image at the pixel centres plus the
 // residue filtered from the supersample grid. The residue is zero outside boundary tiles,
-// so supersample rows are walked only across the boundary tiles of their tile row. Along
-// a row, a region's residue is linear in x, and the filters are symmetric: an output
-// column whose footprint lies inside one run of one region gets the run's line at its
-// centre, and only the supersamples at the ends of runs are filtered one by one. Each
+// so supersample rows are walked only across the boundary tiles of their tile row
+// (BoundaryTiles), split there into runs of one region (TileLayout). Along a run the
+// residue is linear in x, so each output pixel takes the run through two of the filter's
+// running sums (FilterAxis::for_each_pixel) instead of supersample by supersample. Each
 // worker owns a band of output rows; a supersample row feeds at most two output rows, so
 // two accumulator rows carry the filter's vertical overlap.
 #include "bixels/render.hpp"
@@ -139,13 +139,13 @@ private:
             const float *c = row1 + std::size_t(x1) * C, *d = row1 + std::size_t(tx) * C;
             const double wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy), wc = fx * fy, wd = (1 - fx) * fy;
             float* o = out + std::size_t(u - roi_.x0) * C;
-            if (u >= lo && u < hi) {
-                const double* s = acc->sum.data() + std::size_t(u - roi_.x0) * C;
-                for (int ch = 0; ch < C; ++ch)
-                    o[ch] = float(wa * a[ch] + wb * b[ch] + wc * c[ch] + wd * d[ch] + s[ch]);
-            } else {
-                for (int ch = 0; ch < C; ++ch)
-                    o[ch] = float(wa * a[ch] + wb * b[ch] + wc * c[ch] + wd * d[ch]);
+            const double* s = u >= lo && u < hi ? acc->sum.data() + std::size_t(u - roi_.x0) * C : nullptr;
+            // As evaluate_bilinear: a sample of weight zero is not read, so that a NaN or
+            // infinite neighbour cannot reach a pixel centre lying on a sample or tile side.
+            auto term = [](double w, float v) { return w != 0.0 ? w * v : 0.0; };
+            for (int ch = 0; ch < C; ++ch) {
+                const double bilinear = term(wa, a[ch]) + term(wb, b[ch]) + term(wc, c[ch]) + term(wd, d[ch]);
+                o[ch] = float(s ? bilinear + s[ch] : bilinear);
             }
         }
     }

@@ -15,9 +15,12 @@ Polylines = Sequence[np.ndarray]
 
 def rasterize(boundaries: Union[str, os.PathLike, Polylines], width: int, height: int, *,
               scale: float | None = None, corner_angle: float | None = None) -> _core.Rasterized:
-    """Codes for a width x height image from vector boundaries, following the spec's rules
-    (one boundary point per tile, segments between 4-adjacent tiles, every sample edge the
-    boundaries cross cut and no other).
+    """Codes for a width x height image from vector boundaries, following the spec's rules:
+    one boundary point per tile, segments between 4-adjacent tiles, and every sample edge
+    the boundaries separate cut and no other. An open polyline separates every edge it
+    crosses; a closed loop the edges whose two samples lie on different sides of it, so a
+    loop enclosing no sample is dropped. Crossings sharing one edge merge into its segment.
+    (cpp/include/bixels/rasterize.hpp has the full rules, with how points are placed.)
 
     boundaries: an SVG file (see bixels.svg for its coordinate convention; scale overrides
     fitting its canvas to the image) or a list of (N, 2) arrays of (x, y) sample coordinates,

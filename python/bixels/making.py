@@ -17,7 +17,7 @@ def make(pixels: npt.ArrayLike, codes: Optional[npt.ArrayLike] = None, *,
          boundaries: Union[str, os.PathLike, Sequence[np.ndarray], _core.Rasterized, None] = None,
          labels: Optional[npt.ArrayLike] = None, method: str = "gmres", tol: float = 1e-6,
          max_iter: Optional[int] = None, filter: str = "tent", supersample: int = 4,
-         step: float = 1.0, threads: int = 0,
+         model: str = "display", step: float = 1.0, threads: int = 0,
          progress: Optional[Callable[[int, float], Any]] = None,
          return_report: bool = False):
     """The bixel image whose display at scale 1 reproduces ``pixels``: D(S) = P, with D the
@@ -35,6 +35,10 @@ def make(pixels: npt.ArrayLike, codes: Optional[npt.ArrayLike] = None, *,
     S <- S - step * (D(S) - P) from S = P, step in (0, 2)).
     tol: stop once max |D(S) - P| <= tol * (max P - min P). max_iter: None for the method's
     default. filter: the filter that formed the pixels, "tent" or "box" (area sampling).
+    model: "display" (the spec: render(S, 1) = pixels) or "area" (the filter's average of
+    the bixel function = pixels, as that filter forms the pixels of a scene; every sample is
+    then an unknown, and render(S, 1) differs from the pixels by the filtering of the
+    bilinear part; sharper edges where the pixels are area samples of a scene).
     progress: called as progress(iteration, residual) after each iteration.
     Returns a BixelImage, or (BixelImage, MakeReport) with return_report=True.
     """
@@ -59,5 +63,5 @@ def make(pixels: npt.ArrayLike, codes: Optional[npt.ArrayLike] = None, *,
         codes = _core.codes_from_labels(labels, factor).codes
     img, report = _core.make_bixels(_core.BixelImage(pixels, codes), method=method, tol=tol,
                                     max_iter=max_iter, filter=filter, supersample=supersample,
-                                    step=step, threads=threads, progress=progress)
+                                    model=model, step=step, threads=threads, progress=progress)
     return (img, report) if return_report else img

@@ -11,20 +11,28 @@ from __future__ import annotations
 import math
 import os
 import re
-import tempfile
 import xml.parsers.expat
 from typing import Sequence
 
 import numpy as np
 
 from ._core import BixelsError, BixelsFileError
+from .atomic import atomic_write
 
 # Largest distance between a curve and the chords that replace it, in image pixels.
 CHORD_TOLERANCE = 0.02
 # Points a drawing may flatten to; beyond this it is refused rather than exhausting memory.
 MAX_POINTS = 20_000_000
 
+# Work bounds for svgelements, which takes about 0.1 ms a path command and 0.4 ms a shape:
+# larger drawings are refused rather than left to run for minutes.
+MAX_COMMANDS = 200_000
+MAX_SHAPES = 40_000
+MAX_DEPTH = 200
+
 _GEOMETRY_TAGS = {"path", "polyline", "polygon", "line", "rect", "circle", "ellipse"}
+_COMMAND = re.compile(r"[MmZzLlHhVvCcSsQqTtAa]")
+_NOT_PATH_DATA = re.compile(r"[^MmZzLlHhVvCcSsQqTtAa0-9eE.,+\-\s]")
 _NUMBER = r"[-+]?(?:\d+\.?\d*|\.\d+)(?:[eE][-+]?\d+)?"
 _TRANSFORM = re.compile(
     r"^[\s,]*(?:(?:matrix|translate|scale|rotate|skewX|skewY)\s*\(\s*"
@@ -44,21 +52,52 @@ class _Element:
 def _elements(path: str, data: bytes) -> list[_Element]:
     """Every element with its line, for messages that point at it."""
     found: list[_Element] = []
+    depth = 0
     parser = xml.parsers.expat.ParserCreate(namespace_separator=" ")
-    parser.StartElementHandler = lambda tag, attrs: found.append(
-        _Element(tag.rsplit(" ", 1)[-1], attrs, parser.CurrentLineNumber))
+
+    def start(tag, attrs):
+        nonlocal depth
+        depth += 1
+        if depth > MAX_DEPTH:
+            raise BixelsError(f"{path}: line {parser.CurrentLineNumber}: elements nested more than "
+                              f"{MAX_DEPTH} deep")
+        found.append(_Element(tag.rsplit(" ", 1)[-1], attrs, parser.CurrentLineNumber))
+
+    def end(tag):
+        nonlocal depth
+        depth -= 1
+
+    parser.StartElementHandler = start
+    parser.EndElementHandler = end
     try:
         parser.Parse(data, True)
     except xml.parsers.expat.ExpatError as e:
         raise BixelsError(f"{path}: malformed SVG: {e}") from None
+    commands = sum(len(_COMMAND.findall(el.attrs.get("d", ""))) + el.attrs.get("points", "").count(",")
+                   for el in found)
+    shapes = sum(el.tag in _GEOMETRY_TAGS for el in found)
+    if commands > MAX_COMMANDS or shapes > MAX_SHAPES:
+        raise BixelsError(f"{path}: the drawing is too large to read here ({shapes} shapes, about "
+                          f"{commands} path commands; at most {MAX_SHAPES} and {MAX_COMMANDS}): "
+                          "simplify or split it")
     if not found or found[0].tag != "svg":
         raise BixelsError(f"{path}: not an SVG document (its root element is not <svg>)")
     return found
 
 
-def _check(path: str, el: _Element) -> None:
-    """Refuses geometry svgelements would silently drop or misread."""
+def _path_fails(d: str) -> bool:
     from svgelements import Path
+
+    try:
+        Path(d)
+    except ValueError:
+        return True
+    return False
+
+
+def _check(path: str, el: _Element, deep: bool = False) -> None:
+    """Refuses geometry svgelements would silently drop or misread; deep also parses each
+    path's data (slow: only to find the culprit once svgelements has refused the file)."""
 
     def fail(reason: str):
         raise BixelsError(f"{path}: {el.name()}: {reason}")
@@ -68,13 +107,17 @@ def _check(path: str, el: _Element) -> None:
         fail("text is not a boundary; convert it to paths first (for example Inkscape's Object to Path)")
     if "transform" in a and not _TRANSFORM.match(a["transform"]):
         fail(f"cannot interpret transform {a['transform']!r}")
+    if "viewBox" in a:
+        box = re.split(r"[\s,]+", a["viewBox"].strip())
+        if len(box) != 4 or not all(re.fullmatch(_NUMBER, v) for v in box) or \
+                float(box[2]) < 0 or float(box[3]) < 0:
+            fail(f"viewBox {a['viewBox']!r} is not four numbers (x, y, width, height)")
     if el.tag not in _GEOMETRY_TAGS:
         return
     if el.tag == "path":
-        try:
-            Path(a.get("d", ""))
-        except ValueError:
-            fail(f"cannot parse path data {a.get('d', '')[:80]!r}")
+        d = a.get("d", "")
+        if _NOT_PATH_DATA.search(d) or (deep and _path_fails(d)):
+            fail(f"cannot parse path data {d[:80]!r}")
     elif el.tag in ("polyline", "polygon"):
         tokens = re.split(r"[\s,]+", a.get("points", "").strip())
         tokens = [t for t in tokens if t]
@@ -155,14 +198,22 @@ def _shape_polylines(shape, tol: float) -> list[list[np.ndarray]]:
     lines: list[list[np.ndarray]] = []
     current: list[np.ndarray] = []
     start = None
+    finished = 0  # points in lines
 
     def point(p):
         return np.array([p.x, p.y], dtype=float)
 
+    def finish():
+        nonlocal finished
+        if len(current) > 1:
+            lines.append(current)
+            finished += len(current)
+
     for seg in Path(shape).segments():
+        if finished + len(current) > MAX_POINTS:
+            raise BixelsError(f"the shape flattens to more than {MAX_POINTS} points")
         if isinstance(seg, Move):
-            if len(current) > 1:
-                lines.append(current)
+            finish()
             current = [point(seg.end)]
             start = current[0]
             continue
@@ -171,8 +222,7 @@ def _shape_polylines(shape, tol: float) -> list[list[np.ndarray]]:
         if isinstance(seg, Close):
             if start is not None and not np.array_equal(current[-1], start):
                 current.append(start)
-            if len(current) > 1:
-                lines.append(current)
+            finish()
             current = []
         elif isinstance(seg, Line):
             current.append(point(seg.end))
@@ -185,8 +235,7 @@ def _shape_polylines(shape, tol: float) -> list[list[np.ndarray]]:
             _flatten_arc(seg, tol, current)
         else:
             raise BixelsError(f"cannot interpret path segment {type(seg).__name__}")
-    if len(current) > 1:
-        lines.append(current)
+    finish()
     return lines
 
 
@@ -212,7 +261,9 @@ def read_svg(path: str | os.PathLike, width: int, height: int,
         _check(name, el)
     try:
         svg = svgelements.SVG.parse(name, reify=True, width=width, height=height, on_error="raise")
-    except Exception as e:  # svgelements reports bad data as bare ValueErrors
+    except Exception as e:  # svgelements reports bad data as bare ValueErrors: find where
+        for el in elements:
+            _check(name, el, deep=True)
         raise BixelsError(f"{name}: cannot interpret the SVG: {e or type(e).__name__}") from None
 
     root = elements[0].attrs
@@ -246,6 +297,8 @@ def read_svg(path: str | os.PathLike, width: int, height: int,
                 raise BixelsError(f"{name}: the drawing flattens to more than {MAX_POINTS} points")
             a[:, 0] = a[:, 0] * sx - 0.5
             a[:, 1] = a[:, 1] * sy - 0.5
+            if not np.all(np.abs(a) <= 1e12):
+                raise BixelsError(f"{name}: {label}: coordinates lie more than 1e12 pixels from the image")
             out.append(a)
     if not out:
         raise BixelsError(f"{name}: no boundaries found: the SVG has no path, polyline, polygon, "
@@ -259,7 +312,7 @@ def _number(v: float) -> str:
 
 def write_svg(path: str | os.PathLike, polylines: Sequence[np.ndarray], width: int, height: int) -> None:
     """Writes polylines (sample coordinates) as an SVG of width x height pixels, in the
-    convention read_svg reads, atomically (a temporary file renamed into place). Closed
+    convention read_svg reads, atomically (bixels.atomic). Closed
     polylines (last point repeating the first) become closed paths."""
     name = os.fspath(path)
     body = []
@@ -280,15 +333,8 @@ def write_svg(path: str | os.PathLike, polylines: Sequence[np.ndarray], width: i
         f'<svg xmlns="http://www.w3.org/2000/svg" width="{width}" height="{height}" '
         f'viewBox="0 0 {width} {height}">\n'
         '<g fill="none" stroke="#ff0000" stroke-width="0.1">\n' + "\n".join(body) + "\n</g>\n</svg>\n")
-    directory = os.path.dirname(os.path.abspath(name))
-    try:
-        fd, tmp = tempfile.mkstemp(prefix=".bixels-", suffix=".svg", dir=directory)
-    except OSError as e:
-        raise BixelsFileError(f"{name}: cannot write: {e.strerror or e}") from None
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
+    def put(tmp: str) -> None:
+        with open(tmp, "w", encoding="utf-8") as f:
             f.write(text)
-        os.replace(tmp, name)
-    except OSError as e:
-        os.unlink(tmp)
-        raise BixelsFileError(f"{name}: cannot write: {e.strerror or e}") from None
+
+    atomic_write(name, put, "SVG")

@@ -81,10 +81,17 @@ MakeMethod parse_method(const std::string& name) {
     throw Error("method must be \"gmres\", \"cg\" or \"paper\", got \"" + name + "\"");
 }
 
+PixelModel parse_model(const std::string& name) {
+    if (name == "display") return PixelModel::Display;
+    if (name == "area") return PixelModel::Area;
+    throw Error("model must be \"display\" or \"area\", got \"" + name + "\"");
+}
+
 py::tuple make_image(const Image& pixels, const std::string& method, double tol,
                      const py::object& max_iter, const std::string& filter, int supersample,
-                     double step, int threads, const py::object& progress) {
+                     const std::string& model, double step, int threads, const py::object& progress) {
     MakeOptions opt;
+    opt.model = parse_model(model);
     opt.method = parse_method(method);
     opt.tolerance = tol;
     opt.max_iterations = max_iter.is_none() ? 0 : max_iter.cast<int>();
@@ -162,8 +169,8 @@ put together equal render(img, ...) with the same options.
 
     m.def("make_bixels", &make_image, py::arg("pixels"), py::arg("method") = "gmres",
           py::arg("tol") = 1e-6, py::arg("max_iter") = py::none(), py::arg("filter") = "tent",
-          py::arg("supersample") = 4, py::arg("step") = 1.0, py::arg("threads") = 0,
-          py::arg("progress") = py::none(), R"doc(
+          py::arg("supersample") = 4, py::arg("model") = "display", py::arg("step") = 1.0,
+          py::arg("threads") = 0, py::arg("progress") = py::none(), R"doc(
 The solver behind bixels.make: pixels is a BixelImage holding the pixels P as samples and
 the boundaries as codes. Returns (BixelImage, MakeReport).
 )doc");

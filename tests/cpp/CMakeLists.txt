@@ -7,6 +7,20 @@ endif()
 include(GoogleTest)
 
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
+list(FILTER test_sources EXCLUDE REGEX "/test_plugin_[^/]*\\.cpp$")
 add_executable(bixels_tests ${test_sources})
 target_link_libraries(bixels_tests PRIVATE bixels GTest::gtest_main)
 gtest_discover_tests(bixels_tests DISCOVERY_TIMEOUT 60)
+
+# The OpenImageIO plugin through OpenImageIO itself (test_plugin_*.cpp), when it is built:
+# built after the plugin, which it loads from the plugin's own folder.
+if(TARGET bixel_imageio)
+  file(GLOB plugin_test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_plugin_*.cpp)
+  add_executable(bixels_plugin_tests ${plugin_test_sources})
+  target_link_libraries(bixels_plugin_tests PRIVATE bixels OpenImageIO::OpenImageIO GTest::gtest_main
+    Threads::Threads)
+  target_compile_definitions(bixels_plugin_tests PRIVATE
+    BIXELS_PLUGIN_DIR="$<TARGET_FILE_DIR:bixel_imageio>")
+  add_dependencies(bixels_plugin_tests bixel_imageio)
+  gtest_discover_tests(bixels_plugin_tests DISCOVERY_TIMEOUT 60)
+endif()

@@ -116,3 +116,23 @@ TEST(Make, DisplayOfTheResultReproducesThePixels) {
         EXPECT_GT(report.residuals.size(), 1u);
     }
 }
+
+TEST(DisplayOperator, AreaModelAveragesTheBilinearInterpolant) {
+    Image img(7, 6, 1);
+    std::mt19937 rng(11);
+    std::uniform_real_distribution<float> value(0, 1);
+    for (std::size_t k = 0; k < img.sample_count(); ++k) img.samples()[k] = value(rng);
+    const DisplayOperator op(img, RenderFilter::Box, 4, 0, PixelModel::Area);
+    EXPECT_EQ(op.rows(), img.sample_count());
+    std::vector<float> out(img.sample_count());
+    op.apply(img.samples(), 1, out.data());
+    // The box average of the bilinear interpolant over an interior pixel: 1/8, 3/4, 1/8 per axis.
+    const double k[3] = {0.125, 0.75, 0.125};
+    for (int y = 1; y < 5; ++y)
+        for (int x = 1; x < 6; ++x) {
+            double expected = 0;
+            for (int oy = -1; oy <= 1; ++oy)
+                for (int ox = -1; ox <= 1; ++ox) expected += k[oy + 1] * k[ox + 1] * img.sample(x + ox, y + oy)[0];
+            EXPECT_NEAR(out[std::size_t(y) * 7 + x], expected, 1e-6);
+        }
+}

@@ -1,6 +1,15 @@
 // Evaluating a bixel image anywhere (spec sections 1 and 5). Points are in sample
 // coordinates: sample (x, y) sits at (x, y); points outside [0, W-1] x [0, H-1] take the
 // value at the nearest point of that rectangle. A NaN coordinate gives NaN values.
+//
+// NaN and infinite sample values are kept and evaluated by IEEE arithmetic, but stay where
+// they are read: the value at a point reads only the samples its patch gives a non-zero
+// weight there (samples of weight zero, for instance the neighbours of a point lying on a
+// sample, are skipped), so a non-finite sample makes the values non-finite exactly at the
+// points whose patch reads it, in its channel only. render() adds the residue to the
+// boundary-free bilinear image, so there a non-finite sample reaches the output pixels
+// whose filter footprint meets a tile reading it: the tiles it is a corner of and those
+// extrapolating from it across an intact sample edge.
 #pragma once
 
 #include <cstddef>

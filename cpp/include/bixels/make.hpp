@@ -2,7 +2,8 @@
 // P and boundaries as codes, find samples S whose display at scale 1 reproduces P,
 // D(S) = P. D is linear and sparse for fixed codes (bixels/display_operator.hpp), and
 // D(S) = S wherever a pixel's filter footprint meets no boundary tile, so S = P there and
-// only the samples near boundaries are unknowns of a small sparse system.
+// only the samples near boundaries are unknowns of a small sparse system. (With the Area
+// pixel model every sample is an unknown.)
 #pragma once
 
 #include <cstddef>
@@ -10,6 +11,7 @@
 #include <string>
 #include <vector>
 
+#include "bixels/display_operator.hpp"
 #include "bixels/image.hpp"
 #include "bixels/render.hpp"
 
@@ -25,6 +27,7 @@ struct MakeOptions {
     MakeMethod method = MakeMethod::Gmres;
     RenderFilter filter = RenderFilter::Tent;  // the filter that formed the pixels
     int supersample = 4;                       // as in render
+    PixelModel model = PixelModel::Display;    // what D is (display_operator.hpp)
     // Stop once max |D(S) - P| <= tolerance * (max P - min P), over all channels.
     double tolerance = 1e-6;
     int max_iterations = 0;  // 0: the method's default (see default_max_iterations)

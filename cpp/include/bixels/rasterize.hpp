@@ -46,7 +46,8 @@ struct RasterReport {
     long long uncut_polylines = 0;  // polylines crossing no sample edge (inside one tile or outside)
     // Largest distance, in sample units (pixels), between the kept input boundaries inside
     // the tile grid and the stored segments, both ways (a symmetric Hausdorff distance,
-    // measured on points at most 1/32 apart).
+    // measured on points at most 1/32 apart, or further apart on inputs so enormous or
+    // tangled that this would take more than a few seconds).
     double max_distance = 0;
 };
 
