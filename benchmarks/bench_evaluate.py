@@ -6,20 +6,12 @@ from __future__ import annotations
 
 import argparse
 import os
-import time
 
 import numpy as np
 
-from scenes import boundary_tile_share, disk_scene
+from timing import best_of
+from disk_scenes import boundary_tile_share, disk_scene
 
-
-def best_of(repeats: int, fn) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def numpy_bilinear(samples: np.ndarray, points: np.ndarray) -> np.ndarray:

@@ -14,7 +14,7 @@ import os
 import numpy as np
 
 import bixels
-from scenes import boundary_tile_share, disk_scene
+from disk_scenes import boundary_tile_share, disk_scene
 
 
 def main() -> None:

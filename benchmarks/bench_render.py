@@ -14,21 +14,13 @@ import re
 import shutil
 import subprocess
 import tempfile
-import time
 
 import numpy as np
 
 import bixels
-from scenes import boundary_tile_share, disk_scene
+from timing import best_of
+from disk_scenes import boundary_tile_share, disk_scene
 
-
-def best_of(repeats: int, fn) -> float:
-    best = float("inf")
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - start)
-    return best
 
 
 def numpy_bilinear_resize(samples: np.ndarray, scale: float) -> np.ndarray:

@@ -15,26 +15,17 @@ namespace bixels::python {
 
 namespace {
 
-std::string shape_of(const py::array& a) {
-    std::string s = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
-    return s + (a.ndim() == 1 ? ",)" : ")");
-}
-
 std::vector<Polyline> polylines_from(const py::iterable& items) {
     if (py::isinstance<py::array>(items))
         throw Error("boundaries must be a list of (N, 2) arrays, not one array");
     std::vector<Polyline> out;
     std::size_t index = 0;
     for (const py::handle& item : items) {
-        py::array raw = py::array::ensure(item);
-        if (!raw) throw Error("boundary polyline " + std::to_string(index) + " is not array-like");
-        const char kind = raw.dtype().kind();
-        if (kind != 'f' && kind != 'i' && kind != 'u')
-            throw Error("boundary polyline " + std::to_string(index) + " must hold real numbers, got dtype " +
-                        std::string(py::str(raw.dtype())));
+        const std::string what = "boundary polyline " + std::to_string(index);
+        py::array raw = as_array(item, what);
+        require_kind(raw, "fiu", what, "real numbers");
         if (raw.ndim() != 2 || raw.shape(1) != 2)
-            throw Error("boundary polyline " + std::to_string(index) + " must have shape (N, 2), got " + shape_of(raw));
+            throw Error("boundary polyline " + std::to_string(index) + " must have shape (N, 2), got " + shape_text(raw));
         auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
         const double* d = a.data();
         Polyline line(std::size_t(a.shape(0)));
@@ -68,9 +59,8 @@ RasterizeOptions options_from(double corner_angle) {
 }
 
 py::array map_array(const py::object& obj, const char* what) {
-    py::array a = py::array::ensure(obj);
-    if (!a) throw Error(std::string(what) + " must be array-like");
-    if (a.ndim() != 2) throw Error(std::string(what) + " must be a 2-D array (rows, columns), got shape " + shape_of(a));
+    py::array a = as_array(obj, what);
+    if (a.ndim() != 2) throw Error(std::string(what) + " must be a 2-D array (rows, columns), got shape " + shape_text(a));
     if (a.shape(0) > INT32_MAX || a.shape(1) > INT32_MAX) throw Error(std::string(what) + " is too large");
     return a;
 }
@@ -160,9 +150,7 @@ a sample beyond the outermost samples.
     m.def("codes_from_labels",
           [](const py::object& labels_in, int factor, double corner_angle) {
               py::array raw = map_array(labels_in, "label map");
-              const char kind = raw.dtype().kind();
-              if (kind != 'i' && kind != 'u' && kind != 'b')
-                  throw Error("label map must hold integers, got dtype " + std::string(py::str(raw.dtype())));
+              require_kind(raw, "iub", "label map", "integers");
               auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
               const RasterizeOptions o = options_from(corner_angle);
               const int w = int(a.shape(1)), h = int(a.shape(0));
@@ -181,9 +169,7 @@ Returns Rasterized for the W x H samples.
     m.def("codes_from_mask",
           [](const py::object& alpha_in, int factor, double level, double corner_angle) {
               py::array raw = map_array(alpha_in, "mask");
-              const char kind = raw.dtype().kind();
-              if (kind != 'f' && kind != 'i' && kind != 'u' && kind != 'b')
-                  throw Error("mask must hold real numbers, got dtype " + std::string(py::str(raw.dtype())));
+              require_kind(raw, "fiub", "mask", "real numbers");
               auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
               const RasterizeOptions o = options_from(corner_angle);
               const int w = int(a.shape(1)), h = int(a.shape(0));

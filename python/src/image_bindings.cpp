@@ -13,18 +13,9 @@ namespace bixels::python {
 
 namespace {
 
-std::string shape_text(const py::array& a) {
-    std::string s = "(";
-    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
-    return s + (a.ndim() == 1 ? ",)" : ")");
-}
-
 // Samples: any real number array of shape (H, W) or (H, W, C), converted to float32.
 py::array_t<float, py::array::c_style> samples_array(const py::array& raw) {
-    const char kind = raw.dtype().kind();
-    if (kind != 'f' && kind != 'i' && kind != 'u')
-        throw Error("samples must be a real number array (float32 preferred), got dtype " +
-                    std::string(py::str(raw.dtype())));
+    require_kind(raw, "fiu", "samples", "real numbers (float32 preferred)");
     if (raw.ndim() != 2 && raw.ndim() != 3)
         throw Error("samples must have shape (H, W) or (H, W, C), got " + shape_text(raw));
     return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(raw);
@@ -33,10 +24,8 @@ py::array_t<float, py::array::c_style> samples_array(const py::array& raw) {
 // Codes: an integer array of shape (H, W) with values 0-255.
 py::array_t<std::uint8_t, py::array::c_style> codes_array(const py::array& raw, py::ssize_t h,
                                                           py::ssize_t w) {
+    require_kind(raw, "iu", "codes", "integers (uint8 preferred)");
     const char kind = raw.dtype().kind();
-    if (kind != 'i' && kind != 'u')
-        throw Error("codes must be an integer array (uint8 preferred), got dtype " +
-                    std::string(py::str(raw.dtype())));
     if (raw.ndim() != 2 || raw.shape(0) != h || raw.shape(1) != w)
         throw Error("codes must have shape (" + std::to_string(h) + ", " + std::to_string(w) +
                     ") to match the samples, got " + shape_text(raw));
@@ -50,13 +39,6 @@ py::array_t<std::uint8_t, py::array::c_style> codes_array(const py::array& raw, 
                                 " at row " + std::to_string(y) + ", column " + std::to_string(x));
     }
     return py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(raw);
-}
-
-// np.asarray for the bindings: anything array-like, else a clear error.
-py::array as_array(const py::object& obj, const char* what) {
-    py::array a = py::array::ensure(obj);
-    if (!a) throw Error(std::string(what) + " must be array-like");
-    return a;
 }
 
 Image make_image(const py::object& samples_in, const py::object& codes_in,
@@ -80,8 +62,7 @@ Image make_image(const py::object& samples_in, const py::object& codes_in,
 py::array_t<float> evaluate_points(const Image& img, const py::object& points_in, int threads,
                                    bool bilinear) {
     const py::array raw = as_array(points_in, "points");
-    if (raw.dtype().kind() != 'f' && raw.dtype().kind() != 'i' && raw.dtype().kind() != 'u')
-        throw Error("points must be real numbers, got dtype " + std::string(py::str(raw.dtype())));
+    require_kind(raw, "fiu", "points", "real numbers");
     auto points = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
     if (points.ndim() < 1 || points.shape(points.ndim() - 1) != 2)
         throw Error("points must have shape (N, 2) of (x, y) sample coordinates, got " +
