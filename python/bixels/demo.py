@@ -100,4 +100,7 @@ def run_demo(folder: Path, quiet: bool = False) -> dict[str, float]:
         f"{quality.EDGE_BAND_RADIUS:g} px of a boundary):")
     for m in METHODS:
         say(f"  {m:9s} {scores[m]:6.2f} dB")
+    # The same boundaries with make's area model (outside the spec): sharper, see README.
+    area = bixels.make(pixels, raster.codes, filter="box", model="area")
+    say(f"  (bixels made with model='area': {quality.psnr(bixels.render(area, SCALE), truth, band):.2f} dB)")
     return scores
