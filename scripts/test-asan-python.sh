@@ -10,13 +10,16 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build=${BIXELS_ASAN_BUILD:-build-asanpy}
-python=${PYTHON:-$( [ -x .venv/bin/python ] && echo .venv/bin/python || echo python3 )}
+python=${PYTHON:-$( [ -x .venv/bin/python ] && echo "$PWD/.venv/bin/python" || command -v python3 )}
 
 cmake -S . -B "$build" -G Ninja -DBIXELS_SANITIZE=ON -DBIXELS_PYTHON=ON -DBIXELS_TESTS=ON \
-  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPython_EXECUTABLE="$(command -v "$python")" >/dev/null
+  -DCMAKE_BUILD_TYPE=RelWithDebInfo -DPython_EXECUTABLE="$python" >/dev/null
 cmake --build "$build"
 
 export LD_PRELOAD="$(gcc -print-file-name=libasan.so) $(gcc -print-file-name=libstdc++.so)"
 export ASAN_OPTIONS=detect_leaks=0
 export UBSAN_OPTIONS=print_stacktrace=1
-PYTHONPATH="$build/python" "$python" -m pytest -x -q -p no:cacheprovider --capture=sys "$@"
+# test_absurd_dimensions_... reads under a 1 GiB address-space limit, which ASan's shadow
+# memory cannot start in.
+PYTHONPATH="$build/python" "$python" -m pytest -x -q -p no:cacheprovider --capture=sys \
+  --deselect tests/test_io.py::test_absurd_dimensions_are_refused_before_allocating "$@"

@@ -21,8 +21,9 @@ from .atomic import atomic_write
 
 # Largest distance between a curve and the chords that replace it, in image pixels.
 CHORD_TOLERANCE = 0.02
-# Points a drawing may flatten to; beyond this it is refused rather than exhausting memory.
-MAX_POINTS = 20_000_000
+# Points a drawing may flatten to; beyond this it is refused rather than exhausting memory
+# and time (flattening costs a few microseconds a point: 2 million take seconds).
+MAX_POINTS = 2_000_000
 
 # Work bounds for svgelements, which takes about 0.1 ms a path command and 0.4 ms a shape:
 # larger drawings are refused rather than left to run for minutes.
