@@ -1,11 +1,13 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of tests/fuzz with clang, AddressSanitizer and
-# UndefinedBehaviorSanitizer, and runs each for a bounded time (default 60 s; by hand:
+# UndefinedBehaviorSanitizer, and runs each, and the atheris harness of the SVG reader, for a
+# bounded time (default 60 s; by hand:
 # `bash scripts/fuzz.sh 3600`). Prints the executions each ran; an input that crashes a
 # harness is saved under tests/fuzz/regressions/<harness>/ (replayed by CTest from then
 # on) and makes this script fail.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+root=$PWD
 seconds=${1:-${FUZZ_SECONDS:-60}}
 
 need=()
@@ -56,4 +58,23 @@ for name in exr_read evaluate_render rasterize; do
     status=1
   fi
 done
+# The SVG-to-codes path is Python (svgelements) in front of the C++ rasteriser: atheris.
+mkdir -p "$work/svg" "$work/crashes-svg"
+cp tests/fuzz/regressions/svg/*.svg "$work/svg/"
+if .venv/bin/python -m pip install -q atheris 2>/dev/null; then
+  log="$work/svg.log"
+  (cd "$work" && TMPDIR="$work" "$root/.venv/bin/python" "$root/tests/fuzz/fuzz_svg.py" \
+      -max_total_time="$seconds" -timeout=30 -artifact_prefix="$work/crashes-svg/" \
+      -print_final_stats=1 "$work/svg" >"$log" 2>&1) || status=1
+  runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  found=$(find "$work/crashes-svg" -type f | wc -l)
+  echo "fuzz svg: $runs executions in ${seconds} s, $found crashes"
+  if [ "$found" -gt 0 ]; then
+    for f in "$work/crashes-svg/"*; do cp "$f" "tests/fuzz/regressions/svg/$(basename "$f").svg"; done
+    grep -A3 "Uncaught" "$log" | head -8
+    status=1
+  fi
+else
+  echo "fuzz svg: atheris could not be installed for this Python; skipped"
+fi
 exit $status

@@ -91,7 +91,7 @@ def _path_fails(d: str) -> bool:
 
     try:
         Path(d)
-    except ValueError:
+    except Exception:  # svgelements fails on bad data with ValueError, AttributeError, ...
         return True
     return False
 
@@ -267,6 +267,9 @@ def read_svg(path: str | os.PathLike, width: int, height: int,
             _check(name, el, deep=True)
         raise BixelsError(f"{name}: cannot interpret the SVG: {e or type(e).__name__}") from None
 
+    if not isinstance(svg, svgelements.SVG):  # for example an <svg> in another namespace
+        raise BixelsError(f"{name}: not an SVG drawing: the root element, {elements[0].name()}, "
+                          "is not an SVG <svg> (check its xmlns)")
     root = elements[0].attrs
     if scale is not None:
         if not (math.isfinite(scale) and scale > 0):
@@ -289,6 +292,9 @@ def read_svg(path: str | os.PathLike, width: int, height: int,
             lines = _shape_polylines(shape, tol)
         except BixelsError as e:
             raise BixelsError(f"{name}: {label}: {e}") from None
+        except Exception as e:  # svgelements' own failures on attributes it cannot read
+            raise BixelsError(f"{name}: {label}: cannot interpret it ({type(e).__name__}: "
+                              f"{e or 'bad attribute data'})") from None
         for line in lines:
             a = np.array(line, dtype=float)
             if not np.all(np.isfinite(a)):

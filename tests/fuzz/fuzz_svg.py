@@ -1,0 +1,31 @@
+"""Coverage-guided fuzzing (atheris) of the SVG-to-codes path: bixels.rasterize on arbitrary
+SVG bytes must give codes or raise BixelsError, never another exception, a crash or a hang.
+Run by scripts/fuzz.sh: python tests/fuzz/fuzz_svg.py CORPUS -max_total_time=60."""
+
+import os
+import sys
+import tempfile
+
+import atheris
+
+with atheris.instrument_imports():
+    import svgelements  # noqa: F401  (instrumented for coverage)
+
+    import bixels
+    import bixels.svg  # noqa: F401
+
+PATH = os.path.join(tempfile.gettempdir(), f"bixels-fuzz-{os.getpid()}.svg")
+
+
+def test_one_input(data: bytes) -> None:
+    with open(PATH, "wb") as f:
+        f.write(data)
+    try:
+        bixels.rasterize(PATH, 24, 16)
+    except bixels.BixelsError:
+        pass  # a clear refusal is the expected outcome for most inputs
+
+
+if __name__ == "__main__":
+    atheris.Setup(sys.argv, test_one_input)
+    atheris.Fuzz()
