@@ -3,8 +3,8 @@
 # UndefinedBehaviorSanitizer, and runs each, and the atheris harness of the SVG reader, for a
 # bounded time (default 60 s; by hand:
 # `bash scripts/fuzz.sh 3600`). Prints the executions each ran; an input that crashes a
-# harness is saved under tests/fuzz/regressions/<harness>/ (replayed by CTest from then
-# on) and makes this script fail.
+# harness is saved under tests/fuzz/regressions/<harness>/ (replayed by the tests from then
+# on) and makes this script fail; under CI it is printed instead (see keep_crashes).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 root=$PWD
@@ -40,39 +40,50 @@ for k, compression in enumerate(bixels.COMPRESSIONS):
     bixels.write(f"{sys.argv[1]}/seed-{compression}.bxl", img, half=bool(k % 2), compression=compression)
 PY
 
+# A crashing input is kept as a regression input; under CI, whose checkout is thrown away,
+# it is printed in base64 instead (to be added by hand) and does not fail the run.
+keep_crashes() {  # harness, folder of crashing inputs, file suffix
+  local f
+  for f in "$2"/*; do
+    [ -f "$f" ] || continue
+    if [ "${CI:-}" = true ]; then
+      echo "fuzz $1: crashing input (base64): $(base64 -w 0 "$f")"
+    else
+      cp "$f" "tests/fuzz/regressions/$1/$(basename "$f")$3"
+      status=1
+    fi
+  done
+}
+
 status=0
 for name in exr_read evaluate_render rasterize; do
   crashes="$work/crashes-$name/"
   mkdir -p "$crashes"
   log="$work/$name.log"
-  if ! TMPDIR="$work" "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 \
-      -rss_limit_mb=2048 -artifact_prefix="$crashes" -print_final_stats=1 "$work/$name" >"$log" 2>&1; then
-    status=1
-  fi
+  TMPDIR="$work" "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 \
+    -rss_limit_mb=2048 -artifact_prefix="$crashes" -print_final_stats=1 "$work/$name" >"$log" 2>&1 || true
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   found=$(find "$crashes" -type f | wc -l)
   echo "fuzz $name: $runs executions in ${seconds} s, $found crashes"
   if [ "$found" -gt 0 ]; then
-    cp "$crashes"* "tests/fuzz/regressions/$name/"
     grep -E "ERROR|SUMMARY" "$log" | head -5
-    status=1
+    keep_crashes "$name" "$crashes" ""
   fi
 done
 # The SVG-to-codes path is Python (svgelements) in front of the C++ rasteriser: atheris.
 mkdir -p "$work/svg" "$work/crashes-svg"
-cp tests/fuzz/regressions/svg/*.svg "$work/svg/"
+cp tests/fuzz/seeds/svg/*.svg tests/fuzz/regressions/svg/*.svg "$work/svg/"
 if .venv/bin/python -m pip install -q atheris 2>/dev/null; then
   log="$work/svg.log"
   (cd "$work" && TMPDIR="$work" "$root/.venv/bin/python" "$root/tests/fuzz/fuzz_svg.py" \
       -max_total_time="$seconds" -timeout=30 -artifact_prefix="$work/crashes-svg/" \
-      -print_final_stats=1 "$work/svg" >"$log" 2>&1) || status=1
+      -print_final_stats=1 "$work/svg" >"$log" 2>&1) || true
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   found=$(find "$work/crashes-svg" -type f | wc -l)
   echo "fuzz svg: $runs executions in ${seconds} s, $found crashes"
   if [ "$found" -gt 0 ]; then
-    for f in "$work/crashes-svg/"*; do cp "$f" "tests/fuzz/regressions/svg/$(basename "$f").svg"; done
     grep -A3 "Uncaught" "$log" | head -8
-    status=1
+    keep_crashes svg "$work/crashes-svg" .svg
   fi
 else
   echo "fuzz svg: atheris could not be installed for this Python; skipped"

@@ -9,7 +9,7 @@ import tempfile
 import atheris
 
 with atheris.instrument_imports():
-    import svgelements  # noqa: F401  (instrumented for coverage)
+    import svgelements  # noqa: F401  (imported here to be instrumented for coverage)
 
     import bixels
     import bixels.svg  # noqa: F401
