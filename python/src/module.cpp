@@ -21,6 +21,8 @@ PYBIND11_MODULE(_core, m) {
     bind_io(m);
     bind_render(m);
     bind_boundaries(m);
+    bind_resize(m);
+    bind_warp(m);
 }
 
 }  // namespace bixels::python
