@@ -2,11 +2,13 @@
 // adding its part to the module.
 #pragma once
 
+#include <memory>
 #include <string>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 
+#include "bixels/coordinate_map.hpp"
 #include "bixels/image.hpp"
 
 namespace bixels::python {
@@ -27,6 +29,17 @@ py::array as_array(const py::handle& obj, const std::string& what);
 void require_kind(const py::array& a, const char* kinds, const std::string& what, const char* expected);
 // "(H, W, C)": an array's shape as numpy prints it.
 std::string shape_text(const py::array& a);
+
+// A Python transform for resampling, in one of three forms: a (2, 3) affine matrix mapping
+// source sample coordinates to destination ones; a callable f(x, y) -> (xs, ys) taking
+// float64 arrays of destination coordinates to source ones (the inverse map); or a
+// displacement field, an (H, W, 2) array at the destination samples with source = p + d(p).
+struct Transform {
+    std::unique_ptr<CoordinateMap> inverse;  // destination -> source, always set
+    std::unique_ptr<CoordinateMap> forward;  // source -> destination, set for affine only
+    int field_width = 0, field_height = 0;   // a displacement field's size, else 0
+};
+Transform to_transform(const py::object& transform);
 
 // A float32 (H, W, C) numpy view of the image's samples that keeps `owner` alive.
 py::array_t<float> samples_view(Image& img, py::handle owner);
