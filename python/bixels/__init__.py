@@ -15,6 +15,7 @@ from ._core import RasterReport, Rasterized, boundaries, codes_from_labels, code
 from .boundary_io import boundaries_to_svg, rasterize
 from .overlay import overlay
 from .making import make
+from . import transforms
 
 __all__ = [
     "BixelImage",
@@ -42,4 +43,5 @@ __all__ = [
     "codes_from_mask",
     "overlay",
     "rasterize",
+    "transforms",
 ]
