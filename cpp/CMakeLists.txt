@@ -1,5 +1,20 @@
 # The bixels C++ library: one concept per file under src/, its API under include/bixels/.
 file(GLOB bixels_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The SVG boundary reader (svg_reader.hpp) needs SVG++ (header-only, with Boost) and libxml2.
+find_package(LibXml2 QUIET)
+find_package(Boost CONFIG QUIET)
+find_path(SVGPP_INCLUDE_DIR svgpp/svgpp.hpp)
+if(LibXml2_FOUND AND Boost_FOUND AND SVGPP_INCLUDE_DIR)
+  set(BIXELS_SVG_READER ON)
+  message(STATUS "bixels: building the SVG boundary reader (SVG++ in ${SVGPP_INCLUDE_DIR}, libxml2)")
+else()
+  set(BIXELS_SVG_READER OFF)
+  list(FILTER bixels_sources EXCLUDE REGEX "/svg_reader\\.cpp$")
+  message(WARNING "bixels: SVG++, Boost or libxml2 not found (Debian: apt-get install libsvgpp-dev "
+    "libboost-dev libxml2-dev); the C++ SVG reader is not built, and the OpenImageIO plugin cannot "
+    "take bixel:boundaries.")
+endif()
+set(BIXELS_SVG_READER ${BIXELS_SVG_READER} PARENT_SCOPE)
 add_library(bixels STATIC ${bixels_sources})
 add_library(Bixels::bixels ALIAS bixels)
 target_include_directories(bixels PUBLIC
@@ -10,6 +25,12 @@ target_link_libraries(bixels PUBLIC Threads::Threads)
 find_package(OpenEXR CONFIG REQUIRED)
 target_link_libraries(bixels PRIVATE OpenEXR::OpenEXR)
 target_compile_options(bixels PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
+if(BIXELS_SVG_READER)
+  target_compile_definitions(bixels PUBLIC BIXELS_HAS_SVG_READER)
+  target_include_directories(bixels PRIVATE ${SVGPP_INCLUDE_DIR})
+  target_include_directories(bixels SYSTEM PRIVATE ${Boost_INCLUDE_DIRS})
+  target_link_libraries(bixels PRIVATE LibXml2::LibXml2)
+endif()
 
 if(NOT SKBUILD)
   install(TARGETS bixels EXPORT BixelsTargets

@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include <OpenImageIO/filesystem.h>  // IOProxy: imageio.h only declares it
+
 #include "bixels/error.hpp"
 #include "bixels/render.hpp"
 #include "plugin.hpp"
@@ -36,7 +38,7 @@ public:
 
     using OIIO::ImageInput::valid_file;
     bool valid_file(const std::string& filename) const override;
-#if OIIO_VERSION >= OIIO_MAKE_VERSION(2, 5, 2)
+#if OIIO_VERSION >= OIIO_MAKE_VERSION(2, 5, 2)  // added to OpenImageIO in 2.5 (PR #3826)
     bool valid_file(OIIO::Filesystem::IOProxy* io) const override {
         return io && valid_file(io->filename());
     }

@@ -7,15 +7,40 @@
 // OpenImageIO's usual way (UINT, or normalized like any integer channel) and must hold
 // 0-255. The data window's origin is not stored: bixel files start at (0, 0).
 // The rows are gathered in memory and the file is written, atomically, on close().
+//
+// An attribute "bixel:boundaries" naming an SVG file makes bixels from the pixels, as
+// `bixels make PIXELS --boundaries SVG` does: the SVG is read and rasterised in open()
+// (so that a missing or bad SVG fails before any pixel is written), and bixels::make
+// solves for the samples on close(), with that command's defaults (filter "box"; the
+// attribute "bixel:filter" may say "tent"). Neither attribute is stored in the file.
+#include <algorithm>
 #include <cstring>
 #include <memory>
+#include <optional>
 
 #include "bixels/error.hpp"
+#include "bixels/make.hpp"
+#include "bixels/rasterize.hpp"
+#include "bixels/svg_reader.hpp"
 #include "plugin.hpp"
 
 namespace bixels::oiio {
 
 namespace {
+
+constexpr const char* kBoundariesAttribute = "bixel:boundaries";
+constexpr const char* kFilterAttribute = "bixel:filter";
+
+// The codes for a width x height image from the SVG file at svg_path, as `bixels make -b` has them.
+std::vector<std::uint8_t> codes_from_svg(const std::string& svg_path, int width, int height) {
+#ifdef BIXELS_HAS_SVG_READER
+    return rasterize(read_svg(svg_path, width, height), width, height).codes;
+#else
+    (void)svg_path, (void)width, (void)height;
+    throw Error(std::string("this bixel plugin was built without the SVG reader (SVG++ and libxml2), so it "
+                            "cannot take ") + kBoundariesAttribute);
+#endif
+}
 
 class BixelOutput final : public OIIO::ImageOutput {
 public:
@@ -26,6 +51,7 @@ public:
                feature == "nchannels" || feature == "origin";
     }
 
+    using OIIO::ImageOutput::open;  // the multi-subimage and wstring forms stay visible
     bool open(const std::string& name, const OIIO::ImageSpec& spec, OpenMode mode = Create) override;
     bool close() override;
 
@@ -37,6 +63,9 @@ private:
     std::string path_;
     int code_channel_ = -1;  // index of bixel.code in the spec, -1 without one
     WriteOptions options_;
+    // Codes rasterised from bixel:boundaries: the samples are then made on close().
+    std::optional<std::vector<std::uint8_t>> boundary_codes_;
+    MakeOptions make_options_;
     std::unique_ptr<Image> image_;
     std::vector<unsigned char> scratch_;
 };
@@ -79,6 +108,29 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
         options_.compression = compression.substr(0, compression.find(':'));  // drop a ":level"
         if (options_.compression.empty()) options_.compression = "zip";
         options_.metadata = metadata_of(spec);
+        options_.metadata.erase(std::remove_if(options_.metadata.begin(), options_.metadata.end(),
+                                               [](const auto& entry) {
+                                                   return entry.first == kBoundariesAttribute ||
+                                                          entry.first == kFilterAttribute;
+                                               }),
+                                options_.metadata.end());
+
+        boundary_codes_.reset();
+        if (const std::string svg = spec.get_string_attribute(kBoundariesAttribute); !svg.empty()) {
+            if (code_channel_ >= 0) {
+                errorfmt("cannot write {}: the image has a {} channel and {} too; give the boundaries one way",
+                         name, kCodeChannel, kBoundariesAttribute);
+                return false;
+            }
+            make_options_ = MakeOptions();
+            const std::string filter = spec.get_string_attribute(kFilterAttribute, "box");
+            if (filter != "box" && filter != "tent") {
+                errorfmt("cannot write {}: {} must be box or tent, got {}", name, kFilterAttribute, filter);
+                return false;
+            }
+            make_options_.filter = filter == "box" ? RenderFilter::Box : RenderFilter::Tent;
+            boundary_codes_ = codes_from_svg(svg, spec.width, spec.height);
+        }
 
         auto img = std::make_unique<Image>(spec.width, spec.height, int(names.size()));
         img->set_channel_names(names);
@@ -137,12 +189,18 @@ bool BixelOutput::close() {
     if (!image_) return true;
     bool ok = true;
     try {
-        write(path_, *image_, options_);
+        if (boundary_codes_) {
+            std::copy(boundary_codes_->begin(), boundary_codes_->end(), image_->codes());
+            write(path_, make(*image_, make_options_), options_);
+        } else {
+            write(path_, *image_, options_);
+        }
     } catch (const std::exception& e) {
         errorfmt("{}", e.what());
         ok = false;
     }
     image_.reset();
+    boundary_codes_.reset();
     return ok;
 }
 
