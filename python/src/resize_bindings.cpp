@@ -1,8 +1,194 @@
-// bixels._core: resize.
+// bixels._core: resizing and warping bixel images into bixel images.
+#include <cmath>
+#include <string>
+
+#include <pybind11/stl.h>
+
 #include "bindings.hpp"
+#include "bixels/error.hpp"
+#include "bixels/resample.hpp"
+#include "bixels/resize.hpp"
 
 namespace bixels::python {
+namespace {
 
-void bind_resize(py::module_& m) { (void)m; }
+const Image& image_arg(const py::object& img, const char* what) {
+    if (!py::isinstance<Image>(img))
+        throw Error(std::string(what) + ": img must be a BixelImage, got " +
+                    std::string(py::str(py::type::of(img).attr("__name__"))));
+    return img.cast<const Image&>();
+}
+
+double real_arg(const py::handle& v, const std::string& what) {
+    if (py::isinstance<py::bool_>(v) || !(py::isinstance<py::int_>(v) || py::isinstance<py::float_>(v) ||
+                                          py::hasattr(v, "__float__")))
+        throw Error(what + " must be a number, got " + std::string(py::str(py::type::of(v).attr("__name__"))));
+    return v.cast<double>();
+}
+
+int int_arg(const py::handle& v, const std::string& what) {
+    if (py::isinstance<py::bool_>(v) || !py::hasattr(v, "__index__"))
+        throw Error(what + " must be an integer, got " + std::string(py::str(py::repr(v))));
+    const long long n = v.cast<long long>();
+    if (n < 2 || n > (1LL << 30)) throw Error(what + " must be 2 to 2^30 samples, got " + std::to_string(n));
+    return int(n);
+}
+
+// size=(width, height), or false for None.
+bool size_arg(const py::object& size, const char* what, int& width, int& height) {
+    if (size.is_none()) return false;
+    if (!py::isinstance<py::sequence>(size) || py::isinstance<py::str>(size) || py::len(size) != 2)
+        throw Error(std::string(what) + ": size must be (width, height), got " + std::string(py::str(py::repr(size))));
+    const auto s = size.cast<py::sequence>();
+    width = int_arg(s[0], std::string(what) + ": size width");
+    height = int_arg(s[1], std::string(what) + ": size height");
+    return true;
+}
+
+py::object with_report(Image out, const ResizeReport& report, bool return_report) {
+    if (return_report) return py::make_tuple(std::move(out), report);
+    return py::cast(std::move(out));
+}
+
+py::object resize_image(const py::object& img_in, const py::object& scale, const py::object& size, int threads,
+                        bool return_report) {
+    const Image& img = image_arg(img_in, "resize");
+    ResampleOptions opt;
+    opt.threads = threads;
+    int width = 0, height = 0;
+    const bool sized = size_arg(size, "resize", width, height);
+    if (sized == !scale.is_none())
+        throw Error("resize: give either scale or size=(width, height), " + std::string(sized ? "not both" : "got neither"));
+    double sx = 0, sy = 0;
+    if (!sized) {
+        if (py::isinstance<py::sequence>(scale) && !py::isinstance<py::str>(scale)) {
+            if (py::len(scale) != 2)
+                throw Error("resize: scale must be a number or (sx, sy), got " + std::string(py::str(py::repr(scale))));
+            sx = real_arg(scale.cast<py::sequence>()[0], "resize: scale sx");
+            sy = real_arg(scale.cast<py::sequence>()[1], "resize: scale sy");
+        } else {
+            sx = sy = real_arg(scale, "resize: scale");
+        }
+    }
+    ResizeReport report;
+    Image out;
+    {
+        py::gil_scoped_release release;
+        out = sized ? resize_to(img, width, height, opt, &report) : resize(img, sx, sy, opt, &report);
+    }
+    return with_report(std::move(out), report, return_report);
+}
+
+py::object warp_bixels_image(const py::object& img_in, const py::object& transform, const py::object& size,
+                             int threads, bool return_report) {
+    const Image& img = image_arg(img_in, "warp_bixels");
+    const Transform t = to_transform(transform);
+    int width = t.field_width ? t.field_width : img.width(), height = t.field_width ? t.field_height : img.height();
+    if (size_arg(size, "warp_bixels", width, height) && t.field_width &&
+        (width != t.field_width || height != t.field_height))
+        throw Error("warp_bixels: the displacement field is " + std::to_string(t.field_width) + " x " +
+                    std::to_string(t.field_height) + " samples, so size must be (" + std::to_string(t.field_width) +
+                    ", " + std::to_string(t.field_height) + "), got (" + std::to_string(width) + ", " +
+                    std::to_string(height) + ")");
+    ResampleOptions opt;
+    opt.threads = threads;
+    ResizeReport report;
+    Image out;
+    {
+        py::gil_scoped_release release;  // a callable transform takes the GIL back while it runs
+        out = warp_bixels(img, *t.inverse, t.forward.get(), width, height, opt, &report);
+    }
+    return with_report(std::move(out), report, return_report);
+}
+
+const char* kReportDoc = R"doc(
+What resizing or warping a bixel image did. raster: the RasterReport of rasterising the
+mapped boundaries into the new codes, whose fields (tiles_used, junctions, cut_edges,
+merged_pieces, dropped_loops, uncut_polylines, max_distance: the largest deviation of the
+new boundaries from the mapped old ones, in new samples) read here directly too. source_points, source_junctions: the
+source's boundary points and junctions. merged_points: source points that fell into a new
+tile already holding one (the rasteriser keeps one point per tile). vanished_regions:
+source regions (connected components of samples over intact sample edges) that no new
+sample falls in; dropped_regions of them were islands inside one other region, whose
+boundaries (dropped_segments source segments) were dropped. averaged_samples: new samples
+averaged over their footprint (where the map shrinks); region_limited_samples: those whose
+footprint reached into another region, which was left out of the average.
+unmapped_points: boundary points the map could not take, left out. max_inverse_residual:
+with only an inverse transform, the largest |inverse(q) - p| of the boundary points placed
+by Newton's method, in source samples.
+)doc";
+
+}  // namespace
+
+void bind_resize(py::module_& m) {
+    py::class_<ResizeReport>(m, "ResizeReport", kReportDoc)
+        .def_readonly("raster", &ResizeReport::raster)
+        // The rasteriser's counts also read directly, as on a RasterReport.
+        .def_property_readonly("tiles_used", [](const ResizeReport& r) { return r.raster.tiles_used; })
+        .def_property_readonly("junctions", [](const ResizeReport& r) { return r.raster.junctions; })
+        .def_property_readonly("cut_edges", [](const ResizeReport& r) { return r.raster.cut_edges; })
+        .def_property_readonly("merged_pieces", [](const ResizeReport& r) { return r.raster.merged_pieces; })
+        .def_property_readonly("dropped_loops", [](const ResizeReport& r) { return r.raster.dropped_loops; })
+        .def_property_readonly("uncut_polylines", [](const ResizeReport& r) { return r.raster.uncut_polylines; })
+        .def_property_readonly("max_distance", [](const ResizeReport& r) { return r.raster.max_distance; })
+        .def_readonly("source_points", &ResizeReport::source_points)
+        .def_readonly("source_junctions", &ResizeReport::source_junctions)
+        .def_readonly("merged_points", &ResizeReport::merged_points)
+        .def_readonly("vanished_regions", &ResizeReport::vanished_regions)
+        .def_readonly("dropped_regions", &ResizeReport::dropped_regions)
+        .def_readonly("dropped_segments", &ResizeReport::dropped_segments)
+        .def_readonly("averaged_samples", &ResizeReport::averaged_samples)
+        .def_readonly("region_limited_samples", &ResizeReport::region_limited_samples)
+        .def_readonly("unmapped_points", &ResizeReport::unmapped_points)
+        .def_readonly("max_inverse_residual", &ResizeReport::max_inverse_residual)
+        .def("as_dict",
+             [](const ResizeReport& r) {
+                 py::dict d;
+                 d["raster"] = py::cast(r.raster).attr("as_dict")();
+                 d["source_points"] = r.source_points;
+                 d["source_junctions"] = r.source_junctions;
+                 d["merged_points"] = r.merged_points;
+                 d["vanished_regions"] = r.vanished_regions;
+                 d["dropped_regions"] = r.dropped_regions;
+                 d["dropped_segments"] = r.dropped_segments;
+                 d["averaged_samples"] = r.averaged_samples;
+                 d["region_limited_samples"] = r.region_limited_samples;
+                 d["unmapped_points"] = r.unmapped_points;
+                 d["max_inverse_residual"] = r.max_inverse_residual;
+                 return d;
+             },
+             "The report's fields as a dict (raster as a dict too).")
+        .def("__repr__", [](const ResizeReport& r) {
+            return "<ResizeReport tiles_used=" + std::to_string(r.raster.tiles_used) +
+                   " merged_points=" + std::to_string(r.merged_points) +
+                   " dropped_regions=" + std::to_string(r.dropped_regions) +
+                   " averaged_samples=" + std::to_string(r.averaged_samples) +
+                   " max_distance=" + std::to_string(r.raster.max_distance) + ">";
+        });
+
+    m.def("resize", &resize_image, py::arg("img"), py::arg("scale") = py::none(), py::kw_only(),
+          py::arg("size") = py::none(), py::arg("threads") = 0, py::arg("return_report") = false, R"doc(
+A BixelImage on a new sample grid (paper section 4.2): scale (a number, or (sx, sy)) gives
+round(W * sx) x round(H * sy) samples, halves up; size=(width, height) gives that grid.
+New sample X sits at source (X + 0.5) / s - 0.5 on each axis, as OpenImageIO's resize.
+Enlarging evaluates the source there, region by region; reducing averages each new
+sample's footprint on its own side of the boundaries only. The boundaries are mapped to the
+new grid and rasterised again; islands too small for it are dropped. return_report=True
+returns (BixelImage, ResizeReport). threads: 0 = all cores.
+)doc");
+
+    m.def("warp_bixels", &warp_bixels_image, py::arg("img"), py::arg("transform"), py::arg("size") = py::none(),
+          py::arg("threads") = 0, py::arg("return_report") = false, R"doc(
+The bixel image resampled through a transform into a new BixelImage of size=(width,
+height) samples (default: a displacement field's size, else the source's). transform: a
+(2, 3) affine matrix source -> destination, a callable f(x, y) -> (xs, ys) taking
+destination coordinates to source ones, or an (H, W, 2) displacement field at the
+destination samples (source = p + field(p)). Samples: the source evaluated at the inverse-
+mapped position where the map enlarges, its region-aware footprint average where it
+shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
+given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
+and rasterised again. return_report=True returns (BixelImage, ResizeReport).
+)doc");
+}
 
 }  // namespace bixels::python
