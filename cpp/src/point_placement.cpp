@@ -1,9 +1,13 @@
 #include "point_placement.hpp"
 
+#include <algorithm>
+#include <atomic>
+#include <cmath>
 #include <limits>
-#include <unordered_map>
+#include <thread>
 
 #include "bixels/code.hpp"
+#include "bixels/parallel.hpp"
 
 namespace bixels::raster {
 
@@ -171,41 +175,45 @@ namespace {
 // Second pass over the free points: a point chosen on a curve lets the chords to its
 // neighbours cut inside the curve; moving it a grid step or two, judged by the largest
 // distance between input and stored boundary around the tile, balances the two.
+//
+// Tiles are visited in row-major order, each seeing the moves already made before it (a
+// Gauss-Seidel sweep). A tile's cost reads the points of tiles at most 2 steps away
+// (Manhattan), so tile rows can be refined concurrently as a wavefront: a row's tile at
+// column x waits until the row above has passed column x + 1. The result is the same as a
+// single thread's.
 class PointRefiner {
 public:
     PointRefiner(int width, int height, std::vector<std::uint8_t>& codes, const std::vector<TilePieces>& tiles,
                  const std::vector<std::size_t>& order, const std::vector<Piece>& pieces,
                  const std::vector<PiecePoint>& points)
         : w_(width), h_(height), codes_(codes), tiles_(tiles), order_(order), pieces_(pieces), points_(points) {
-        for (std::size_t k = 0; k < tiles_.size(); ++k) index_[tiles_[k].tile] = k;
+        // tiles_ is sorted by tile, so each tile row is one range of it.
+        row_begin_.assign(std::size_t(h_ - 1) + 1, 0);
+        for (const TilePieces& t : tiles_) ++row_begin_[std::size_t(t.tile / (w_ - 1)) + 1];
+        for (std::size_t y = 0; y + 1 < row_begin_.size(); ++y) row_begin_[y + 1] += row_begin_[y];
     }
 
-    void run(int sweeps) {
-        for (int sweep = 0; sweep < sweeps; ++sweep)
-            for (const TilePieces& t : tiles_) {
-                if (!t.free || t.end - t.begin > kMaxPieces) continue;  // curves, not tangles
-                const int tx = int(t.tile % (w_ - 1)), ty = int(t.tile / (w_ - 1));
-                std::uint8_t& code = codes_[std::size_t(ty) * w_ + tx];
-                const int i0 = (code >> 3) & 7, j0 = code & 7;
-                const double now = cost(t, grid_point(tx, ty, i0, j0));
-                if (now <= kGoodEnough) continue;
-                double best = now - 1e-9;
-                int bi = i0, bj = j0;
-                for (int di = -2; di <= 2; ++di)
-                    for (int dj = -2; dj <= 2; ++dj) {
-                        const int ci = i0 + di, cj = j0 + dj;
-                        if ((!di && !dj) || ci < 0 || cj < 0 || ci > 7 || cj > 7) continue;
-                        const Point g = grid_point(tx, ty, ci, cj);
-                        if (distance_to_input(t.tile, g) > kMaxOffset) continue;  // stays on the curve
-                        const double c = cost(t, g);
-                        if (c < best) {
-                            best = c;
-                            bi = ci;
-                            bj = cj;
-                        }
-                    }
-                code = static_cast<std::uint8_t>((code & 0xC0) | (bi << 3) | bj);
-            }
+    void run(int sweeps, int threads) {
+        const std::size_t rows = std::size_t(h_ - 1);
+        const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(resolve_threads(threads), rows));
+        for (int sweep = 0; sweep < sweeps; ++sweep) {
+            // progress[y]: row y is done left of this column and has seen row y - 1 past it.
+            std::vector<std::atomic<int>> progress(rows);
+            for (auto& p : progress) p.store(-1, std::memory_order_relaxed);
+            parallel_for(0, workers, int(workers), 1, [&](std::size_t first, std::size_t last) {
+                // Worker w refines the rows y with y % workers == w; one given several
+                // takes them in row order, so it never waits on a row it has yet to do.
+                try {
+                    Scratch scratch;
+                    for (std::size_t y = 0; y < rows; ++y)
+                        if (y % workers >= first && y % workers < last) refine_row(y, progress, scratch);
+                } catch (...) {
+                    // Let the other workers run out rather than wait for ever; parallel_for rethrows.
+                    for (auto& p : progress) p.store(kRowDone, std::memory_order_release);
+                    throw;
+                }
+            });
+        }
     }
 
 private:
@@ -213,6 +221,31 @@ private:
     static constexpr double kMaxOffset = 0.1;
     static constexpr std::size_t kMaxPieces = 3;
     static constexpr double kStep = 1.0 / 16.0;
+    static constexpr int kRowDone = std::numeric_limits<int>::max();
+    static constexpr double kInf = std::numeric_limits<double>::infinity();
+
+    using Segment = std::pair<Point, Point>;
+
+    // A cut side of the tile being refined: where its stored segment goes, and (when it
+    // leads to a tile rather than out of the grid) that tile's input and stored boundary.
+    struct Side {
+        Point to;                      // the far end of the stored segment, or of the exit
+        bool exit;                     // an exit at the grid's edge, moving with the point
+        int exit_axis;                 // exits: 0 keeps x (top, bottom), 1 keeps y (left, right)
+        std::vector<Segment> input;    // the across tile's input segments
+        std::vector<Point> samples;    // points along them, kStep apart
+        std::vector<double> fixed2;    // per sample: squared distance to the across tile's
+                                       // stored segments that do not end at the moving point
+    };
+
+    // Buffers for one tile, reused from tile to tile.
+    struct Scratch {
+        std::vector<Segment> input;   // the tile's own input segments
+        std::vector<Point> samples;   // points along them
+        Side sides[4];
+        int side_count = 0;
+        std::vector<Segment> across_stored;
+    };
 
     int w_, h_;
     std::vector<std::uint8_t>& codes_;
@@ -220,47 +253,43 @@ private:
     const std::vector<std::size_t>& order_;
     const std::vector<Piece>& pieces_;
     const std::vector<PiecePoint>& points_;
-    std::unordered_map<long long, std::size_t> index_;
+    std::vector<std::size_t> row_begin_;
 
-    bool cut_h(int x, int y) const { return !(codes_[std::size_t(y) * w_ + x] & Code::kHIntact); }
-    bool cut_v(int x, int y) const { return !(codes_[std::size_t(y) * w_ + x] & Code::kVIntact); }
-
-    Point point_of(long long tile, long long moved, Point g) const {
-        if (tile == moved) return g;
-        const int tx = int(tile % (w_ - 1)), ty = int(tile / (w_ - 1));
-        const Code c(codes_[std::size_t(ty) * w_ + tx]);
+    std::uint8_t code_at(int x, int y) const { return codes_[std::size_t(y) * w_ + x]; }
+    bool cut_h(int x, int y) const { return !(code_at(x, y) & Code::kHIntact); }
+    bool cut_v(int x, int y) const { return !(code_at(x, y) & Code::kVIntact); }
+    Point point_of(int tx, int ty) const {
+        const Code c(code_at(tx, ty));
         return {tx + c.xp(), ty + c.yp()};
     }
 
-    // The stored segments of a tile, with tile `moved` holding point g; each with the tile
-    // across its side (-1 for exits).
-    void stored(long long tile, long long moved, Point g, std::vector<std::pair<Point, Point>>& segs,
-                std::vector<long long>* across) const {
-        segs.clear();
-        if (across) across->clear();
-        const int tx = int(tile % (w_ - 1)), ty = int(tile / (w_ - 1));
-        const Point p = point_of(tile, moved, g);
-        auto add = [&](Point q, long long other) {
-            segs.emplace_back(p, q);
-            if (across) across->push_back(other);
-        };
-        const long long tiles_x = w_ - 1;
-        if (cut_h(tx, ty)) ty > 0 ? add(point_of(tile - tiles_x, moved, g), tile - tiles_x) : add({p.x, 0.0}, -1);
-        if (cut_v(tx + 1, ty))
-            tx + 1 < w_ - 1 ? add(point_of(tile + 1, moved, g), tile + 1) : add({double(tx + 1), p.y}, -1);
-        if (cut_h(tx, ty + 1))
-            ty + 1 < h_ - 1 ? add(point_of(tile + tiles_x, moved, g), tile + tiles_x) : add({p.x, double(ty + 1)}, -1);
-        if (cut_v(tx, ty)) tx > 0 ? add(point_of(tile - 1, moved, g), tile - 1) : add({0.0, p.y}, -1);
+    static void wait_until_past(const std::atomic<int>& row_progress, int column) {
+        while (row_progress.load(std::memory_order_acquire) <= column) std::this_thread::yield();
     }
 
-    template <class F>
-    void each_input_segment(long long tile, F&& f) const {
-        auto it = index_.find(tile);
-        if (it == index_.end()) return;
-        const TilePieces& t = tiles_[it->second];
-        for (std::size_t k = t.begin; k < t.end; ++k) {
+    void refine_row(std::size_t y, std::vector<std::atomic<int>>& progress, Scratch& scratch) {
+        static const std::atomic<int> kAbove{kRowDone};
+        const std::atomic<int>& above = y > 0 ? progress[y - 1] : kAbove;
+        for (std::size_t k = row_begin_[y]; k < row_begin_[y + 1]; ++k) {
+            const TilePieces& t = tiles_[k];
+            if (!t.free || t.end - t.begin > kMaxPieces) continue;  // curves, not tangles
+            const int tx = int(t.tile % (w_ - 1));
+            wait_until_past(above, tx + 1);
+            progress[y].store(tx, std::memory_order_release);
+            refine_tile(t, scratch);
+        }
+        wait_until_past(above, kRowDone - 1);
+        progress[y].store(kRowDone, std::memory_order_release);
+    }
+
+    // The tile's input segments, appended to segs.
+    void input_of(long long tile, std::vector<Segment>& segs) const {
+        auto it = std::lower_bound(tiles_.begin(), tiles_.end(), tile,
+                                   [](const TilePieces& t, long long v) { return t.tile < v; });
+        if (it == tiles_.end() || it->tile != tile) return;
+        for (std::size_t k = it->begin; k < it->end; ++k) {
             const Piece& pc = pieces_[order_[k]];
-            for (std::size_t m = pc.begin; m + 1 < pc.end; ++m) f(points_[m].p, points_[m + 1].p);
+            for (std::size_t m = pc.begin; m + 1 < pc.end; ++m) segs.emplace_back(points_[m].p, points_[m + 1].p);
         }
     }
 
@@ -270,47 +299,136 @@ private:
         for (int k = 0; k <= n; ++k) f(lerp(a, b, double(k) / n));
     }
 
-    double distance_to_input(long long tile, Point p) const {
-        double d2 = std::numeric_limits<double>::infinity();
-        each_input_segment(tile, [&](Point a, Point b) { d2 = std::min(d2, dist2_to_segment(p, a, b)); });
-        return std::sqrt(d2);
+    static void sample(const std::vector<Segment>& segs, std::vector<Point>& out) {
+        out.clear();
+        for (const Segment& s : segs) along(s.first, s.second, [&](Point p) { out.push_back(p); });
     }
 
-    // Input pieces of a tile against its stored segments: the largest distance.
-    double input_to_stored(long long tile, const std::vector<std::pair<Point, Point>>& segs) const {
-        double worst = 0;
-        each_input_segment(tile, [&](Point a, Point b) {
-            along(a, b, [&](Point p) {
-                double d2 = std::numeric_limits<double>::infinity();
-                for (const auto& s : segs) d2 = std::min(d2, dist2_to_segment(p, s.first, s.second));
-                worst = std::max(worst, d2);
-            });
-        });
-        return std::sqrt(worst);
+    // min(d2, squared distance from p to the nearest of segs); stops once at most floor2.
+    static double nearest2(Point p, const std::vector<Segment>& segs, double d2, double floor2 = -1) {
+        for (const Segment& s : segs) {
+            if (d2 <= floor2) break;
+            d2 = std::min(d2, dist2_to_segment(p, s.first, s.second));
+        }
+        return d2;
     }
 
-    double cost(const TilePieces& t, Point g) const {
-        std::vector<std::pair<Point, Point>> segs, other;
-        std::vector<long long> across;
-        stored(t.tile, t.tile, g, segs, &across);
-        double worst = input_to_stored(t.tile, segs);
-        for (std::size_t k = 0; k < segs.size(); ++k) {
-            // The stored segment against the input on both its tiles.
-            double worst2 = 0;
-            along(segs[k].first, segs[k].second, [&](Point p) {
-                double d2 = std::numeric_limits<double>::infinity();
-                auto near = [&](Point a, Point b) { d2 = std::min(d2, dist2_to_segment(p, a, b)); };
-                each_input_segment(t.tile, near);
-                if (across[k] >= 0) each_input_segment(across[k], near);
-                worst2 = std::max(worst2, d2);
-            });
-            worst = std::max(worst, std::sqrt(worst2));
-            if (across[k] >= 0) {
-                stored(across[k], t.tile, g, other, nullptr);
-                worst = std::max(worst, input_to_stored(across[k], other));
+    // Gathers what the tile's cost needs and does not change while its point moves: its
+    // input and its neighbours', their sample points, and the neighbours' distances to
+    // their other stored segments.
+    void prepare(long long tile, Scratch& sc) const {
+        const int tx = int(tile % (w_ - 1)), ty = int(tile / (w_ - 1));
+        const long long tiles_x = w_ - 1;
+        sc.input.clear();
+        input_of(tile, sc.input);
+        sample(sc.input, sc.samples);
+        sc.side_count = 0;
+        auto add_tile = [&](int nx, int ny) {
+            Side& s = sc.sides[sc.side_count++];
+            s.to = point_of(nx, ny);
+            s.exit = false;
+            s.input.clear();
+            input_of(static_cast<long long>(ny) * tiles_x + nx, s.input);
+            sample(s.input, s.samples);
+            stored_except(nx, ny, tx, ty, sc.across_stored);
+            s.fixed2.resize(s.samples.size());
+            for (std::size_t i = 0; i < s.samples.size(); ++i) s.fixed2[i] = nearest2(s.samples[i], sc.across_stored, kInf);
+        };
+        auto add_exit = [&](Point to, int axis) {
+            Side& s = sc.sides[sc.side_count++];
+            s.to = to;
+            s.exit = true;
+            s.exit_axis = axis;
+        };
+        if (cut_h(tx, ty)) ty > 0 ? add_tile(tx, ty - 1) : add_exit({0.0, 0.0}, 0);
+        if (cut_v(tx + 1, ty)) tx + 1 < w_ - 1 ? add_tile(tx + 1, ty) : add_exit({double(tx + 1), 0.0}, 1);
+        if (cut_h(tx, ty + 1)) ty + 1 < h_ - 1 ? add_tile(tx, ty + 1) : add_exit({0.0, double(ty + 1)}, 0);
+        if (cut_v(tx, ty)) tx > 0 ? add_tile(tx - 1, ty) : add_exit({0.0, 0.0}, 1);
+    }
+
+    // The stored segments of tile (tx, ty) other than the one to tile (skip_x, skip_y).
+    void stored_except(int tx, int ty, int skip_x, int skip_y, std::vector<Segment>& segs) const {
+        segs.clear();
+        const Point p = point_of(tx, ty);
+        auto add = [&](int nx, int ny) {
+            if (nx != skip_x || ny != skip_y) segs.emplace_back(p, point_of(nx, ny));
+        };
+        auto exit = [&](Point to) { segs.emplace_back(p, to); };
+        if (cut_h(tx, ty)) ty > 0 ? add(tx, ty - 1) : exit({p.x, 0.0});
+        if (cut_v(tx + 1, ty)) tx + 1 < w_ - 1 ? add(tx + 1, ty) : exit({double(tx + 1), p.y});
+        if (cut_h(tx, ty + 1)) ty + 1 < h_ - 1 ? add(tx, ty + 1) : exit({p.x, double(ty + 1)});
+        if (cut_v(tx, ty)) tx > 0 ? add(tx - 1, ty) : exit({0.0, p.y});
+    }
+
+    // The far end of side s's stored segment with the tile's point at g.
+    static Point far_end(const Side& s, Point g) {
+        if (!s.exit) return s.to;
+        return s.exit_axis == 0 ? Point{g.x, s.to.y} : Point{s.to.x, g.y};
+    }
+
+    // The largest distance between input and stored boundary around the tile with its
+    // point at g: its input against its stored segments, each stored segment against the
+    // input on both its tiles, and each neighbour's input against its stored segments.
+    // Stops early once that reaches `limit`, returning a value at least `limit`.
+    double cost(const Scratch& sc, Point g, double limit) const {
+        double worst2 = 0;
+        // Takes in one more squared distance; true once the largest reaches the limit.
+        auto reached = [&](double d2) {
+            if (!(d2 > worst2)) return false;
+            worst2 = d2;
+            return std::sqrt(worst2) >= limit;
+        };
+        // Cheapest first: the neighbours' input, then the tile's own, then the stored segments.
+        for (int k = 0; k < sc.side_count; ++k) {
+            const Side& s = sc.sides[k];
+            if (s.exit) continue;
+            for (std::size_t i = 0; i < s.samples.size(); ++i)
+                if (reached(std::min(s.fixed2[i], dist2_to_segment(s.samples[i], s.to, g)))) return std::sqrt(worst2);
+        }
+        for (const Point& p : sc.samples) {
+            double d2 = kInf;
+            for (int k = 0; k < sc.side_count && d2 > worst2; ++k)
+                d2 = std::min(d2, dist2_to_segment(p, g, far_end(sc.sides[k], g)));
+            if (reached(d2)) return std::sqrt(worst2);
+        }
+        for (int k = 0; k < sc.side_count; ++k) {
+            const Side& s = sc.sides[k];
+            const Point to = far_end(s, g);
+            const int n = std::max(1, static_cast<int>(std::ceil(dist(g, to) / kStep)));
+            for (int m = 0; m <= n; ++m) {
+                const Point p = lerp(g, to, double(m) / n);
+                // A point no farther than the largest so far cannot change it.
+                double d2 = nearest2(p, sc.input, kInf, worst2);
+                if (!s.exit) d2 = nearest2(p, s.input, d2, worst2);
+                if (reached(d2)) return std::sqrt(worst2);
             }
         }
-        return worst;
+        return std::sqrt(worst2);
+    }
+
+    void refine_tile(const TilePieces& t, Scratch& sc) {
+        const int tx = int(t.tile % (w_ - 1)), ty = int(t.tile / (w_ - 1));
+        std::uint8_t& code = codes_[std::size_t(ty) * w_ + tx];
+        const int i0 = (code >> 3) & 7, j0 = code & 7;
+        prepare(t.tile, sc);
+        const double now = cost(sc, grid_point(tx, ty, i0, j0), kInf);
+        if (now <= kGoodEnough) return;
+        double best = now - 1e-9;
+        int bi = i0, bj = j0;
+        for (int di = -2; di <= 2; ++di)
+            for (int dj = -2; dj <= 2; ++dj) {
+                const int ci = i0 + di, cj = j0 + dj;
+                if ((!di && !dj) || ci < 0 || cj < 0 || ci > 7 || cj > 7) continue;
+                const Point g = grid_point(tx, ty, ci, cj);
+                if (std::sqrt(nearest2(g, sc.input, kInf)) > kMaxOffset) continue;  // stays on the curve
+                const double c = cost(sc, g, best);
+                if (c < best) {
+                    best = c;
+                    bi = ci;
+                    bj = cj;
+                }
+            }
+        code = static_cast<std::uint8_t>((code & 0xC0) | (bi << 3) | bj);
     }
 };
 
@@ -318,8 +436,8 @@ private:
 
 void refine_points(int width, int height, std::vector<std::uint8_t>& codes, const std::vector<TilePieces>& tiles,
                    const std::vector<std::size_t>& order, const std::vector<Piece>& pieces,
-                   const std::vector<PiecePoint>& points, int sweeps) {
-    PointRefiner(width, height, codes, tiles, order, pieces, points).run(sweeps);
+                   const std::vector<PiecePoint>& points, int sweeps, int threads) {
+    PointRefiner(width, height, codes, tiles, order, pieces, points).run(sweeps, threads);
 }
 
 }  // namespace bixels::raster

@@ -3,10 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <mutex>
 #include <string>
 
 #include "bixels/code.hpp"
 #include "bixels/error.hpp"
+#include "bixels/parallel.hpp"
 #include "point_placement.hpp"
 
 namespace bixels {
@@ -308,8 +310,15 @@ public:
         return used ? double(items_.size()) / double(used) : 0.0;
     }
 
-    // Distance from p to the nearest segment, searching rings of tiles outwards.
-    double nearest(Point p) const {
+    // Squared distance from p to the nearest segment, searching rings of tiles outwards;
+    // stops as soon as it is known to be at most floor2 (returning a value at most floor2).
+    // hint: a segment to try first (the one nearest the previous point, usually near this
+    // one too), updated to the nearest found.
+    double nearest2(Point p, double floor2, std::size_t& hint) const {
+        if (hint < segs_.size()) {
+            const double d2 = dist2_to_segment(p, segs_[hint].first, segs_[hint].second);
+            if (d2 <= floor2) return d2;
+        }
         const int cx = std::clamp(static_cast<int>(std::floor(p.x)), 0, tx_ - 1);
         const int cy = std::clamp(static_cast<int>(std::floor(p.y)), 0, ty_ - 1);
         double best2 = std::numeric_limits<double>::infinity();
@@ -322,34 +331,47 @@ public:
                     const std::size_t c = std::size_t(y) * tx_ + x;
                     for (std::size_t k = start_[c]; k < start_[c + 1]; ++k) {
                         const auto& s = segs_[items_[k]];
-                        best2 = std::min(best2, dist2_to_segment(p, s.first, s.second));
+                        const double d2 = dist2_to_segment(p, s.first, s.second);
+                        if (d2 < best2) {
+                            best2 = d2;
+                            hint = items_[k];
+                        }
                     }
+                    if (best2 <= floor2) return best2;
                 }
             // Segments not yet seen lie in tiles at least r away.
             if (best2 <= double(r) * r) break;
         }
-        return std::sqrt(best2);
+        return best2;
     }
 
     // Largest distance from points along this index's segments to the other index.
     // Points at most kDistanceStep apart, or fewer on enormous or tangled inputs, so that
     // the work (points, each against the other's segments in the 3 x 3 tiles around it)
-    // stays within kMaxDistanceWork.
-    double farthest_from(const SegmentIndex& other) const {
+    // stays within kMaxDistanceWork. Split over threads: a largest value is the same
+    // whatever the order, and a point nearer than the largest so far needs no exact distance.
+    double farthest_from(const SegmentIndex& other, int threads) const {
         double length = 0;
         for (const auto& s : segs_) length += dist(s.first, s.second);
         const double per_point = 9.0 * other.load() + 1.0;
         const double step = std::max(kDistanceStep, length * per_point / kMaxDistanceWork);
-        double worst = 0;
-        for (std::size_t i = 0; i < segs_.size(); ++i) {
-            const auto& s = segs_[i];
-            const int n = std::max(1, static_cast<int>(std::ceil(dist(s.first, s.second) / step)));
-            // A segment's end is the next one's start, mostly: measured there, once.
-            const bool shared_end = i + 1 < segs_.size() && segs_[i + 1].first == s.second;
-            for (int k = 0; k <= n - shared_end; ++k)
-                worst = std::max(worst, other.nearest(lerp(s.first, s.second, double(k) / n)));
-        }
-        return worst;
+        double worst2 = 0;
+        std::mutex worst_lock;
+        parallel_for(0, segs_.size(), threads, 4096, [&](std::size_t first, std::size_t last) {
+            double local2 = 0;
+            std::size_t hint = other.segs_.size();
+            for (std::size_t i = first; i < last; ++i) {
+                const auto& s = segs_[i];
+                const int n = std::max(1, static_cast<int>(std::ceil(dist(s.first, s.second) / step)));
+                // A segment's end is the next one's start, mostly: measured there, once.
+                const bool shared_end = i + 1 < segs_.size() && segs_[i + 1].first == s.second;
+                for (int k = 0; k <= n - shared_end; ++k)
+                    local2 = std::max(local2, other.nearest2(lerp(s.first, s.second, double(k) / n), local2, hint));
+            }
+            std::lock_guard<std::mutex> hold(worst_lock);
+            worst2 = std::max(worst2, local2);
+        });
+        return std::sqrt(worst2);
     }
 
 private:
@@ -360,7 +382,8 @@ private:
 
 // The report's tile counts, and its distance between the stored segments and the input.
 void measure(const std::vector<std::uint8_t>& codes, int width, int height, const std::vector<Piece>& pieces,
-             const std::vector<PiecePoint>& points, const std::vector<std::size_t>& order, RasterReport& report) {
+             const std::vector<PiecePoint>& points, const std::vector<std::size_t>& order, int threads,
+             RasterReport& report) {
     const int tiles_x = width - 1, tiles_y = height - 1;
     auto at = [&](int x, int y) { return codes[std::size_t(y) * width + x]; };
     auto h_cut = [&](int x, int y) { return !(at(x, y) & Code::kHIntact); };
@@ -410,7 +433,8 @@ void measure(const std::vector<std::uint8_t>& codes, int width, int height, cons
     const SegmentIndex stored_index(tiles_x, tiles_y, std::move(stored), stored_a, stored_b);
     const SegmentIndex input_index(tiles_x, tiles_y, std::move(input), input_tile, input_tile);
     if (!stored_index.empty() && !input_index.empty())
-        report.max_distance = std::max(input_index.farthest_from(stored_index), stored_index.farthest_from(input_index));
+        report.max_distance =
+            std::max(input_index.farthest_from(stored_index, threads), stored_index.farthest_from(input_index, threads));
 }
 
 }  // namespace
@@ -491,9 +515,9 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
         at(tx, ty) = static_cast<std::uint8_t>((at(tx, ty) & 0xC0) | (i << 3) | j);
         tiles.push_back({tile, begin, k, free});
     }
-    refine_points(width, height, codes, tiles, order, walker.pieces, walker.points, 2);
+    refine_points(width, height, codes, tiles, order, walker.pieces, walker.points, 2, options.threads);
 
-    measure(codes, width, height, walker.pieces, walker.points, order, report);
+    measure(codes, width, height, walker.pieces, walker.points, order, options.threads, report);
     return out;
 }
 

@@ -35,6 +35,8 @@ namespace bixels {
 struct RasterizeOptions {
     // Vertices turning by more than this (radians) are corners: the tile keeps them.
     double corner_angle = 0.5235987755982988;  // 30 degrees
+    // Threads to work on (0: all cores); the output is the same for any number.
+    int threads = 0;
 };
 
 struct RasterReport {
