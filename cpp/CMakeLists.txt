@@ -1,12 +1,29 @@
 # The bixels C++ library: one concept per file under src/, its API under include/bixels/.
 file(GLOB bixels_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
-# The SVG boundary reader (svg_reader.hpp) needs SVG++ (header-only, with Boost) and libxml2.
+# The SVG boundary reader (svg_reader.hpp) needs SVG++ (header-only, with Boost) and libxml2:
+# optional for C++-only builds, required with the Python module.
 find_package(LibXml2 QUIET)
 find_package(Boost CONFIG QUIET)
 find_path(SVGPP_INCLUDE_DIR svgpp/svgpp.hpp)
 if(LibXml2_FOUND AND Boost_FOUND AND SVGPP_INCLUDE_DIR)
   set(BIXELS_SVG_READER ON)
   message(STATUS "bixels: building the SVG boundary reader (SVG++ in ${SVGPP_INCLUDE_DIR}, libxml2)")
+elseif(BIXELS_PYTHON)
+  # bixels.svg reads SVG boundaries with this reader: the Python package cannot go without it.
+  set(missing)
+  if(NOT SVGPP_INCLUDE_DIR)
+    list(APPEND missing "SVG++ (libsvgpp-dev)")
+  endif()
+  if(NOT Boost_FOUND)
+    list(APPEND missing "Boost (libboost-dev)")
+  endif()
+  if(NOT LibXml2_FOUND)
+    list(APPEND missing "libxml2 (libxml2-dev)")
+  endif()
+  list(JOIN missing ", " missing)
+  message(FATAL_ERROR "bixels: the Python module reads SVG boundaries with the C++ SVG reader, which "
+    "needs SVG++, Boost and libxml2; not found: ${missing}. On Debian or Ubuntu: "
+    "apt-get install libsvgpp-dev libboost-dev libxml2-dev")
 else()
   set(BIXELS_SVG_READER OFF)
   list(FILTER bixels_sources EXCLUDE REGEX "/svg_reader\\.cpp$")

@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Builds the libFuzzer harnesses of tests/fuzz with clang, AddressSanitizer and
-# UndefinedBehaviorSanitizer, and runs each, and the atheris harness of the SVG reader, for a
-# bounded time (default 60 s; by hand:
-# `bash scripts/fuzz.sh 3600`). Prints the executions each ran; an input that crashes a
+# UndefinedBehaviorSanitizer, and runs each for a bounded time (default 60 s; by hand:
+# `bash scripts/fuzz.sh 3600`). The SVG reader's two harnesses - libFuzzer on the C++ reader,
+# atheris on the same through Python - share one such time, half each. Prints the executions each ran; an input that crashes a
 # harness is saved under tests/fuzz/regressions/<harness>/ (replayed by the tests from then
 # on) and makes this script fail; under CI it is printed instead (see keep_crashes).
 set -euo pipefail
@@ -27,8 +27,10 @@ cmake --build "$build"
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+mkdir -p "$work/exr_read" "$work/evaluate_render" "$work/rasterize" "$work/svg"
+# The SVG harnesses start from the seed drawing and every SVG that once broke the reader.
+cp tests/fuzz/seeds/svg/*.svg tests/fuzz/regressions/svg/*.svg "$work/svg/"
 # The EXR reader starts from valid files: every compression, HALF and FLOAT, with codes.
-mkdir -p "$work/exr_read" "$work/evaluate_render" "$work/rasterize"
 .venv/bin/python - "$work/exr_read" <<'PY'
 import sys
 import numpy as np
@@ -56,36 +58,40 @@ keep_crashes() {  # harness, folder of crashing inputs, file suffix
 }
 
 status=0
-for name in exr_read evaluate_render rasterize; do
+svg_seconds=$(( (seconds + 1) / 2 ))
+# harness, corpus folder, regressions folder, crash file suffix, seconds
+for run in "exr_read exr_read exr_read - $seconds" "evaluate_render evaluate_render evaluate_render - $seconds" \
+           "rasterize rasterize rasterize - $seconds" "svg_read svg svg .svg $svg_seconds"; do
+  read -r name corpus regressions suffix time <<<"$run"
+  if [ "$suffix" = - ]; then suffix=""; fi
   crashes="$work/crashes-$name/"
   mkdir -p "$crashes"
   log="$work/$name.log"
-  TMPDIR="$work" "$build/tests/fuzz/fuzz_$name" -max_total_time="$seconds" -timeout=10 \
-    -rss_limit_mb=2048 -artifact_prefix="$crashes" -print_final_stats=1 "$work/$name" >"$log" 2>&1 || true
+  TMPDIR="$work" "$build/tests/fuzz/fuzz_$name" -max_total_time="$time" -timeout=10 \
+    -rss_limit_mb=2048 -artifact_prefix="$crashes" -print_final_stats=1 "$work/$corpus" >"$log" 2>&1 || true
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   found=$(find "$crashes" -type f | wc -l)
-  echo "fuzz $name: $runs executions in ${seconds} s, $found crashes"
+  echo "fuzz $name: $runs executions in ${time} s, $found crashes"
   if [ "$found" -gt 0 ]; then
     grep -E "ERROR|SUMMARY" "$log" | head -5
-    keep_crashes "$name" "$crashes" ""
+    keep_crashes "$regressions" "$crashes" "$suffix"
   fi
 done
-# The SVG-to-codes path is Python (svgelements) in front of the C++ rasteriser: atheris.
-mkdir -p "$work/svg" "$work/crashes-svg"
-cp tests/fuzz/seeds/svg/*.svg tests/fuzz/regressions/svg/*.svg "$work/svg/"
+# The same reader through Python, to codes (bixels.rasterize): the bindings' side, with atheris.
+mkdir -p "$work/crashes-svg"
 if .venv/bin/python -m pip install -q atheris 2>/dev/null; then
   log="$work/svg.log"
   (cd "$work" && TMPDIR="$work" "$root/.venv/bin/python" "$root/tests/fuzz/fuzz_svg.py" \
-      -max_total_time="$seconds" -timeout=30 -artifact_prefix="$work/crashes-svg/" \
+      -max_total_time="$svg_seconds" -timeout=30 -artifact_prefix="$work/crashes-svg/" \
       -print_final_stats=1 "$work/svg" >"$log" 2>&1) || true
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
   found=$(find "$work/crashes-svg" -type f | wc -l)
-  echo "fuzz svg: $runs executions in ${seconds} s, $found crashes"
+  echo "fuzz svg (python): $runs executions in ${svg_seconds} s, $found crashes"
   if [ "$found" -gt 0 ]; then
     grep -A3 "Uncaught" "$log" | head -8
     keep_crashes svg "$work/crashes-svg" .svg
   fi
 else
-  echo "fuzz svg: atheris could not be installed for this Python; skipped"
+  echo "fuzz svg (python): atheris could not be installed for this Python; skipped"
 fi
 exit $status

@@ -31,7 +31,7 @@ def refused(path, *words):
 # -- SVG ------------------------------------------------------------------------------------
 
 @pytest.mark.parametrize("text, words", [
-    ("", ["malformed SVG", "no element found"]),
+    ("", ["malformed SVG", "Document is empty"]),  # the XML parser's (libxml2's) own words
     ("  \n\t\n", ["malformed SVG"]),
     ("<html><path d='M 1 1 L 3 3'/></html>", ["not an SVG document"]),
     (SVG.format(""), ["no boundaries found"]),
@@ -172,3 +172,10 @@ def test_masks_of_odd_values_shapes_and_types_are_refused(bad, message):
 def test_make_with_a_label_map_of_the_wrong_type_names_it():
     with pytest.raises(bixels.BixelsError, match="label map must hold integers"):
         bixels.make(np.zeros((6, 8), np.float32), labels=labels().astype(float))
+
+
+def test_a_path_that_is_not_utf8_is_named_escaped(tmp_path):
+    # os.fsencode gives the byte 0xff back: the message must still reach Python.
+    path = str(tmp_path) + "/\udcffmissing.bxl"
+    with pytest.raises(bixels.BixelsFileError, match=r"\\xffmissing\.bxl"):
+        bixels.read(path)

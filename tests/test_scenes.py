@@ -148,6 +148,7 @@ def test_the_colours_jump_across_every_boundary_and_nowhere_else(name):
 
 
 def test_the_svg_holds_the_boundaries_in_pixel_units(tmp_path):
+    # svgelements (a test dependency only) is an SVG reader independent of bixels' own.
     import svgelements
 
     scene = scenes.scene("demo")

@@ -1,11 +1,12 @@
-// Reading boundaries from SVG drawings (bixels/svg_reader.hpp): the C++ twin of
-// python/bixels/svg.py, step for step: the same checks (with the same messages, naming the
-// element and its line), the same shapes and segments, the same flattening and limits.
+// Reading boundaries from SVG drawings (bixels/svg_reader.hpp): the one SVG reader, behind
+// bixels.svg in Python and bixel:boundaries in the OpenImageIO plugin. Checks come first,
+// with messages naming the element and its line; then shapes become segments, and segments
+// polylines flattened within kSvgChordTolerance, all under the header's work limits.
 //
 // Library: SVG++ (Debian libsvgpp-dev, header-only, Boost) over libxml2. SVG++ parses what
 // is tedious and easy to get subtly wrong by hand - path data, transform lists, lengths
 // with units, viewBox with preserveAspectRatio, basic shapes as path commands - and hands
-// us absolute path events; we keep only the flattening, which must match svg.py's exactly.
+// us absolute path events; we keep only the flattening.
 // librsvg was not an option: it renders, and gives no geometry.
 #include "bixels/svg_reader.hpp"
 
@@ -42,7 +43,7 @@ namespace {
 constexpr const char* kSvgNamespace = "http://www.w3.org/2000/svg";
 constexpr double kPi = 3.141592653589793;
 
-// ---- The XML document and the checks svg.py makes before interpreting it ---------------
+// ---- The XML document and the checks made before interpreting it -----------------------
 
 struct XmlDocument {
     std::unique_ptr<xmlParserCtxt, void (*)(xmlParserCtxtPtr)> context{xmlNewParserCtxt(), xmlFreeParserCtxt};
@@ -51,7 +52,7 @@ struct XmlDocument {
 
 std::string text_of(const xmlChar* s) { return s ? reinterpret_cast<const char*>(s) : ""; }
 
-// The value of an attribute, without or in the given namespace (svg.py reads those without).
+// The value of an attribute, without or in the given namespace.
 std::optional<std::string> attribute(const xmlNode* el, const char* name, const char* ns = nullptr) {
     xmlChar* value = ns ? xmlGetNsProp(el, reinterpret_cast<const xmlChar*>(name), reinterpret_cast<const xmlChar*>(ns))
                         : xmlGetNoNsProp(el, reinterpret_cast<const xmlChar*>(name));
@@ -63,7 +64,7 @@ std::optional<std::string> attribute(const xmlNode* el, const char* name, const 
 
 std::string local_name(const xmlNode* el) { return text_of(el->name); }
 
-// "line 3: <path id='a'>", as svg.py names an element.
+// "line 3: <path id='a'>": an element as messages name it.
 std::string element_name(const xmlNode* el) {
     std::string name = "line " + std::to_string(xmlGetLineNo(el)) + ": <" + local_name(el);
     if (const auto id = attribute(el, "id"); id && !id->empty()) name += " id='" + *id + "'";
@@ -75,7 +76,7 @@ std::string excerpt(const std::string& value) { return "'" + value.substr(0, 80)
 
 bool is_space_or_comma(char c) { return c == ',' || std::isspace(static_cast<unsigned char>(c)); }
 
-// Matches svg.py's _NUMBER at s[i], advancing i past it: [-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?
+// Matches a number at s[i], advancing i past it: [-+]?(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?
 bool scan_number(const std::string& s, std::size_t& i) {
     std::size_t j = i;
     if (j < s.size() && (s[j] == '+' || s[j] == '-')) ++j;
@@ -117,7 +118,7 @@ std::vector<std::string> split_list(const std::string& s) {
     return tokens;
 }
 
-// svg.py's _TRANSFORM: a list of matrix/translate/scale/rotate/skewX/skewY(numbers).
+// A transform list: matrix/translate/scale/rotate/skewX/skewY(numbers).
 bool is_transform_list(const std::string& s) {
     static const char* const kNames[] = {"matrix", "translate", "scale", "rotate", "skewX", "skewY"};
     std::size_t i = 0;
@@ -153,7 +154,7 @@ bool is_transform_list(const std::string& s) {
     return true;
 }
 
-// svg.py's _LENGTH: a number with an optional unit.
+// A length: a number with an optional unit.
 bool is_length(const std::string& s) {
     static const char* const kUnits[] = {"px", "pt", "pc", "mm", "cm", "in", "em", "ex", "%"};
     std::size_t i = 0;
@@ -176,7 +177,22 @@ bool is_geometry(const std::string& tag) {
 
 bool is_path_command(char c) { return std::strchr("MmZzLlHhVvCcSsQqTtAa", c) != nullptr && c != '\0'; }
 
-// svg.py's _check: refuses what would be silently dropped or misread.
+// The first number in s too large for a double (such as 1e999), if any: SVG++ would refuse
+// the whole attribute as invalid without saying why.
+std::optional<std::string> overflowing_number(const std::string& s) {
+    for (std::size_t i = 0; i < s.size();) {
+        const std::size_t start = i;
+        if (!scan_number(s, i)) {
+            ++i;
+            continue;
+        }
+        const std::string number = s.substr(start, i - start);
+        if (!std::isfinite(std::strtod(number.c_str(), nullptr))) return number;
+    }
+    return std::nullopt;
+}
+
+// Refuses, naming the element, what would otherwise be silently dropped or misread.
 void check_element(const std::string& path, const xmlNode* el) {
     const auto fail = [&](const std::string& reason) { throw Error(path + ": " + element_name(el) + ": " + reason); };
     const std::string tag = local_name(el);
@@ -191,6 +207,10 @@ void check_element(const std::string& path, const xmlNode* el) {
             fail("viewBox " + excerpt(*v) + " is not four numbers (x, y, width, height)");
     }
     if (!is_geometry(tag)) return;
+    for (const char* n : {"d", "points", "x", "y", "width", "height", "x1", "y1", "x2", "y2", "cx", "cy", "r", "rx", "ry"})
+        if (const auto value = attribute(el, n))
+            if (const auto number = overflowing_number(*value))
+                fail(std::string("attribute ") + n + " holds a number that is not finite (" + number->substr(0, 40) + ")");
     if (tag == "path") {
         const std::string d = attribute(el, "d").value_or("");
         const bool foreign = std::any_of(d.begin(), d.end(), [](char c) {
@@ -235,9 +255,8 @@ void index_ids(const xmlNode* el, ElementsById& ids) {
     }
 }
 
-// <use href="#id" x y> as svgelements reads it (SVG++ would need a traversal of its own for
-// it): a group with the use's transform, then translate(x, y), holding a copy of the element.
-// A <symbol> or <svg> would need its own viewport: refused rather than dropped.
+// <use href="#id" x y> (SVG++ would need a traversal of its own for it): a group with the
+// use's transform, then translate(x, y), holding a copy of the element. A <symbol> or <svg> would need its own viewport: refused rather than dropped.
 void expand_use(const std::string& path, xmlNode* use, const ElementsById& ids) {
     const std::string ref =
         attribute(use, "href").value_or(attribute(use, "href", "http://www.w3.org/1999/xlink").value_or(""));
@@ -266,9 +285,9 @@ struct Budget {
 // Elements of any kind, <use> copies included: a few <use> can otherwise copy without end.
 constexpr std::size_t kMaxElements = 10 * kSvgMaxShapes;
 
-// Every element in document order, with svg.py's checks and its depth and size limits (counted
-// as they come, so that <use> copies cannot grow without bound); elements without a namespace
-// are put into SVG's, as svgelements reads them.
+// Every element in document order, checked, under the depth and size limits (counted as they
+// come, so that <use> copies cannot grow without bound); elements without a namespace are
+// put into SVG's, as browsers read a bare <svg>.
 void walk(const std::string& path, xmlNode* el, xmlNs* svg_ns, const ElementsById& ids, int depth, Budget& used) {
     for (; el; el = el->next) {
         if (el->type != XML_ELEMENT_NODE) continue;
@@ -300,13 +319,17 @@ XmlDocument parse_document(const std::string& path, const std::string& data) {
                                     XML_PARSE_NONET | XML_PARSE_NOERROR | XML_PARSE_NOWARNING));
     if (!xml.doc) {
         const xmlError* e = xmlCtxtGetLastError(xml.context.get());
+        // libxml2 stops at 256 levels (xmlParserMaxDepth), past our own limit: say so as walk() would.
+        if (e && e->code == XML_ERR_INTERNAL_ERROR && e->message && std::strstr(e->message, "Excessive depth"))
+            throw Error(path + ": line " + std::to_string(e->line) + ": elements nested more than " +
+                        std::to_string(kSvgMaxDepth) + " deep");
         std::string message = e && e->message ? e->message : "unreadable XML";
         while (!message.empty() && std::isspace(static_cast<unsigned char>(message.back()))) message.pop_back();
         throw Error(path + ": malformed SVG: " + message + (e ? ": line " + std::to_string(e->line) : ""));
     }
-    // As expat refuses them for svg.py: entities could expand without bound or read other files.
+    // Entities could expand without bound or read other files: refused, whatever they hold.
     if (const xmlDtd* dtd = xml.doc->intSubset; dtd && dtd->entities)
-        throw Error(path + ": malformed SVG: the document declares entities, which are not read");
+        throw Error(path + ": malformed SVG: the document declares entities (entity declarations are not read)");
     xmlNode* root = xmlDocGetRootElement(xml.doc.get());
     if (!root || local_name(root) != "svg")
         throw Error(path + ": not an SVG document (its root element is not <svg>)");
@@ -324,7 +347,7 @@ XmlDocument parse_document(const std::string& path, const std::string& data) {
     return xml;
 }
 
-// ---- Geometry: segments of a shape, and their flattening as svg.py does it ---------------
+// ---- Geometry: segments of a shape, and their flattening --------------------------------
 
 struct Matrix {
     double a = 1, b = 0, c = 0, d = 1, e = 0, f = 0;  // x' = a x + c y + e, y' = b x + d y + f
@@ -361,7 +384,7 @@ Point operator*(double s, Point p) { return {s * p.x, s * p.y}; }
 double dot(Point p, Point q) { return p.x * q.x + p.y * q.y; }
 
 // The curve lies in its control points' hull, so once those lie within tol of the chord,
-// so does the curve (svg.py's _halve).
+// so does the curve.
 void halve(const Point* control, int n, double tol, Polyline& out, int depth) {
     const Point p0 = control[0], pn = control[n - 1], chord = pn - p0;
     const double length2 = dot(chord, chord);
@@ -403,12 +426,20 @@ void flatten_bezier(const Point* control, int n, double tol, Polyline& out) {
     halve(control, n, tol, out, 0);
 }
 
-// An ellipse is a circle of its larger radius squeezed, which can only bring a chord
-// closer, so the circle's step bound holds (svg.py's _flatten_arc). The radii are those of
-// the transformed arc, as svgelements transforms the arc's axis points.
+// The arc in the image is a unit circle's arc through the linear map A = [u v] (its axis
+// vectors through m), and the curve's distance from a chord is A applied to the circle's,
+// at most A's largest singular value r times it: the step bound of a circle of radius r
+// holds. (r is the transformed ellipse's larger semi-axis; under a skew it exceeds |u| and |v|.)
 void flatten_arc(const Arc& arc, const Matrix& m, Point end, double tol, Polyline& out) {
     const Point axis_x{std::cos(arc.rotation), std::sin(arc.rotation)}, axis_y{-axis_x.y, axis_x.x};
-    const double r = std::max(length(m.linear(arc.rx * axis_x)), length(m.linear(arc.ry * axis_y)));
+    Point u = m.linear(arc.rx * axis_x), v = m.linear(arc.ry * axis_y);
+    const double scale = std::max(length(u), length(v));  // to square without overflow
+    if (scale > 0 && std::isfinite(scale)) {
+        u = (1 / scale) * u;
+        v = (1 / scale) * v;
+    }
+    const double uu = dot(u, u), vv = dot(v, v), uv = dot(u, v);
+    const double r = scale * std::sqrt((uu + vv + std::hypot(uu - vv, 2 * uv)) / 2);
     if (!std::isfinite(r) || !std::isfinite(arc.sweep))
         throw Error("an arc's radii or angles are not finite numbers");
     if (r <= tol || arc.sweep == 0) {
@@ -425,7 +456,7 @@ void flatten_arc(const Arc& arc, const Matrix& m, Point end, double tol, Polylin
     }
     const long n = long(steps);
     for (long k = 1; k < n; ++k) out.push_back(m(arc.at(arc.start_angle + arc.sweep * (double(k) / double(n)))));
-    out.push_back(end);  // clean ending, as svgelements'
+    out.push_back(end);  // exactly the end point, not a rounded one
 }
 
 // SVG's endpoint arc parameters to centre form (SVG 1.1 F.6.5, radii scaled up as F.6.6).
@@ -460,7 +491,7 @@ std::optional<Arc> center_arc(Point p1, Point p2, double rx, double ry, double r
     return arc;
 }
 
-// A shape's polylines from its segments, transformed by m (svg.py's _shape_polylines).
+// A shape's polylines from its segments, transformed by m.
 std::vector<Polyline> shape_polylines(const std::vector<Segment>& segments, const Matrix& m, double tol) {
     std::vector<Polyline> lines;
     Polyline current;
@@ -507,9 +538,8 @@ std::vector<Polyline> shape_polylines(const std::vector<Segment>& segments, cons
 
 // ---- SVG++: the document's shapes as segments, with their transforms ---------------------
 
-// Lengths as svgelements converts them: 96 pixels an inch, and its own mm and cm factors.
-// (Percentages of radii follow SVG, of the viewport's normalised diagonal: svgelements turns
-// a circle with r="20%" into an ellipse, 20% of the height by 20% of the width.)
+// Lengths as CSS converts them: 96 pixels an inch, 2.54 cm an inch. Percentages follow SVG:
+// of the viewport's width, height, or (radii) normalised diagonal.
 class Lengths : public svgpp::factory::length::unitless<double, double, svgpp::tag::length_units::in> {
 public:
     using Base = svgpp::factory::length::unitless<double, double, svgpp::tag::length_units::in>;
@@ -518,8 +548,8 @@ public:
         set_em_coefficient(16);  // CSS's default font size
         set_ex_coefficient(8);
     }
-    double create_length(double number, svgpp::tag::length_units::mm) const { return number * 96 * 0.0393701; }
-    double create_length(double number, svgpp::tag::length_units::cm) const { return number * 96 * 0.393701; }
+    double create_length(double number, svgpp::tag::length_units::mm) const { return number * 96 / 25.4; }
+    double create_length(double number, svgpp::tag::length_units::cm) const { return number * 96 / 2.54; }
 };
 
 struct Shape {
@@ -573,7 +603,7 @@ public:
         frames_.pop_back();
     }
 
-    // display="none" (or in a style) hides the element and what it holds, as in svgelements.
+    // display="none" (or in a style) hides the element and what it holds.
     void set(svgpp::tag::attribute::display, svgpp::tag::value::none) { frames_.back().hidden = true; }
     template <class Value>
     void set(svgpp::tag::attribute::display, Value) {}
@@ -595,7 +625,7 @@ public:
             root_height = height;
         }
     }
-    // Percentages inside a viewBox are of its size, as in svgelements.
+    // Percentages inside a viewBox are of its size.
     void set_viewbox_size(double width, double height) { lengths_.set_viewport_size(width, height); }
     void get_reference_viewport_size(double&, double&) {}
     void disable_rendering() { frames_.back().hidden = true; }
@@ -634,7 +664,7 @@ public:
     }
     void path_exit() {}
 
-    // Circles and ellipses as svgelements decomposes them: four quarter arcs from (cx + rx, cy),
+    // Circles and ellipses as four quarter arcs from (cx + rx, cy),
     // turning the other way where the transform flips one axis.
     void set_circle(double cx, double cy, double r) { set_ellipse(cx, cy, r, r); }
     void set_ellipse(double cx, double cy, double rx, double ry) {
@@ -675,7 +705,7 @@ private:
     Point cursor_, start_;
 };
 
-// What svgelements overlooks SVG++ must overlook too: unknown elements and attributes.
+// Unknown elements and attributes (editors' metadata, styling) are no boundaries: overlooked.
 struct Tolerant : svgpp::policy::error::raise_exception<Collector> {
     template <class XMLElement, class Name>
     static bool unknown_element(const Collector&, const XMLElement&, const Name&) { return true; }
@@ -729,9 +759,37 @@ std::string shape_label(const Shape& shape) {
     return "<" + shape.tag + (shape.id.empty() ? "" : " id='" + shape.id + "'") + ">";
 }
 
-}  // namespace
+// s with every byte that is not part of valid UTF-8 written as \xNN. Messages quote the
+// document (attribute excerpts, libxml2's own errors) and the path, which may hold any bytes;
+// Python decodes messages as UTF-8, and an excerpt may cut a character in two.
+std::string valid_utf8(const std::string& s) {
+    std::string out;
+    for (std::size_t i = 0; i < s.size();) {
+        const auto byte = [&](std::size_t k) { return k < s.size() ? static_cast<unsigned char>(s[k]) : 0u; };
+        const unsigned c = byte(i);
+        std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
+        unsigned code = n == 1 ? c : n == 2 ? c & 0x1F : n == 3 ? c & 0x0F : c & 0x07;
+        for (std::size_t k = 1; k < n; ++k) {
+            if ((byte(i + k) & 0xC0) != 0x80) {
+                n = 0;
+                break;
+            }
+            code = code << 6 | (byte(i + k) & 0x3F);
+        }
+        static constexpr unsigned kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
+        if (n == 0 || code < kSmallest[n] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
+            static constexpr char kHex[] = "0123456789abcdef";
+            out += {'\\', 'x', kHex[c >> 4], kHex[c & 0xF]};
+            ++i;
+        } else {
+            out.append(s, i, n);
+            i += n;
+        }
+    }
+    return out;
+}
 
-std::vector<Polyline> read_svg(const std::string& path, int width, int height, std::optional<double> scale) {
+std::vector<Polyline> read_polylines(const std::string& path, int width, int height, std::optional<double> scale) {
     if (width < 1 || height < 1) throw Error("read_svg needs a positive image size");
     const XmlDocument xml = parse_document(path, read_file(path));
     xmlNode* root = xmlDocGetRootElement(xml.doc.get());
@@ -787,6 +845,18 @@ std::vector<Polyline> read_svg(const std::string& path, int width, int height, s
         throw Error(path + ": no boundaries found: the SVG has no path, polyline, polygon, line, rect, circle or "
                            "ellipse with any length");
     return out;
+}
+
+}  // namespace
+
+std::vector<Polyline> read_svg(const std::string& path, int width, int height, std::optional<double> scale) {
+    try {
+        return read_polylines(path, width, height, scale);
+    } catch (const FileError& e) {
+        throw FileError(valid_utf8(e.what()));
+    } catch (const Error& e) {
+        throw Error(valid_utf8(e.what()));
+    }
 }
 
 }  // namespace bixels

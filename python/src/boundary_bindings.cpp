@@ -36,25 +36,13 @@ std::vector<Polyline> polylines_from(const py::iterable& items) {
     return out;
 }
 
-py::list polylines_to_arrays(const std::vector<Polyline>& lines) {
-    py::list out;
-    for (const Polyline& line : lines) {
-        py::array_t<double> a({py::ssize_t(line.size()), py::ssize_t(2)});
-        double* d = a.mutable_data();
-        for (std::size_t k = 0; k < line.size(); ++k) {
-            d[2 * k] = line[k].x;
-            d[2 * k + 1] = line[k].y;
-        }
-        out.append(a);
-    }
-    return out;
-}
-
-RasterizeOptions options_from(double corner_angle) {
+RasterizeOptions options_from(double corner_angle, int threads) {
     RasterizeOptions o;
     if (!(corner_angle >= 0 && corner_angle <= 3.141592653589793))
         throw Error("corner_angle must lie in [0, pi] radians");
+    if (threads < 0) throw Error("threads must be 0 (all cores) or positive, got " + std::to_string(threads));
     o.corner_angle = corner_angle;
+    o.threads = threads;
     return o;
 }
 
@@ -75,6 +63,20 @@ pixels between the input boundaries inside the tile grid and the stored segments
 )doc";
 
 }  // namespace
+
+py::list polylines_to_arrays(const std::vector<Polyline>& lines) {
+    py::list out;
+    for (const Polyline& line : lines) {
+        py::array_t<double> a({py::ssize_t(line.size()), py::ssize_t(2)});
+        double* d = a.mutable_data();
+        for (std::size_t k = 0; k < line.size(); ++k) {
+            d[2 * k] = line[k].x;
+            d[2 * k + 1] = line[k].y;
+        }
+        out.append(a);
+    }
+    return out;
+}
 
 void bind_boundaries(py::module_& m) {
     py::class_<RasterReport>(m, "RasterReport", kReportDoc)
@@ -125,17 +127,18 @@ void bind_boundaries(py::module_& m) {
         });
 
     m.def("rasterize_polylines",
-          [](const py::iterable& boundaries, int width, int height, double corner_angle) {
+          [](const py::iterable& boundaries, int width, int height, double corner_angle, int threads) {
               const std::vector<Polyline> lines = polylines_from(boundaries);
-              const RasterizeOptions o = options_from(corner_angle);
+              const RasterizeOptions o = options_from(corner_angle, threads);
               py::gil_scoped_release release;
               return rasterize(lines, width, height, o);
           },
           py::arg("boundaries"), py::arg("width"), py::arg("height"),
-          py::arg("corner_angle") = RasterizeOptions{}.corner_angle, R"doc(
+          py::arg("corner_angle") = RasterizeOptions{}.corner_angle, py::arg("threads") = 0, R"doc(
 Codes for a width x height image from polylines: a list of (N, 2) arrays of (x, y) sample
 coordinates; a polyline whose last point repeats its first is a closed loop. Vertices turning
-by more than corner_angle (radians) are corners, kept as boundary points. Returns Rasterized.
+by more than corner_angle (radians) are corners, kept as boundary points. threads: 0 for all
+cores; the result is the same for any number. Returns Rasterized.
 )doc");
 
     m.def("boundaries",
@@ -148,17 +151,18 @@ a sample beyond the outermost samples.
 )doc");
 
     m.def("codes_from_labels",
-          [](const py::object& labels_in, int factor, double corner_angle) {
+          [](const py::object& labels_in, int factor, double corner_angle, int threads) {
               py::array raw = map_array(labels_in, "label map");
               require_kind(raw, "iub", "label map", "integers");
               auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
-              const RasterizeOptions o = options_from(corner_angle);
+              const RasterizeOptions o = options_from(corner_angle, threads);
               const int w = int(a.shape(1)), h = int(a.shape(0));
               const std::int64_t* d = a.data();
               py::gil_scoped_release release;
               return codes_from_labels(d, w, h, factor, o);
           },
           py::arg("labels"), py::arg("factor") = 1, py::arg("corner_angle") = RasterizeOptions{}.corner_angle,
+          py::arg("threads") = 0,
           R"doc(
 Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
 samples of different labels is cut, and the boundary points follow the labels' boundaries
@@ -167,18 +171,18 @@ Returns Rasterized for the W x H samples.
 )doc");
 
     m.def("codes_from_mask",
-          [](const py::object& alpha_in, int factor, double level, double corner_angle) {
+          [](const py::object& alpha_in, int factor, double level, double corner_angle, int threads) {
               py::array raw = map_array(alpha_in, "mask");
               require_kind(raw, "fiub", "mask", "real numbers");
               auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
-              const RasterizeOptions o = options_from(corner_angle);
+              const RasterizeOptions o = options_from(corner_angle, threads);
               const int w = int(a.shape(1)), h = int(a.shape(0));
               const double* d = a.data();
               py::gil_scoped_release release;
               return codes_from_mask(d, w, h, factor, level, o);
           },
           py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = 0.5,
-          py::arg("corner_angle") = RasterizeOptions{}.corner_angle, R"doc(
+          py::arg("corner_angle") = RasterizeOptions{}.corner_angle, py::arg("threads") = 0, R"doc(
 Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
 found by marching squares with linear interpolation, rasterised as vector boundaries.
 Returns Rasterized for the W x H samples.

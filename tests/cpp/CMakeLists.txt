@@ -1,12 +1,5 @@
 # C++ unit tests (GoogleTest, from Debian's libgtest-dev), run by CTest.
 
-# The C++ SVG reader's polylines as JSON, compared with python/bixels/svg.py's by
-# tests/test_plugin_boundaries.py.
-if(BIXELS_SVG_READER)
-  add_executable(bixels_svg_polylines svg_polylines.cpp)
-  target_link_libraries(bixels_svg_polylines PRIVATE bixels)
-endif()
-
 find_package(GTest CONFIG)
 if(NOT GTest_FOUND)
   message(STATUS "bixels: GoogleTest not found (apt-get install libgtest-dev); C++ tests not built")

@@ -2,14 +2,23 @@
 # replay_main.cpp and CTest runs it over its regression inputs: every crash a fuzzer found
 # stays a test.
 set(harnesses exr_read evaluate_render rasterize)
+if(BIXELS_SVG_READER)
+  list(APPEND harnesses svg_read)
+endif()
 foreach(name IN LISTS harnesses)
+  # The SVG reader's inputs are SVG files, shared with the atheris harness fuzz_svg.py (which
+  # reaches the same reader through Python): one folder of them, regressions/svg.
+  set(regressions ${name})
+  if(name STREQUAL "svg_read")
+    set(regressions svg)
+  endif()
   if(BIXELS_FUZZ)
     add_executable(fuzz_${name} fuzz_${name}.cpp)
     target_link_options(fuzz_${name} PRIVATE -fsanitize=fuzzer)
   else()
     add_executable(fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
     add_test(NAME fuzz_regressions_${name}
-             COMMAND fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${name})
+             COMMAND fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${regressions})
   endif()
   target_link_libraries(fuzz_${name} PRIVATE bixels)
 endforeach()

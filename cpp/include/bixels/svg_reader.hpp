@@ -1,11 +1,12 @@
-// Reading boundaries from SVG drawings: the C++ twin of python/bixels/svg.py's read_svg,
-// for the OpenImageIO plugin (which has no Python). Same convention: SVG user units are
+// Reading boundaries from SVG drawings: the one SVG reader, behind bixels.svg.read_svg in
+// Python and bixel:boundaries in the OpenImageIO plugin. Convention: SVG user units are
 // the image's pixels, pixel (i, j) covering [i, i+1] x [j, j+1], so SVG point (u, v) is
 // sample point (u - 0.5, v - 0.5); the drawing's canvas (width x height, else its viewBox)
-// is fitted to the image unless an explicit scale is given. Same shapes, transforms,
-// units, flattening (curves within kSvgChordTolerance pixel), work limits and errors.
+// is fitted to the image unless an explicit scale is given. Curves are flattened within
+// kSvgChordTolerance pixel; drawings over the work limits are refused.
 //
-// Built only when SVG++ (Debian libsvgpp-dev) and libxml2 are found: BIXELS_HAS_SVG_READER.
+// Built when SVG++ (Debian libsvgpp-dev) and libxml2 are found, defining BIXELS_HAS_SVG_READER;
+// required for the Python module, optional for C++-only builds.
 #pragma once
 
 #include <cstddef>
@@ -19,7 +20,8 @@ namespace bixels {
 
 // Largest distance between a curve and the chords that replace it, in image pixels.
 inline constexpr double kSvgChordTolerance = 0.02;
-// Work limits, as in svg.py: larger drawings are refused with an error saying so.
+// Work limits: larger drawings are refused with an error saying so, rather than exhausting
+// memory and time.
 inline constexpr std::size_t kSvgMaxPoints = 2'000'000;
 inline constexpr std::size_t kSvgMaxCommands = 200'000;
 inline constexpr std::size_t kSvgMaxShapes = 40'000;
