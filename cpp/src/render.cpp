@@ -22,9 +22,7 @@
 
 namespace bixels {
 
-namespace {
-
-void check_options(const RenderOptions& opt) {
+void check_render_options(const RenderOptions& opt) {
     if (!(opt.scale > 0.0) || !std::isfinite(opt.scale))
         throw Error("render scale must be positive and finite, got " + std::to_string(opt.scale));
     if (opt.supersample < 1 || opt.supersample > kMaxSupersample)
@@ -36,6 +34,8 @@ void check_options(const RenderOptions& opt) {
     if (opt.filter != RenderFilter::Tent && opt.filter != RenderFilter::Box)
         throw Error("render filter must be Tent or Box");
 }
+
+namespace {
 
 class Renderer {
 public:
@@ -167,19 +167,9 @@ private:
         if (t.row == ty) return t.layout;
         t.row = ty;
         t.layout = TileLayout(tile_geometry(img_, tx, ty));
-        const int C = img_.channels();
-        for (int i = 0; i < t.layout.region_count(); ++i) {
-            PatchMatrix m;
-            residue_patch(img_, tx, ty, t.layout.geometry(), t.layout.region(i), m);
-            double* p = region_poly(ws, slot, i);
-            std::fill(p, p + C * 4, 0.0);
-            for (int n = 0; n < kNeighbourhood; ++n) {
-                if (!(m.used & (1u << n))) continue;
-                const float* s = img_.sample(tx + (n & 3) - 1, ty + (n >> 2) - 1);
-                for (int ch = 0; ch < C; ++ch)
-                    for (int b = 0; b < 4; ++b) p[ch * 4 + b] += m.coeff[n][b] * s[ch];
-            }
-        }
+        for (int i = 0; i < t.layout.region_count(); ++i)
+            residue_polynomial(img_, tx, ty, t.layout.geometry(), t.layout.region(i),
+                               region_poly(ws, slot, i));
         return t.layout;
     }
     double* region_poly(Workspace& ws, std::size_t slot, int region) const {
@@ -298,7 +288,7 @@ void check_render_roi(const Image& img, double scale, const RenderRoi& roi) {
 }
 
 void render(const Image& img, const RenderOptions& opt, const RenderRoi& roi, float* out) {
-    check_options(opt);
+    check_render_options(opt);
     check_render_roi(img, opt.scale, roi);
     const Renderer r(img, opt, roi);
     const std::size_t row_floats = std::size_t(roi.width()) * img.channels();
@@ -322,7 +312,7 @@ std::vector<float> render(const Image& img, const RenderOptions& opt) {
 
 void render_strips(const Image& img, const RenderOptions& opt, int strip_rows,
                    const std::function<void(int y0, int rows, const float* data)>& sink) {
-    check_options(opt);
+    check_render_options(opt);
     if (strip_rows < 1)
         throw Error("render strip rows must be at least 1, got " + std::to_string(strip_rows));
     int width, height;

@@ -32,6 +32,20 @@ void residue_patch(const Image& img, int tx, int ty, const TileGeometry& g, cons
     }
 }
 
+void residue_polynomial(const Image& img, int tx, int ty, const TileGeometry& g, const Region& r,
+                        double* poly) {
+    PatchMatrix m;
+    residue_patch(img, tx, ty, g, r, m);
+    const int C = img.channels();
+    std::fill(poly, poly + C * 4, 0.0);
+    for (int n = 0; n < kNeighbourhood; ++n) {
+        if (!(m.used & (1u << n))) continue;
+        const float* s = img.sample(tx + (n & 3) - 1, ty + (n >> 2) - 1);
+        for (int ch = 0; ch < C; ++ch)
+            for (int b = 0; b < 4; ++b) poly[ch * 4 + b] += m.coeff[n][b] * s[ch];
+    }
+}
+
 int TileLayout::region_index(const Region& r) {
     if (residue_free(r)) return -1;
     for (int i = 0; i < regions_; ++i)

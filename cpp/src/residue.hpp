@@ -53,6 +53,10 @@ constexpr int kMaxResidueRegions = 4;  // sectors, or the two near parts of a da
 // The residue of a region as a patch: build_patch minus the bilinear patch of the tile.
 void residue_patch(const Image& img, int tx, int ty, const TileGeometry& g, const Region& r,
                    PatchMatrix& out);
+// The residue of a region as polynomials: per channel c, poly[c * 4 + b] weighs the
+// terms (1, dx, dy, dx dy) of tile-local coordinates. Render and warp both read it.
+void residue_polynomial(const Image& img, int tx, int ty, const TileGeometry& g, const Region& r,
+                        double* poly);
 
 // A boundary tile's regions and how they lie along lines of constant local dy. Along
 // such a line the region changes where the line crosses a segment from the boundary point

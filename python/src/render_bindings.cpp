@@ -12,8 +12,6 @@
 
 namespace bixels::python {
 
-namespace {
-
 RenderFilter parse_filter(const std::string& name) {
     if (name == "tent") return RenderFilter::Tent;
     if (name == "box") return RenderFilter::Box;
@@ -30,6 +28,8 @@ RenderOptions render_options(double scale, int supersample, bool antialias, int 
     opt.filter = parse_filter(filter);
     return opt;
 }
+
+namespace {
 
 py::array_t<float> render_image(const Image& img, double scale, int supersample, bool antialias,
                                 int threads, const std::string& filter, const py::object& roi_in) {

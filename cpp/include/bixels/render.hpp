@@ -34,6 +34,9 @@ struct RenderRoi {
     int height() const { return y1 - y0; }
 };
 
+// Throws bixels::Error naming the first option out of range.
+void check_render_options(const RenderOptions& opt);
+
 // Output size of a render at `scale`; throws bixels::Error for a scale that is not
 // positive and finite or an output too large to address.
 void render_size(const Image& img, double scale, int& width, int& height);
