@@ -148,3 +148,44 @@ def test_every_subcommand_explains_itself_with_an_example(tmp_path: Path):
     for name, example in cli.EXAMPLES.items():
         out = run(name, "--help", cwd=tmp_path).stdout
         assert "example:" in out and example in out, name
+
+
+def test_resize_writes_the_library_result(scene: Path):
+    run("make", "pixels.png", "-b", "disk.svg", "-o", "disk.bxl", cwd=scene)
+    img = bixels.read(scene / "disk.bxl")
+    done = run("resize", "disk.bxl", "--scale", "2", "-o", "big.bxl", cwd=scene)
+    assert "dropped loops" in done.stdout
+    big, expected = bixels.read(scene / "big.bxl"), bixels.resize(img, 2)
+    np.testing.assert_array_equal(big.codes, expected.codes)
+    np.testing.assert_array_equal(big.samples, expected.samples)
+    run("resize", "big.bxl", "--size", f"{WIDTH}x{HEIGHT}", "-o", "back.bxl", cwd=scene)
+    assert bixels.read(scene / "back.bxl").samples.shape == (HEIGHT, WIDTH, 3)
+
+
+def test_warp_writes_the_library_result(scene: Path):
+    from bixels import transforms
+
+    run("make", "pixels.png", "-b", "disk.svg", "-o", "disk.bxl", cwd=scene)
+    img = bixels.read(scene / "disk.bxl")
+    center = ((WIDTH - 1) / 2, (HEIGHT - 1) / 2)
+    run("warp", "disk.bxl", "--rotate", "30", "--scale", "2", "-o", "turned.exr", cwd=scene)
+    np.testing.assert_allclose(bixels.read_pixels(scene / "turned.exr"),
+                               bixels.warp(img, transforms.rotation(30, center), scale=2), atol=1e-6)
+    run("warp", "disk.bxl", "--matrix", "1,0,3,0,1,-2", "-o", "moved.exr", cwd=scene)
+    np.testing.assert_allclose(bixels.read_pixels(scene / "moved.exr"),
+                               bixels.warp(img, [[1, 0, 3], [0, 1, -2]]), atol=1e-6)
+    field = np.zeros((HEIGHT, WIDTH, 3), np.float32)
+    field[:, :, 0] = 1.5  # every destination sample shows the source 1.5 samples right of it
+    bixels.write_pixels(scene / "field.exr", field)
+    run("warp", "disk.bxl", "--field", "field.exr", "-o", "shifted.exr", cwd=scene)
+    np.testing.assert_allclose(bixels.read_pixels(scene / "shifted.exr"),
+                               bixels.warp(img, [[1, 0, -1.5], [0, 1, 0]]), atol=1e-5)
+    run("warp", "disk.bxl", "--swirl", "90", "-o", "swirled.bxl", cwd=scene)
+    swirled = bixels.read(scene / "swirled.bxl")
+    assert (swirled.width, swirled.height) == (WIDTH, HEIGHT) and swirled.has_boundaries()
+
+
+def test_warp_refuses_a_field_without_two_channels(scene: Path):
+    run("make", "pixels.png", "-b", "disk.svg", "-o", "disk.bxl", cwd=scene)
+    done = run("warp", "disk.bxl", "--field", "mask.png", "-o", "x.png", cwd=scene, ok=False)
+    assert done.returncode == 1 and "needs two channels" in done.stderr

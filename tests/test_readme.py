@@ -49,8 +49,11 @@ def test_command_line_and_openimageio_examples_run(tmp_path: Path, shell_env: di
         if "iinfo" in line:
             assert "bixel" in done.stdout.split("\n")[0] or "format: bixel" in done.stdout.lower()
     assert bixels.read_pixels(tmp_path / "big.png").shape[:2] == (64 * 8, 96 * 8)
-    np.testing.assert_array_equal(bixels.read(tmp_path / "copy.bxl").codes,
-                                  bixels.read(tmp_path / "demo" / "demo.bxl").codes)
+    demo = bixels.read(tmp_path / "demo" / "demo.bxl")
+    np.testing.assert_array_equal(bixels.read(tmp_path / "copy.bxl").codes, demo.codes)
+    assert bixels.read(tmp_path / "demo-2x.bxl").width == demo.width * 2
+    if shutil.which("oiiotool") is not None:  # made by the plugin from the demo's SVG
+        np.testing.assert_array_equal(bixels.read(tmp_path / "made.bxl").codes, demo.codes)
 
 
 def test_python_example_runs(tmp_path: Path, monkeypatch):

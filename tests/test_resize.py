@@ -269,7 +269,7 @@ def test_report_fields():
     d = report.as_dict()
     assert d["raster"]["tiles_used"] == report.raster.tiles_used
     assert d["merged_points"] == report.merged_points > 0
-    assert report.max_distance == report.raster.max_distance and report.tiles_used == report.raster.tiles_used
+    assert 0 < report.raster.max_distance < 1
     assert "ResizeReport" in repr(report)
 
 

@@ -311,7 +311,9 @@ Rasterized resample_boundaries(const Image& src, PointGraph graph, const Coordin
         densify(source_lines, mapped, forward, opt.densify_step);
     }
     report.unmapped_points = split_unmapped(mapped);
-    Rasterized r = rasterize(mapped, width, height, opt.raster);
+    RasterizeOptions raster = opt.raster;
+    raster.threads = opt.threads;  // one thread count for the whole resample
+    Rasterized r = rasterize(mapped, width, height, raster);
     report.raster = r.report;
     return r;
 }

@@ -12,10 +12,12 @@ from .pixels import read_pixels, write_pixels
 from .plugin import plugin_path
 from ._core import MakeReport, render, render_strips
 from ._core import RasterReport, Rasterized, boundaries, codes_from_labels, codes_from_mask
+from ._core import ResizeReport, resize
 from .boundary_io import boundaries_to_svg, rasterize
 from .overlay import overlay
 from .making import make
 from . import transforms
+from .warping import warp
 
 __all__ = [
     "BixelImage",
@@ -43,5 +45,8 @@ __all__ = [
     "codes_from_mask",
     "overlay",
     "rasterize",
+    "resize",
+    "ResizeReport",
     "transforms",
+    "warp",
 ]

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'MakeReport', 'RasterReport', 'Rasterized', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'render', 'render_strips', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'read_svg', 'render', 'render_strips', 'resize', 'warp_bixels', 'warp_pixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -209,6 +209,61 @@ class Rasterized:
     @property
     def width(self) -> int:
         ...
+class ResizeReport:
+    """
+    What resizing or warping a bixel image did. raster: the RasterReport of rasterising the
+    mapped boundaries into the new codes (its max_distance: the largest deviation of the new
+    boundaries from the mapped old ones, in new samples). source_points, source_junctions: the
+    source's boundary points and junctions. merged_points: source points that fell into a new
+    tile already holding one (the rasteriser keeps one point per tile). vanished_regions:
+    source regions (connected components of samples over intact sample edges) that no new
+    sample falls in; dropped_regions of them were islands inside one other region, whose
+    boundaries (dropped_segments source segments) were dropped. averaged_samples: new samples
+    averaged over their footprint (where the map shrinks); region_limited_samples: those whose
+    footprint reached into another region, which was left out of the average.
+    unmapped_points: boundary points the map could not take, left out. max_inverse_residual:
+    with only an inverse transform, the largest |inverse(q) - p| of the boundary points placed
+    by Newton's method, in source samples.
+    """
+    def __repr__(self) -> str:
+        ...
+    def as_dict(self) -> dict:
+        """
+        The report's fields as a dict (raster as a dict too).
+        """
+    @property
+    def averaged_samples(self) -> int:
+        ...
+    @property
+    def dropped_regions(self) -> int:
+        ...
+    @property
+    def dropped_segments(self) -> int:
+        ...
+    @property
+    def max_inverse_residual(self) -> float:
+        ...
+    @property
+    def merged_points(self) -> int:
+        ...
+    @property
+    def raster(self) -> RasterReport:
+        ...
+    @property
+    def region_limited_samples(self) -> int:
+        ...
+    @property
+    def source_junctions(self) -> int:
+        ...
+    @property
+    def source_points(self) -> int:
+        ...
+    @property
+    def unmapped_points(self) -> int:
+        ...
+    @property
+    def vanished_regions(self) -> int:
+        ...
 def boundaries(img: BixelImage) -> list:
     """
     The boundary graph of a BixelImage as a list of float64 (N, 2) arrays of (x, y) sample
@@ -216,14 +271,14 @@ def boundaries(img: BixelImage) -> list:
     side cut on the edge of the tile grid runs on perpendicular to the image's outer edge, half
     a sample beyond the outermost samples.
     """
-def codes_from_labels(labels: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988) -> Rasterized:
+def codes_from_labels(labels: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> Rasterized:
     """
     Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
     samples of different labels is cut, and the boundary points follow the labels' boundaries
     (at factor 1, midway between the samples; at higher factors, as the finer map places them).
     Returns Rasterized for the W x H samples.
     """
-def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988) -> Rasterized:
+def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> Rasterized:
     """
     Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
     found by marching squares with linear interpolation, rasterised as vector boundaries.
@@ -238,11 +293,12 @@ def mask_contours(alpha: typing.Any, factor: typing.SupportsInt | typing.Support
     """
     The mask's level iso-contours as (N, 2) arrays in sample coordinates (what codes_from_mask rasterises).
     """
-def rasterize_polylines(boundaries: collections.abc.Iterable, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988) -> Rasterized:
+def rasterize_polylines(boundaries: collections.abc.Iterable, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> Rasterized:
     """
     Codes for a width x height image from polylines: a list of (N, 2) arrays of (x, y) sample
     coordinates; a polyline whose last point repeats its first is a closed loop. Vertices turning
-    by more than corner_angle (radians) are corners, kept as boundary points. Returns Rasterized.
+    by more than corner_angle (radians) are corners, kept as boundary points. threads: 0 for all
+    cores; the result is the same for any number. Returns Rasterized.
     """
 def read(path: os.PathLike | str | bytes) -> BixelImage:
     """
@@ -258,6 +314,22 @@ def read_info(path: os.PathLike | str | bytes) -> dict:
     reading the pixels: a dict with width, height, channel_names, channel_types ("half" or
     "float" per sample channel), has_codes, version (0 for a plain EXR), compression and
     attributes (the other str/int/float header attributes).
+    """
+def read_svg(path: os.PathLike | str | bytes, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex | None = None) -> list:
+    """
+    The boundaries drawn in an SVG file as float64 (N, 2) arrays of (x, y) sample coordinates, for
+    a width x height image. SVG user units are the image's pixels, pixel (i, j) covering
+    [i, i+1] x [j, j+1], so SVG point (u, v) is sample point (u - 0.5, v - 0.5); the drawing's
+    canvas (its width x height, else its viewBox) is fitted to the image unless scale (image pixels
+    per SVG pixel) is given. Paths (lines, arcs, quadratic and cubic curves), polylines, polygons,
+    lines, rects, circles and ellipses count, through nested groups, nested <svg>, <use>,
+    transforms and units; curves are flattened to within SVG_CHORD_TOLERANCE pixel. Closed shapes
+    repeat their first point. Embedded images are skipped; text is refused.
+    
+    Raises BixelsFileError when the file cannot be read, BixelsError (naming the file, and the
+    element and its line where there is one) when it is not an SVG this reads, holds no
+    boundaries, or is too large to read (over 2 million points, 200,000 path commands, 40,000
+    shapes, or elements nested over 200 deep).
     """
 def render(img: BixelImage, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'tent', roi: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
     """
@@ -278,6 +350,37 @@ def render_strips(img: BixelImage, sink: collections.abc.Callable, strip_rows: t
     float32 strips (rows, W', C) of at most strip_rows output rows, top to bottom. The strips
     put together equal render(img, ...) with the same options.
     """
+def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False) -> typing.Any:
+    """
+    A BixelImage on a new sample grid (paper section 4.2): scale (a number, or (sx, sy)) gives
+    round(W * sx) x round(H * sy) samples, halves up; size=(width, height) gives that grid.
+    New sample X sits at source (X + 0.5) / s - 0.5 on each axis, as OpenImageIO's resize.
+    Enlarging evaluates the source there, region by region; reducing averages each new
+    sample's footprint on its own side of the boundaries only. The boundaries are mapped to the
+    new grid and rasterised again; islands too small for it are dropped. return_report=True
+    returns (BixelImage, ResizeReport). threads: 0 = all cores.
+    """
+def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False) -> typing.Any:
+    """
+    The bixel image resampled through a transform into a new BixelImage of size=(width,
+    height) samples (default: a displacement field's size, else the source's). transform: a
+    (2, 3) affine matrix source -> destination, a callable f(x, y) -> (xs, ys) taking
+    destination coordinates to source ones, or an (H, W, 2) displacement field at the
+    destination samples (source = p + field(p)). Samples: the source evaluated at the inverse-
+    mapped position where the map enlarges, its region-aware footprint average where it
+    shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
+    given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
+    and rasterised again. return_report=True returns (BixelImage, ResizeReport).
+    """
+def warp_pixels(img: BixelImage, transform: typing.Any, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, size: typing.Any = None, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, filter: str = 'tent', background: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float32]:
+    """
+    The pixel output of bixels.warp: img moved by `transform` (a (2, 3) affine matrix source ->
+    destination, a callable inverse map f(x, y) -> (xs, ys), or an (H, W, 2) displacement field)
+    onto a destination of `size` = (width, height) samples, displayed at `scale` as render
+    displays. Returns float32 (round(height * scale), round(width * scale), C). Default size:
+    the field's for a displacement field, else the image's. background=None clamps source points
+    to the edge; a number or one value per channel shows it outside the image, anti-aliased.
+    """
 def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None) -> None:
     """
     Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
@@ -289,4 +392,5 @@ def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, 
     the file cannot be written, BixelsError for bad arguments.
     """
 COMPRESSIONS: tuple = ('none', 'rle', 'zips', 'zip', 'piz', 'pxr24', 'b44', 'b44a', 'dwaa', 'dwab')
+SVG_CHORD_TOLERANCE: float = 0.02
 __version__: str = '0.1.0'

@@ -202,6 +202,69 @@ def write_tiff_strips(args: argparse.Namespace, img, out_w: int, out_h: int) -> 
         worker.join(timeout=1)
 
 
+# --- resize, warp ---------------------------------------------------------------------
+
+def size_type(text: str) -> tuple[int, int]:
+    try:
+        width, height = (int(p) for p in text.lower().split("x"))
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"size must be WIDTHxHEIGHT, got '{text}'") from None
+    return width, height
+
+
+def cmd_resize(args: argparse.Namespace) -> None:
+    img = bixels.read(args.input)
+    out, report = bixels.resize(img, args.scale, size=args.size, threads=args.threads,
+                                return_report=True)
+    bixels.write(args.output, out, half=args.half)
+    print_raster_report(args, report.raster)
+    say(args, f"simplified: {report.merged_points} boundary points merged, "
+              f"{report.dropped_regions} regions too small for the grid dropped")
+    say(args, f"wrote {args.output} ({out.width}x{out.height})")
+
+
+def warp_transform(args: argparse.Namespace, img):
+    """The transform the options ask for: --matrix, --rotate, --swirl or --field."""
+    from . import transforms
+
+    center = ((img.width - 1) / 2, (img.height - 1) / 2)
+    if args.matrix is not None:
+        return np.array(args.matrix).reshape(2, 3)
+    if args.rotate is not None:
+        return transforms.rotation(args.rotate, center)
+    if args.swirl is not None:
+        return transforms.swirl(center, min(img.width, img.height) / 2, args.swirl)
+    field = bixels.read_pixels(args.field)
+    if field.shape[2] < 2:
+        raise bixels.BixelsError(f"displacement field '{args.field}' needs two channels (dx, dy), "
+                                 f"it has {field.shape[2]}")
+    return field[:, :, :2].astype(np.float64)
+
+
+def matrix_type(text: str) -> list[float]:
+    try:
+        values = [float(p) for p in text.split(",")]
+    except ValueError:
+        values = []
+    if len(values) != 6 or not np.all(np.isfinite(values)):
+        raise argparse.ArgumentTypeError(f"matrix must be six numbers A,B,C,D,E,F, got '{text}'")
+    return values
+
+
+def cmd_warp(args: argparse.Namespace) -> None:
+    img = bixels.read(args.input)
+    transform = warp_transform(args, img)
+    if Path(args.output).suffix.lower() == ".bxl":
+        out = bixels.warp(img, transform, size=args.size, output="bixels", threads=args.threads)
+        bixels.write(args.output, out)
+        say(args, f"wrote {args.output} ({out.width}x{out.height} bixels)")
+        return
+    pixels = bixels.warp(img, transform, scale=args.scale, size=args.size, threads=args.threads,
+                         supersample=args.supersample, filter=args.filter)
+    bixels.write_pixels(args.output, pixels, depth=args.depth)
+    say(args, f"wrote {args.output} ({pixels.shape[1]}x{pixels.shape[0]})")
+
+
 # --- info, boundaries, overlay, plugin-path --------------------------------------------
 
 def cmd_info(args: argparse.Namespace) -> None:
@@ -250,6 +313,8 @@ def cmd_demo(args: argparse.Namespace) -> None:
 EXAMPLES = {
     "make": "bixels make photo.png -b outlines.svg -o photo.bxl",
     "render": "bixels render photo.bxl --scale 8 -o big.png",
+    "resize": "bixels resize photo.bxl --scale 2 -o photo-2x.bxl",
+    "warp": "bixels warp photo.bxl --rotate 30 --scale 4 -o turned.png",
     "info": "bixels info photo.bxl",
     "boundaries": "bixels boundaries photo.bxl -o outlines.svg",
     "overlay": "bixels overlay photo.bxl --scale 8 -o overlay.png",
@@ -322,6 +387,44 @@ def build_parser() -> argparse.ArgumentParser:
                    help="stored pixel type (default: the format's usual one)")
     p.add_argument("--threads", type=int, default=0, help="0: all cores")
     p.add_argument("-o", "--output", required=True, metavar="OUT.png|.exr|.tif")
+
+    p = command("resize", cmd_resize, "resize bixels into new bixels",
+                "Resamples the bixel image onto a grid --scale times finer (or coarser), or of\n"
+                "--size samples: boundaries are carried over and rasterised again, samples\n"
+                "evaluated (enlarging) or averaged within their own region (reducing). Prints\n"
+                "what the new grid could not hold.")
+    p.add_argument("input", metavar="IN.bxl")
+    how = p.add_mutually_exclusive_group(required=True)
+    how.add_argument("--scale", type=positive_float)
+    how.add_argument("--size", type=size_type, metavar="WxH")
+    p.add_argument("--half", action="store_true", help="store samples as HALF")
+    p.add_argument("--threads", type=int, default=0, help="0: all cores")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
+
+    p = command("warp", cmd_warp, "warp bixels: rotate, swirl, any affine map or field",
+                "Moves the image by the transform and renders it enlarged by --scale,\n"
+                "anti-aliased; to a .bxl output it writes the warped bixels instead, with the\n"
+                "boundaries carried through the warp. Rotations and swirls turn about the\n"
+                "image's centre.")
+    p.add_argument("input", metavar="IN.bxl")
+    how = p.add_mutually_exclusive_group(required=True)
+    how.add_argument("--matrix", type=matrix_type, metavar="A,B,C,D,E,F",
+                     help="affine map of source to destination sample coordinates: "
+                          "x' = A x + B y + C, y' = D x + E y + F")
+    how.add_argument("--rotate", type=float, metavar="DEGREES", help="clockwise on screen")
+    how.add_argument("--swirl", type=float, metavar="DEGREES",
+                     help="turn the centre by DEGREES, falling off to 0 at the inscribed circle")
+    how.add_argument("--field", metavar="IMAGE", help="displacement field (EXR or TIFF): its first "
+                     "two channels give, at each destination sample, the source offset dx, dy")
+    p.add_argument("--scale", type=positive_float, default=1.0)
+    p.add_argument("--size", type=size_type, metavar="WxH",
+                   help="destination size in samples (default: the input's, or the field's)")
+    p.add_argument("--supersample", type=int, default=4, help="q x q samples per pixel")
+    p.add_argument("--filter", choices=["tent", "box"], default="tent")
+    p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
+                   help="stored pixel type (default: the format's usual one)")
+    p.add_argument("--threads", type=int, default=0, help="0: all cores")
+    p.add_argument("-o", "--output", required=True, metavar="OUT.png|.exr|.tif|.bxl")
 
     p = command("info", cmd_info, "describe a bixel file",
                 "Prints size, channels and sample types, and the boundary graph: points,\n"

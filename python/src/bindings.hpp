@@ -10,6 +10,8 @@
 
 #include "bixels/coordinate_map.hpp"
 #include "bixels/image.hpp"
+#include "bixels/polyline.hpp"
+#include "bixels/render.hpp"
 
 namespace bixels::python {
 
@@ -19,6 +21,7 @@ void bind_image(py::module_& m);
 void bind_io(py::module_& m);
 void bind_render(py::module_& m);
 void bind_boundaries(py::module_& m);
+void bind_svg(py::module_& m);
 void bind_resize(py::module_& m);
 void bind_warp(py::module_& m);
 
@@ -27,6 +30,13 @@ py::array as_array(const py::handle& obj, const std::string& what);
 // Throws an Error unless the array's dtype kind is one of `kinds` (numpy's letters, e.g.
 // "fiu" for real numbers): "<what> must hold <expected>, got dtype ...".
 void require_kind(const py::array& a, const char* kinds, const std::string& what, const char* expected);
+// The render filter named "tent" or "box", else an Error.
+RenderFilter parse_filter(const std::string& name);
+// Render's keyword arguments as options (the filter by name); checked where used.
+RenderOptions render_options(double scale, int supersample, bool antialias, int threads,
+                             const std::string& filter);
+// Polylines as a list of float64 (N, 2) numpy arrays of (x, y).
+py::list polylines_to_arrays(const std::vector<Polyline>& lines);
 // "(H, W, C)": an array's shape as numpy prints it.
 std::string shape_text(const py::array& a);
 

@@ -103,9 +103,8 @@ py::object warp_bixels_image(const py::object& img_in, const py::object& transfo
 
 const char* kReportDoc = R"doc(
 What resizing or warping a bixel image did. raster: the RasterReport of rasterising the
-mapped boundaries into the new codes, whose fields (tiles_used, junctions, cut_edges,
-merged_pieces, dropped_loops, uncut_polylines, max_distance: the largest deviation of the
-new boundaries from the mapped old ones, in new samples) read here directly too. source_points, source_junctions: the
+mapped boundaries into the new codes (its max_distance: the largest deviation of the new
+boundaries from the mapped old ones, in new samples). source_points, source_junctions: the
 source's boundary points and junctions. merged_points: source points that fell into a new
 tile already holding one (the rasteriser keeps one point per tile). vanished_regions:
 source regions (connected components of samples over intact sample edges) that no new
@@ -123,14 +122,6 @@ by Newton's method, in source samples.
 void bind_resize(py::module_& m) {
     py::class_<ResizeReport>(m, "ResizeReport", kReportDoc)
         .def_readonly("raster", &ResizeReport::raster)
-        // The rasteriser's counts also read directly, as on a RasterReport.
-        .def_property_readonly("tiles_used", [](const ResizeReport& r) { return r.raster.tiles_used; })
-        .def_property_readonly("junctions", [](const ResizeReport& r) { return r.raster.junctions; })
-        .def_property_readonly("cut_edges", [](const ResizeReport& r) { return r.raster.cut_edges; })
-        .def_property_readonly("merged_pieces", [](const ResizeReport& r) { return r.raster.merged_pieces; })
-        .def_property_readonly("dropped_loops", [](const ResizeReport& r) { return r.raster.dropped_loops; })
-        .def_property_readonly("uncut_polylines", [](const ResizeReport& r) { return r.raster.uncut_polylines; })
-        .def_property_readonly("max_distance", [](const ResizeReport& r) { return r.raster.max_distance; })
         .def_readonly("source_points", &ResizeReport::source_points)
         .def_readonly("source_junctions", &ResizeReport::source_junctions)
         .def_readonly("merged_points", &ResizeReport::merged_points)

@@ -38,7 +38,7 @@ struct ResampleOptions {
     int footprint_density = 2;
     // Largest mapped length, in destination samples, of a boundary segment (non-affine maps).
     double densify_step = 0.25;
-    RasterizeOptions raster;
+    RasterizeOptions raster;  // its threads are replaced by `threads`
 };
 
 // What resampling did to the boundaries and samples.
