@@ -276,15 +276,19 @@ void render_size(const Image& img, double scale, int& width, int& height) {
     height = int(h);
 }
 
+void check_roi_inside(const RenderRoi& roi, int width, int height, const char* operation) {
+    if (roi.x0 < 0 || roi.y0 < 0 || roi.x1 > width || roi.y1 > height || roi.x0 >= roi.x1 ||
+        roi.y0 >= roi.y1)
+        throw Error(std::string(operation) + " roi (x0, y0, x1, y1) = (" + std::to_string(roi.x0) +
+                    ", " + std::to_string(roi.y0) + ", " + std::to_string(roi.x1) + ", " +
+                    std::to_string(roi.y1) + ") must be a non-empty window inside the output of " +
+                    std::to_string(width) + " x " + std::to_string(height) + " pixels");
+}
+
 void check_render_roi(const Image& img, double scale, const RenderRoi& roi) {
     int width, height;
     render_size(img, scale, width, height);
-    if (roi.x0 < 0 || roi.y0 < 0 || roi.x1 > width || roi.y1 > height || roi.x0 >= roi.x1 ||
-        roi.y0 >= roi.y1)
-        throw Error("render roi (x0, y0, x1, y1) = (" + std::to_string(roi.x0) + ", " +
-                    std::to_string(roi.y0) + ", " + std::to_string(roi.x1) + ", " +
-                    std::to_string(roi.y1) + ") must be a non-empty window inside the output of " +
-                    std::to_string(width) + " x " + std::to_string(height) + " pixels");
+    check_roi_inside(roi, width, height, "render");
 }
 
 void render(const Image& img, const RenderOptions& opt, const RenderRoi& roi, float* out) {

@@ -376,12 +376,7 @@ void warp(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt
     check_options(img, opt);
     int width, height;
     warp_size(opt, width, height);
-    if (roi.x0 < 0 || roi.y0 < 0 || roi.x1 > width || roi.y1 > height || roi.x0 >= roi.x1 ||
-        roi.y0 >= roi.y1)
-        throw Error("warp roi (x0, y0, x1, y1) = (" + std::to_string(roi.x0) + ", " +
-                    std::to_string(roi.y0) + ", " + std::to_string(roi.x1) + ", " +
-                    std::to_string(roi.y1) + ") must be a non-empty window inside the output of " +
-                    std::to_string(width) + " x " + std::to_string(height) + " pixels");
+    check_roi_inside(roi, width, height, "warp");
     const Warper w(img, opt, roi);
     const std::size_t row_floats = std::size_t(roi.width()) * img.channels();
     auto out_row = [&](std::size_t v) { return out + (v - std::size_t(roi.y0)) * row_floats; };

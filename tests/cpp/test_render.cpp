@@ -2,27 +2,16 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 
 #include "bixels/display_operator.hpp"
 #include "bixels/error.hpp"
 #include "bixels/make.hpp"
 #include "bixels/render.hpp"
+#include "random_bixels.hpp"
 
 using namespace bixels;
 
 namespace {
-
-Image random_bixels(int w, int h, int c, unsigned seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> value(0, 1);
-    std::uniform_int_distribution<int> byte(0, 255);
-    Image img(w, h, c);
-    for (std::size_t k = 0; k < img.sample_count() * std::size_t(c); ++k) img.samples()[k] = value(rng);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) img.set_code(x, y, Code(std::uint8_t(byte(rng))));
-    return img;
-}
 
 float max_difference(const std::vector<float>& a, const std::vector<float>& b) {
     float m = 0;

@@ -1,27 +1,16 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-#include <random>
 
 #include "bixels/coordinate_map.hpp"
 #include "bixels/error.hpp"
 #include "bixels/render.hpp"
 #include "bixels/warp.hpp"
+#include "random_bixels.hpp"
 
 using namespace bixels;
 
 namespace {
-
-Image random_bixels(int w, int h, int c, unsigned seed) {
-    std::mt19937 rng(seed);
-    std::uniform_real_distribution<float> value(0, 1);
-    std::uniform_int_distribution<int> byte(0, 255);
-    Image img(w, h, c);
-    for (std::size_t k = 0; k < img.sample_count() * std::size_t(c); ++k) img.samples()[k] = value(rng);
-    for (int y = 0; y < h; ++y)
-        for (int x = 0; x < w; ++x) img.set_code(x, y, Code(std::uint8_t(byte(rng))));
-    return img;
-}
 
 WarpOptions options_for(const Image& img, double scale) {
     WarpOptions opt;

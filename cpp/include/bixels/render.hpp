@@ -41,6 +41,10 @@ void check_render_options(const RenderOptions& opt);
 // positive and finite or an output too large to address.
 void render_size(const Image& img, double scale, int& width, int& height);
 
+// Throws bixels::Error, naming the operation, unless roi is a non-empty window inside a
+// width x height output.
+void check_roi_inside(const RenderRoi& roi, int width, int height, const char* operation);
+
 // Throws bixels::Error unless roi is a non-empty window inside the output at `scale`.
 void check_render_roi(const Image& img, double scale, const RenderRoi& roi);
 
