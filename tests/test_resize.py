@@ -285,8 +285,8 @@ def test_report_fields():
     ({"scale": 1e12}, "too large"),
     ({}, "give either scale or size"),
     ({"scale": 2, "size": (8, 8)}, "not both"),
-    ({"size": (1, 5)}, "size width must be 2 to 2^30 samples"),
-    ({"size": (2.5, 4)}, "size width must be an integer"),
+    ({"size": (1, 5)}, "an output of at least 2 x 2 samples, got 1 x 5"),
+    ({"size": (2.5, 4)}, "size must hold whole numbers of samples"),
     ({"size": 8}, "size must be (width, height)"),
 ])
 def test_bad_arguments(kwargs, message):

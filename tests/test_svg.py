@@ -367,3 +367,11 @@ def test_messages_are_text_whatever_bytes_the_drawing_holds(tmp_path, name, data
         read_svg(path, 8, 8)
     for w in words:
         assert w in str(e.value), str(e.value)
+
+
+def test_a_huge_file_is_refused_before_it_is_read(tmp_path):
+    path = tmp_path / "huge.svg"
+    with open(path, "wb") as f:
+        f.truncate(300 << 20)  # sparse: takes no space, would take long to parse
+    with pytest.raises(bixels.BixelsError, match=r"huge\.svg: the SVG is 300 MiB; .* at most 256 MiB"):
+        bixels.rasterize(str(path), 8, 8)

@@ -134,6 +134,20 @@ def test_inverse_only_callable_matches_the_affine_matrix():
     assert len(calls) <= 60 and max(calls) >= 120 * 120  # in large batches
 
 
+def test_callable_zooming_into_part_of_the_source_matches_the_matrix():
+    # Most source boundary points lie outside the view: their forward positions are found
+    # from the edge of the view onwards, and boundaries crossing its edge still cut it.
+    img = scene_image("shapes")
+    m = np.array([[8.0, 0, -8.0 * 20], [0, 8.0, -8.0 * 12]])  # 8x, looking at (20, 12) onwards
+    by_matrix = _core.warp_bixels(img, m, (256, 256))
+    by_callable, report = _core.warp_bixels(img, affine_callable(m), (256, 256), return_report=True)
+    assert report.max_inverse_residual < 1e-8
+    np.testing.assert_allclose(by_callable.samples, by_matrix.samples, atol=1e-5)
+    sides_matrix, sides_callable = cut_sides(by_matrix.codes), cut_sides(by_callable.codes)
+    assert np.count_nonzero(sides_matrix) > 200
+    assert np.mean(sides_callable == sides_matrix) >= 0.99
+
+
 def test_displacement_field_shift():
     img = planar_regions()
     field = np.zeros((H, W, 2))
@@ -185,7 +199,7 @@ def test_warping_with_the_identity_keeps_the_image():
     (np.array([[1.0, 0, 0], [2.0, 0, 0]]), (8, 8), "singular"),
     (np.array([[1.0, 0, np.nan], [0, 1.0, 0]]), (8, 8), "non-finite"),
     (np.zeros((8, 8, 2)), (9, 8), "size must be (8, 8)"),
-    (np.array([[1.0, 0, 0], [0, 1.0, 0]]), (1, 8), "size width must be 2 to 2^30 samples"),
+    (np.array([[1.0, 0, 0], [0, 1.0, 0]]), (1, 8), "an output of at least 2 x 2 samples"),
     (np.array([[1.0, 0, 0], [0, 1.0, 0]]), "8x8", "size must be (width, height)"),
     (lambda x, y: (x,), (8, 8), "the callable must return two arrays"),
     (lambda x, y: (x * np.nan, y * np.nan), (8, 8), "no finite source position"),
@@ -207,3 +221,12 @@ def test_callable_errors_propagate():
 
     with pytest.raises(KeyError, match="inside the transform"):
         _core.warp_bixels(bixels.BixelImage(np.zeros((8, 8), np.float32)), broken, (8, 8))
+
+
+def test_sizes_are_read_as_for_pixel_warps():
+    # One size rule for both outputs: whole numbers, floats included.
+    img = planar_regions()
+    m = np.array([[1.0, 0, 0], [0, 1.0, 0]])
+    out = bixels.warp(img, m, size=(20.0, 16.0), output="bixels")
+    assert (out.width, out.height) == (20, 16)
+    assert bixels.warp(img, m, size=(20.0, 16.0)).shape[:2] == (16, 20)

@@ -41,6 +41,10 @@ NumericInverse::NumericInverse(const CoordinateMap& inverse, const std::vector<d
         y1 = std::max(y1, y);
     }
     if (!finite) throw Error("warp: the inverse map gives no finite source position for any destination sample");
+    if (!std::isfinite(x1 - x0_) || !std::isfinite(y1 - y0_))
+        throw Error("warp: the inverse map's source positions spread too far to invert it");
+    x1_ = x1;
+    y1_ = y1;
     // About four seeds per cell.
     const double extent = std::max(x1 - x0_, y1 - y0_);
     cell_ = std::max({std::sqrt(std::max((x1 - x0_) * (y1 - y0_), 0.0) * 4.0 / double(finite)),
@@ -64,8 +68,12 @@ NumericInverse::NumericInverse(const CoordinateMap& inverse, const std::vector<d
 }
 
 std::size_t NumericInverse::nearest_seed(double px, double py) const {
-    const int cx = std::clamp(int(std::floor((px - x0_) / cell_)), 0, cells_x_ - 1);
-    const int cy = std::clamp(int(std::floor((py - y0_) / cell_)), 0, cells_y_ - 1);
+    // A point outside the seeds' box starts from the seed nearest its projection onto the
+    // box: Newton walks on from there, and the search stays short.
+    px = std::clamp(px, x0_, x1_);
+    py = std::clamp(py, y0_, y1_);
+    const int cx = std::min(int((px - x0_) / cell_), cells_x_ - 1);
+    const int cy = std::min(int((py - y0_) / cell_), cells_y_ - 1);
     double best2 = std::numeric_limits<double>::infinity();
     std::size_t best = 0;
     for (int r = 0; r <= std::max(cells_x_, cells_y_); ++r) {
@@ -134,6 +142,17 @@ void NumericInverse::apply(double* xy, std::size_t n) const {
             active[keep++] = i;
         }
         active.resize(keep);
+    }
+    // Points still moving after the last iteration: measure where that last step took them.
+    if (!active.empty()) {
+        batch.resize(2 * active.size());
+        for (std::size_t a = 0; a < active.size(); ++a)
+            batch[2 * a] = xy[2 * active[a]], batch[2 * a + 1] = xy[2 * active[a] + 1];
+        inverse_.apply(batch.data(), active.size());
+        for (std::size_t a = 0; a < active.size(); ++a) {
+            const std::size_t i = active[a];
+            residual[i] = std::hypot(batch[2 * a] - target[2 * i], batch[2 * a + 1] - target[2 * i + 1]);
+        }
     }
     for (std::size_t i = 0; i < n; ++i) {
         if (std::isnan(xy[2 * i])) continue;

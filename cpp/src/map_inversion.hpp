@@ -33,7 +33,7 @@ private:
     const CoordinateMap& inverse_;
     const std::vector<double>& sources_;
     int width_;
-    double x0_ = 0, y0_ = 0, cell_ = 1;
+    double x0_ = 0, y0_ = 0, x1_ = 0, y1_ = 0, cell_ = 1;  // the seeds' box, cell size
     int cells_x_ = 1, cells_y_ = 1;
     std::vector<std::size_t> start_, items_;
     mutable double max_residual_ = 0;

@@ -200,16 +200,20 @@ public:
             // progress[y]: row y is done left of this column and has seen row y - 1 past it.
             std::vector<std::atomic<int>> progress(rows);
             for (auto& p : progress) p.store(-1, std::memory_order_relaxed);
+            std::atomic<bool> abandoned{false};
             parallel_for(0, workers, int(workers), 1, [&](std::size_t first, std::size_t last) {
                 // Worker w refines the rows y with y % workers == w; one given several
                 // takes them in row order, so it never waits on a row it has yet to do.
                 try {
                     Scratch scratch;
                     for (std::size_t y = 0; y < rows; ++y)
-                        if (y % workers >= first && y % workers < last) refine_row(y, progress, scratch);
+                        if (y % workers >= first && y % workers < last &&
+                            !refine_row(y, progress, abandoned, scratch))
+                            return;
                 } catch (...) {
-                    // Let the other workers run out rather than wait for ever; parallel_for rethrows.
-                    for (auto& p : progress) p.store(kRowDone, std::memory_order_release);
+                    // The others stop at their next wait instead of waiting for ever (or
+                    // running on past rows nobody finishes); parallel_for rethrows.
+                    abandoned.store(true, std::memory_order_release);
                     throw;
                 }
             });
@@ -263,23 +267,31 @@ private:
         return {tx + c.xp(), ty + c.yp()};
     }
 
-    static void wait_until_past(const std::atomic<int>& row_progress, int column) {
-        while (row_progress.load(std::memory_order_acquire) <= column) std::this_thread::yield();
+    // False when another worker failed: the sweep is abandoned.
+    static bool wait_until_past(const std::atomic<int>& row_progress, int column,
+                                const std::atomic<bool>& abandoned) {
+        while (row_progress.load(std::memory_order_acquire) <= column) {
+            if (abandoned.load(std::memory_order_acquire)) return false;
+            std::this_thread::yield();
+        }
+        return true;
     }
 
-    void refine_row(std::size_t y, std::vector<std::atomic<int>>& progress, Scratch& scratch) {
+    bool refine_row(std::size_t y, std::vector<std::atomic<int>>& progress,
+                    const std::atomic<bool>& abandoned, Scratch& scratch) {
         static const std::atomic<int> kAbove{kRowDone};
         const std::atomic<int>& above = y > 0 ? progress[y - 1] : kAbove;
         for (std::size_t k = row_begin_[y]; k < row_begin_[y + 1]; ++k) {
             const TilePieces& t = tiles_[k];
             if (!t.free || t.end - t.begin > kMaxPieces) continue;  // curves, not tangles
             const int tx = int(t.tile % (w_ - 1));
-            wait_until_past(above, tx + 1);
+            if (!wait_until_past(above, tx + 1, abandoned)) return false;
             progress[y].store(tx, std::memory_order_release);
             refine_tile(t, scratch);
         }
-        wait_until_past(above, kRowDone - 1);
+        if (!wait_until_past(above, kRowDone - 1, abandoned)) return false;
         progress[y].store(kRowDone, std::memory_order_release);
+        return true;
     }
 
     // The tile's input segments, appended to segs.

@@ -447,6 +447,8 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
     if (double(width) * double(height) > 4e9)
         throw Error("image " + std::to_string(width) + " x " + std::to_string(height) +
                     " is too large to rasterise boundaries into");
+    if (options.threads < 0)
+        throw Error("threads must be 0 (all cores) or positive, got " + std::to_string(options.threads));
 
     Rasterized out;
     out.width = width;

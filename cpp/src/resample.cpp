@@ -296,7 +296,6 @@ long long merged_points(const PointGraph& mapped, const std::vector<Point>& sour
 // The new codes: the kept source boundaries mapped and rasterised on the new grid.
 Rasterized resample_boundaries(const Image& src, PointGraph graph, const CoordinateMap& forward, bool affine,
                                int width, int height, const ResampleOptions& opt, ResizeReport& report) {
-    const std::vector<Polyline> source = chain_polylines(graph);
     const std::vector<Point> source_nodes = graph.nodes;
     std::vector<double> xy;
     xy.reserve(graph.nodes.size() * 2);
@@ -307,7 +306,7 @@ Rasterized resample_boundaries(const Image& src, PointGraph graph, const Coordin
     // chain_polylines depends on the graph's topology only, so the chains line up.
     std::vector<Polyline> mapped = chain_polylines(graph);
     if (!affine) {
-        std::vector<Polyline> source_lines = source;
+        std::vector<Polyline> source_lines = chain_polylines(PointGraph{source_nodes, graph.edges});
         densify(source_lines, mapped, forward, opt.densify_step);
     }
     report.unmapped_points = split_unmapped(mapped);

@@ -749,6 +749,12 @@ using Traversal = svgpp::document_traversal<
 std::string read_file(const std::string& path) {
     std::ifstream in(path, std::ios::binary);
     if (!in) throw FileError(path + ": cannot read: " + std::strerror(errno));
+    in.seekg(0, std::ios::end);
+    const std::streamoff size = in.tellg();
+    if (size > std::streamoff(kSvgMaxBytes))
+        throw Error(path + ": the SVG is " + std::to_string(size >> 20) + " MiB; boundaries are read from files of at most " +
+                    std::to_string(kSvgMaxBytes >> 20) + " MiB");
+    in.seekg(0);
     std::ostringstream data;
     data << in.rdbuf();
     if (in.bad()) throw FileError(path + ": cannot read: " + std::strerror(errno));
@@ -757,36 +763,6 @@ std::string read_file(const std::string& path) {
 
 std::string shape_label(const Shape& shape) {
     return "<" + shape.tag + (shape.id.empty() ? "" : " id='" + shape.id + "'") + ">";
-}
-
-// s with every byte that is not part of valid UTF-8 written as \xNN. Messages quote the
-// document (attribute excerpts, libxml2's own errors) and the path, which may hold any bytes;
-// Python decodes messages as UTF-8, and an excerpt may cut a character in two.
-std::string valid_utf8(const std::string& s) {
-    std::string out;
-    for (std::size_t i = 0; i < s.size();) {
-        const auto byte = [&](std::size_t k) { return k < s.size() ? static_cast<unsigned char>(s[k]) : 0u; };
-        const unsigned c = byte(i);
-        std::size_t n = c < 0x80 ? 1 : (c >> 5) == 0x6 ? 2 : (c >> 4) == 0xE ? 3 : (c >> 3) == 0x1E ? 4 : 0;
-        unsigned code = n == 1 ? c : n == 2 ? c & 0x1F : n == 3 ? c & 0x0F : c & 0x07;
-        for (std::size_t k = 1; k < n; ++k) {
-            if ((byte(i + k) & 0xC0) != 0x80) {
-                n = 0;
-                break;
-            }
-            code = code << 6 | (byte(i + k) & 0x3F);
-        }
-        static constexpr unsigned kSmallest[] = {0, 0, 0x80, 0x800, 0x10000};
-        if (n == 0 || code < kSmallest[n] || code > 0x10FFFF || (code >= 0xD800 && code <= 0xDFFF)) {
-            static constexpr char kHex[] = "0123456789abcdef";
-            out += {'\\', 'x', kHex[c >> 4], kHex[c & 0xF]};
-            ++i;
-        } else {
-            out.append(s, i, n);
-            i += n;
-        }
-    }
-    return out;
 }
 
 std::vector<Polyline> read_polylines(const std::string& path, int width, int height, std::optional<double> scale) {
@@ -850,13 +826,7 @@ std::vector<Polyline> read_polylines(const std::string& path, int width, int hei
 }  // namespace
 
 std::vector<Polyline> read_svg(const std::string& path, int width, int height, std::optional<double> scale) {
-    try {
-        return read_polylines(path, width, height, scale);
-    } catch (const FileError& e) {
-        throw FileError(valid_utf8(e.what()));
-    } catch (const Error& e) {
-        throw Error(valid_utf8(e.what()));
-    }
+    return read_polylines(path, width, height, scale);
 }
 
 }  // namespace bixels

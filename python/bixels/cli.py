@@ -255,7 +255,9 @@ def cmd_warp(args: argparse.Namespace) -> None:
     img = bixels.read(args.input)
     transform = warp_transform(args, img)
     if Path(args.output).suffix.lower() == ".bxl":
-        out = bixels.warp(img, transform, size=args.size, output="bixels", threads=args.threads)
+        # Display options do not apply to bixels: warp refuses a scale, the others are unused.
+        out = bixels.warp(img, transform, scale=args.scale, size=args.size, output="bixels",
+                          threads=args.threads)
         bixels.write(args.output, out)
         say(args, f"wrote {args.output} ({out.width}x{out.height} bixels)")
         return

@@ -37,6 +37,8 @@ RenderOptions render_options(double scale, int supersample, bool antialias, int 
                              const std::string& filter);
 // Polylines as a list of float64 (N, 2) numpy arrays of (x, y).
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);
+// size=(width, height): two whole numbers from 1 to INT_MAX, else an Error naming `what`.
+void parse_size(const py::object& size, const std::string& what, int& width, int& height);
 // "(H, W, C)": an array's shape as numpy prints it.
 std::string shape_text(const py::array& a);
 

@@ -40,7 +40,6 @@ RasterizeOptions options_from(double corner_angle, int threads) {
     RasterizeOptions o;
     if (!(corner_angle >= 0 && corner_angle <= 3.141592653589793))
         throw Error("corner_angle must lie in [0, pi] radians");
-    if (threads < 0) throw Error("threads must be 0 (all cores) or positive, got " + std::to_string(threads));
     o.corner_angle = corner_angle;
     o.threads = threads;
     return o;

@@ -26,22 +26,10 @@ double real_arg(const py::handle& v, const std::string& what) {
     return v.cast<double>();
 }
 
-int int_arg(const py::handle& v, const std::string& what) {
-    if (py::isinstance<py::bool_>(v) || !py::hasattr(v, "__index__"))
-        throw Error(what + " must be an integer, got " + std::string(py::str(py::repr(v))));
-    const long long n = v.cast<long long>();
-    if (n < 2 || n > (1LL << 30)) throw Error(what + " must be 2 to 2^30 samples, got " + std::to_string(n));
-    return int(n);
-}
-
 // size=(width, height), or false for None.
 bool size_arg(const py::object& size, const char* what, int& width, int& height) {
     if (size.is_none()) return false;
-    if (!py::isinstance<py::sequence>(size) || py::isinstance<py::str>(size) || py::len(size) != 2)
-        throw Error(std::string(what) + ": size must be (width, height), got " + std::string(py::str(py::repr(size))));
-    const auto s = size.cast<py::sequence>();
-    width = int_arg(s[0], std::string(what) + ": size width");
-    height = int_arg(s[1], std::string(what) + ": size height");
+    parse_size(size, what, width, height);
     return true;
 }
 

@@ -14,26 +14,6 @@ namespace bixels::python {
 
 namespace {
 
-// (width, height) positive integers, else an Error naming `size`.
-void parse_size(const py::object& size, int& width, int& height) {
-    std::vector<double> wh;
-    try {
-        wh = size.cast<std::vector<double>>();
-    } catch (const py::cast_error&) {
-        throw Error("size must be (width, height) in destination samples, got " +
-                    std::string(py::repr(size)));
-    }
-    if (wh.size() != 2)
-        throw Error("size must be (width, height), got " + std::to_string(wh.size()) + " values");
-    for (double v : wh)
-        if (!(v >= 1 && v <= std::numeric_limits<int>::max() && v == std::floor(v)))
-            throw Error("size must hold whole numbers of destination samples from 1 to " +
-                        std::to_string(std::numeric_limits<int>::max()) + ", got " +
-                        std::string(py::repr(size)));
-    width = int(wh[0]);
-    height = int(wh[1]);
-}
-
 // None (clamp to edge), one number for every channel, or one per channel.
 std::vector<float> parse_background(const py::object& background, int channels) {
     if (background.is_none()) return {};
@@ -53,7 +33,7 @@ py::array_t<float> warp_pixels(const Image& img, const py::object& transform, do
     WarpOptions opt;
     opt.display = render_options(scale, supersample, antialias, threads, filter);
     if (!size.is_none()) {
-        parse_size(size, opt.width, opt.height);
+        parse_size(size, "warp", opt.width, opt.height);
     } else if (t.field_width) {
         opt.width = t.field_width;
         opt.height = t.field_height;

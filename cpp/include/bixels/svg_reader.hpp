@@ -26,6 +26,7 @@ inline constexpr std::size_t kSvgMaxPoints = 2'000'000;
 inline constexpr std::size_t kSvgMaxCommands = 200'000;
 inline constexpr std::size_t kSvgMaxShapes = 40'000;
 inline constexpr int kSvgMaxDepth = 200;
+inline constexpr std::size_t kSvgMaxBytes = 256u << 20;  // refused before reading
 
 // The boundaries drawn in the SVG file at `path`, in sample coordinates of a width x height
 // image. Closed shapes repeat their first point. scale: image pixels per SVG pixel; by
