@@ -26,6 +26,10 @@ constexpr int kMaxFootprintSamples = 64;
 // Densifying a non-affine map: rounds of subdivision, and pieces per segment per round.
 constexpr int kDensifyRounds = 6;
 constexpr double kMaxPiecesPerSegment = 4096;
+// Boundary points densifying may make at most (memory, and the rasteriser's time), and how
+// far beyond the destination (in its samples) segments still count as inside it.
+constexpr std::size_t kMaxDensifyPoints = 8'000'000;
+constexpr double kDensifyMargin = 2.0;
 // Largest destination, in samples.
 constexpr double kMaxSamples = double(1u << 31);
 
@@ -214,19 +218,30 @@ PointGraph kept_boundary_graph(const Image& src, const SourceRegions& regions, c
 }
 
 // Subdivides, in the source, every segment whose image under `forward` is longer than
-// `step`, mapping the new points, until none is (or the rounds run out).
+// `step`, mapping the new points, until none is (or the rounds run out). Segments mapped
+// wholly beyond one side of the width x height destination are left as they are.
 void densify(std::vector<Polyline>& source, std::vector<Polyline>& mapped, const CoordinateMap& forward,
-             double step) {
+             double step, int width, int height) {
+    auto beyond = [&](Point a, Point b) {
+        const double m = kDensifyMargin;
+        return (a.x < -m && b.x < -m) || (a.y < -m && b.y < -m) || (a.x > width - 1 + m && b.x > width - 1 + m) ||
+               (a.y > height - 1 + m && b.y > height - 1 + m);
+    };
     for (int round = 0; round < kDensifyRounds; ++round) {
         std::vector<double> batch;
         std::vector<std::size_t> pieces;  // per segment of every polyline, in order
+        std::size_t points = 0;
+        for (const Polyline& line : source) points += line.size();
         for (std::size_t l = 0; l < source.size(); ++l)
             for (std::size_t s = 0; s + 1 < source[l].size(); ++s) {
                 const Point a = mapped[l][s], b = mapped[l][s + 1];
                 const double length = std::hypot(b.x - a.x, b.y - a.y);
-                const std::size_t n = std::isfinite(length) && length > step
+                const std::size_t n = std::isfinite(length) && length > step && !beyond(a, b)
                                           ? std::size_t(std::min(std::ceil(length / step), kMaxPiecesPerSegment))
                                           : 1;
+                if (points + batch.size() / 2 + n > kMaxDensifyPoints)
+                    throw Error("warp: the map stretches the boundaries too far to follow them (more than " +
+                                std::to_string(kMaxDensifyPoints) + " boundary points)");
                 pieces.push_back(n);
                 for (std::size_t k = 1; k < n; ++k) {
                     const double t = double(k) / double(n);
@@ -307,7 +322,7 @@ Rasterized resample_boundaries(const Image& src, PointGraph graph, const Coordin
     std::vector<Polyline> mapped = chain_polylines(graph);
     if (!affine) {
         std::vector<Polyline> source_lines = chain_polylines(PointGraph{source_nodes, graph.edges});
-        densify(source_lines, mapped, forward, opt.densify_step);
+        densify(source_lines, mapped, forward, opt.densify_step, width, height);
     }
     report.unmapped_points = split_unmapped(mapped);
     RasterizeOptions raster = opt.raster;
