@@ -1,30 +1,18 @@
 // The bixel EXR reader on arbitrary bytes: it must give an image or throw bixels::Error,
 // never crash, hang or leak another exception. A readable small image is then evaluated
 // and rendered, to reach whatever a file can put in front of the core.
-#include <unistd.h>
-
 #include <cstdint>
 #include <cstdio>
-#include <cstdlib>
 #include <string>
 
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
 #include "bixels/exr_io.hpp"
 #include "bixels/render.hpp"
+#include "input_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-    // The reader takes paths: each input goes through one temporary file.
-    static const std::string path = [] {
-        const char* dir = std::getenv("TMPDIR");
-        return std::string(dir ? dir : "/tmp") + "/bixels-fuzz-" + std::to_string(getpid()) + ".bxl";
-    }();
-    if (FILE* f = std::fopen(path.c_str(), "wb")) {
-        std::fwrite(data, 1, size, f);
-        std::fclose(f);
-    } else {
-        std::abort();
-    }
+    const std::string& path = input_file(data, size, ".bxl");
     try {
         bixels::read_info(path);
         const bixels::Image img = bixels::read(path);
