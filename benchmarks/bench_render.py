@@ -10,15 +10,11 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
-import shutil
-import subprocess
-import tempfile
 
 import numpy as np
 
 import bixels
-from timing import best_of
+from timing import best_of, oiiotool_seconds
 from disk_scenes import boundary_tile_share, disk_scene
 
 
@@ -34,21 +30,6 @@ def numpy_bilinear_resize(samples: np.ndarray, scale: float) -> np.ndarray:
     y0, fy = axis(h, int(np.floor(h * scale + 0.5)))
     rows = samples[y0] * (1 - fy)[:, None, None] + samples[y0 + 1] * fy[:, None, None]
     return rows[:, x0] * (1 - fx)[None, :, None] + rows[:, x0 + 1] * fx[None, :, None]
-
-
-def oiiotool_seconds(samples: np.ndarray, width: int, height: int, threads: int) -> float | None:
-    """The resize alone, from oiiotool's --runstats (no output file is written)."""
-    tool = shutil.which("oiiotool")
-    if tool is None:
-        return None
-    with tempfile.TemporaryDirectory() as tmp:
-        src = os.path.join(tmp, "in.exr")
-        bixels.write_pixels(src, samples)
-        cmd = [tool, "--threads", str(threads), "--runstats", src, "--resize:filter=triangle",
-               f"{width}x{height}"]
-        run = subprocess.run(cmd, check=True, capture_output=True, text=True)
-        match = re.search(r"^\s*resize\s*:\s*([0-9.]+)", run.stdout + run.stderr, re.M)
-        return float(match.group(1)) if match else None
 
 
 def scene_with_share(size: int, share: float) -> bixels.BixelImage:
@@ -89,7 +70,7 @@ def main() -> None:
     t_np = best_of(args.repeats, lambda: numpy_bilinear_resize(img.samples, args.scale))
     rows.append(("bilinear: numpy, 1 thread", t_np))
     for threads in (1, 2):
-        t_oiio = oiiotool_seconds(img.samples, w, h, threads)
+        t_oiio = oiiotool_seconds(img.samples, ["--resize:filter=triangle", f"{w}x{h}"], "resize", threads)
         rows.append((f"bilinear: oiiotool --resize:filter=triangle, {threads} thread(s)", t_oiio))
     for name, seconds in rows:
         if seconds is None:

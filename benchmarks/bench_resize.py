@@ -26,8 +26,8 @@ from PIL import Image
 
 import bixels
 from bixels import quality, scenes
-from bench_render import oiiotool_seconds, scene_with_share
-from timing import best_of
+from bench_render import scene_with_share
+from timing import best_of, oiiotool_seconds
 
 SCENES = ("shapes", "text", "wedges", "spokes")
 
@@ -79,7 +79,7 @@ def speed(args) -> None:
                      best_of(args.repeats, lambda: pil_resize(pixels, (m, m), scale < 1))))
         for t in (1, 2):
             rows.append((f"oiiotool --resize:filter=triangle (pixels), {t} thread(s)",
-                         oiiotool_seconds(pixels, m, m, t)))
+                         oiiotool_seconds(pixels, ["--resize:filter=triangle", f"{m}x{m}"], "resize", t)))
         _, report = bixels.resize(img, scale, return_report=True)
         print(f"  by {scale:g} to {m} x {m}: {report!r}")
         for name, seconds in rows:

@@ -10,10 +10,6 @@ from __future__ import annotations
 
 import argparse
 import os
-import re
-import shutil
-import subprocess
-import tempfile
 
 import numpy as np
 from scipy import ndimage
@@ -22,7 +18,7 @@ import bixels
 from bixels import transforms
 from bench_render import scene_with_share
 from disk_scenes import boundary_tile_share
-from timing import best_of
+from timing import best_of, oiiotool_seconds
 
 
 def map_coordinates(samples: np.ndarray, xs: np.ndarray, ys: np.ndarray, order: int) -> np.ndarray:
@@ -37,21 +33,6 @@ def oiio_matrix(m: np.ndarray, scale: float) -> str:
     to_samples = np.array([[1, 0, -0.5], [0, 1, -0.5], [0, 0, 1]])
     to_output = np.array([[scale, 0, 0.5 * scale], [0, scale, 0.5 * scale], [0, 0, 1]])
     return ",".join(f"{v:.12g}" for v in (to_output @ a @ to_samples).T.ravel())
-
-
-def oiiotool_seconds(samples: np.ndarray, matrix: str, width: int, height: int, threads: int) -> float | None:
-    """The warp alone, from oiiotool's --runstats, onto a width x height canvas."""
-    tool = shutil.which("oiiotool")
-    if tool is None:
-        return None
-    with tempfile.TemporaryDirectory() as tmp:
-        src = os.path.join(tmp, "in.exr")
-        bixels.write_pixels(src, samples)
-        cmd = [tool, "--threads", str(threads), "--runstats", src, "--crop", f"{width}x{height}+0+0",
-               "--warp:filter=lanczos3:recompute_roi=0", matrix]
-        run = subprocess.run(cmd, check=True, capture_output=True, text=True)
-        match = re.search(r"^\s*-*warp\s*:\s*([0-9.]+)", run.stdout + run.stderr, re.M)
-        return float(match.group(1)) if match else None
 
 
 def main() -> None:
@@ -96,7 +77,8 @@ def main() -> None:
     matrix = oiio_matrix(turn, args.scale)
     for threads in (1, 2):
         rows.append((f"pixels: oiiotool --warp:filter=lanczos3, same affine, {threads} thread(s)",
-                     oiiotool_seconds(img.samples, matrix, w, h, threads)))
+                     oiiotool_seconds(img.samples, ["--crop", f"{w}x{h}+0+0", "--warp:filter=lanczos3:recompute_roi=0",
+                                                    matrix], "warp", threads)))
     for name, seconds in rows:
         if seconds is None:
             print(f"  {name:72s}  (oiiotool not found or gave no --runstats)")
