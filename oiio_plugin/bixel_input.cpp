@@ -1,8 +1,10 @@
 // Reading bixel files through OpenImageIO.
 //
 // By default the image is the anti-aliased display (bixels::render) at scale 1, with the
-// sample channels' names. Config hints: "bixel:scale" (int or float) renders enlarged;
-// "bixel:raw" 1 gives the stored samples plus bixel.code as UINT. open() reads only the
+// sample channels' names, under the file's model and render's default filter. Config
+// hints: "bixel:scale" (int or float) renders enlarged; "bixel:model" ("area", "paper")
+// and "bixel:filter" ("box", "tent") choose the display; "bixel:raw" 1 gives the stored
+// samples plus bixel.code as UINT. The spec's "bixel:model" is the file's. open() reads only the
 // header (except for a scale other than 1, whose output size needs the image); the samples
 // are loaded on the first read. read_native_scanline(s) may be called from several threads:
 // the loaded image is immutable, and reads of fewer rows than a strip (single rows,
@@ -98,8 +100,12 @@ bool BixelInput::open(const std::string& name, OIIO::ImageSpec& newspec, const O
         path_ = name;
         raw_ = config.get_int_attribute("bixel:raw", 0) != 0;
         render_ = RenderOptions();
-        render_.scale = number_hint(config, "bixel:scale", 1.0);
+        render_.scale = number_hint(config, "bixel:scale", render_.scale);
         render_.threads = threads();
+        if (const std::string model = config.get_string_attribute(kModelAttribute); !model.empty())
+            render_.model = parse_model(model, kModelAttribute);
+        render_.filter = parse_filter(config.get_string_attribute("bixel:filter", filter_name(render_.filter)),
+                                      "bixel:filter");
         int width = info.width, height = info.height;
         if (!raw_ && render_.scale != 1.0) {
             image_ = std::make_unique<const Image>(read(name));
@@ -118,6 +124,7 @@ bool BixelInput::open(const std::string& name, OIIO::ImageSpec& newspec, const O
         spec.attribute("compression", info.compression);
         add_metadata(spec, info.metadata);
         spec.attribute(kVersionAttribute, info.version);
+        spec.attribute(kModelAttribute, model_name(info.model));
         spec.attribute("bixel:raw", raw_ ? 1 : 0);
         if (!raw_) spec.attribute("bixel:scale", float(render_.scale));
         m_spec = spec;

@@ -1,18 +1,19 @@
 // Writing bixel files through OpenImageIO, with the bixels writer (OpenImageIO's own
 // openexr writer would drop the bixel:* attributes).
 //
-// A spec with a bixel.code channel is stored as bixels; without one the pixels become
-// bixels with no boundaries. Samples are stored HALF when every sample channel asks for
+// A spec with a bixel.code channel is stored as bixels (with the model its "bixel:model"
+// attribute names, else the library's default). Without one the spec's pixels are made into
+// bixels on close() (bixels::make), so that reading the file back displays the pixels:
+// with no boundaries, or with those of an attribute "bixel:boundaries" naming an SVG file,
+// as `bixels make PIXELS [--boundaries SVG]` does. The SVG is read and rasterised in open()
+// (so that a missing or bad SVG fails before any pixel is written). The attributes
+// "bixel:model" and "bixel:filter" choose make's model and filter, with the library's
+// defaults (MakeOptions). None of these attributes is stored but the model, as
+// bixel:model. Samples are stored HALF when every sample channel asks for
 // HALF, else FLOAT (lossless for 8- and 16-bit input). The code channel arrives in
 // OpenImageIO's usual way (UINT, or normalized like any integer channel) and must hold
 // 0-255. The data window's origin is not stored: bixel files start at (0, 0).
 // The rows are gathered in memory and the file is written, atomically, on close().
-//
-// An attribute "bixel:boundaries" naming an SVG file makes bixels from the pixels, as
-// `bixels make PIXELS --boundaries SVG` does: the SVG is read and rasterised in open()
-// (so that a missing or bad SVG fails before any pixel is written), and bixels::make
-// solves for the samples on close(), with that command's defaults (filter "box"; the
-// attribute "bixel:filter" may say "tent"). Neither attribute is stored in the file.
 #include <algorithm>
 #include <cstring>
 #include <memory>
@@ -63,9 +64,9 @@ private:
     std::string path_;
     int code_channel_ = -1;  // index of bixel.code in the spec, -1 without one
     WriteOptions options_;
-    // Codes rasterised from bixel:boundaries: the samples are then made on close().
+    // Codes rasterised from bixel:boundaries, for the samples made on close().
     std::optional<std::vector<std::uint8_t>> boundary_codes_;
-    MakeOptions make_options_;
+    MakeOptions make_options_;  // for pixels without a code channel
     std::unique_ptr<Image> image_;
     std::vector<unsigned char> scratch_;
 };
@@ -107,14 +108,14 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
         const std::string compression = spec.get_string_attribute("compression", "zip");
         options_.compression = compression.substr(0, compression.find(':'));  // drop a ":level"
         if (options_.compression.empty()) options_.compression = "zip";
-        options_.metadata = metadata_of(spec);
-        options_.metadata.erase(std::remove_if(options_.metadata.begin(), options_.metadata.end(),
-                                               [](const auto& entry) {
-                                                   return entry.first == kBoundariesAttribute ||
-                                                          entry.first == kFilterAttribute;
-                                               }),
-                                options_.metadata.end());
+        options_.metadata = metadata_of(spec);  // bixel:* attributes are the layout's, not copied
 
+        make_options_ = MakeOptions();
+        make_options_.threads = threads();
+        const std::string model = spec.get_string_attribute(kModelAttribute, model_name(make_options_.model));
+        make_options_.model = parse_model(model, kModelAttribute);
+        make_options_.filter = parse_filter(
+            spec.get_string_attribute(kFilterAttribute, filter_name(make_options_.filter)), kFilterAttribute);
         boundary_codes_.reset();
         if (const std::string svg = spec.get_string_attribute(kBoundariesAttribute); !svg.empty()) {
             if (code_channel_ >= 0) {
@@ -122,18 +123,12 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
                          name, kCodeChannel, kBoundariesAttribute);
                 return false;
             }
-            make_options_ = MakeOptions();
-            const std::string filter = spec.get_string_attribute(kFilterAttribute, "box");
-            if (filter != "box" && filter != "tent") {
-                errorfmt("cannot write {}: {} must be box or tent, got {}", name, kFilterAttribute, filter);
-                return false;
-            }
-            make_options_.filter = filter == "box" ? RenderFilter::Box : RenderFilter::Tent;
             boundary_codes_ = codes_from_svg(svg, spec.width, spec.height);
         }
 
         auto img = std::make_unique<Image>(spec.width, spec.height, int(names.size()));
         img->set_channel_names(names);
+        img->set_model(make_options_.model);
         // Native layout: a float per sample channel and a uint32 code, 4 bytes each.
         m_spec = spec;
         m_spec.set_format(OIIO::TypeFloat);
@@ -189,11 +184,11 @@ bool BixelOutput::close() {
     if (!image_) return true;
     bool ok = true;
     try {
-        if (boundary_codes_) {
-            std::copy(boundary_codes_->begin(), boundary_codes_->end(), image_->codes());
-            write(path_, make(*image_, make_options_), options_);
-        } else {
+        if (code_channel_ >= 0) {
             write(path_, *image_, options_);
+        } else {
+            if (boundary_codes_) std::copy(boundary_codes_->begin(), boundary_codes_->end(), image_->codes());
+            write(path_, make(*image_, make_options_), options_);
         }
     } catch (const std::exception& e) {
         errorfmt("{}", e.what());

@@ -33,11 +33,21 @@ def value_range(p):
     return float(p.max() - p.min()) or 1.0
 
 
-def test_without_boundaries_make_returns_the_pixels():
+def test_without_boundaries_the_paper_model_returns_the_pixels():
     p = np.random.default_rng(1).uniform(0, 1, (9, 13, 3)).astype(np.float32)
-    img, report = bixels.make(p, np.full((9, 13), 0xC0, np.uint8), return_report=True)
+    img, report = bixels.make(p, np.full((9, 13), 0xC0, np.uint8), model="paper", return_report=True)
     np.testing.assert_array_equal(img.samples, p)
+    assert img.model == "paper"
     assert report.unknowns == 0 and report.operator_applications == 0 and report.converged
+
+
+def test_without_boundaries_the_area_model_solves_every_sample():
+    p = np.random.default_rng(1).uniform(0, 1, (9, 13, 3)).astype(np.float32)
+    img, report = bixels.make(p, return_report=True)  # no boundaries given: none
+    assert img.model == "area" and not img.has_boundaries()
+    assert report.unknowns == 9 * 13 and report.converged
+    assert np.abs(bixels.render(img) - p).max() <= 1e-5
+    assert np.abs(img.samples - p).max() > 0.05  # deconvolved, not the pixels
 
 
 @settings(max_examples=40)
@@ -59,8 +69,10 @@ def test_made_from_rasterised_circles_reproduces_and_sharpens(filt):
     img, report = bixels.make(pixels, boundaries=lines, filter=filt, tol=1e-6, return_report=True)
     assert report.unknowns > 0 and report.converged
     assert np.abs(bixels.render(img, 1.0, filter=filt) - pixels).max() <= 1e-4 * value_range(pixels)
-    # The samples differ from the pixels only where the display reads a boundary.
-    assert 0 < np.count_nonzero(np.any(img.samples != pixels, axis=2)) <= report.unknowns
+    # Under the paper's model the samples differ from the pixels only where the display
+    # reads a boundary.
+    paper, report = bixels.make(pixels, boundaries=lines, filter=filt, model="paper", return_report=True)
+    assert 0 < np.count_nonzero(np.any(paper.samples != pixels, axis=2)) <= report.unknowns < pixels.size // 3
 
 
 def test_solvers_agree():
@@ -81,15 +93,17 @@ def test_codes_boundaries_and_labels_give_the_same_bixels():
 
 
 @settings(max_examples=30)
-@given(bixel_arrays(min_size=3, max_size=8), st.sampled_from(["tent", "box"]))
-def test_area_model_recovers_the_bixels_that_formed_the_pixels(arrays, filt):
+@given(bixel_arrays(min_size=3, max_size=8))
+def test_area_model_recovers_the_bixels_that_formed_the_pixels(arrays):
+    # The box average of the bixel function at scale 1 from 4 x 4 points per pixel: exact
+    # for the bilinear part (no slice straddles a sample line), as the spec's area display.
     truth = bixels.BixelImage(*arrays)
-    pixels = display_model.area_average(truth, 4, filt).astype(np.float32)
-    made = bixels.make(pixels, truth.codes, model="area", filter=filt, tol=1e-7, max_iter=500)
-    np.testing.assert_allclose(display_model.area_average(made, 4, filt), pixels, atol=2e-5)
-    # The spec's model solves another equation: its samples need not form these pixels.
-    spec = bixels.make(pixels, truth.codes, filter=filt)
-    np.testing.assert_allclose(bixels.render(spec, 1.0, filter=filt), pixels, atol=1e-4)
+    pixels = display_model.area_average(truth, 4, "box").astype(np.float32)
+    made = bixels.make(pixels, truth.codes, model="area", filter="box", tol=1e-7, max_iter=500)
+    np.testing.assert_allclose(display_model.area_average(made, 4, "box"), pixels, atol=2e-5)
+    # The paper's model solves another equation: its samples need not form these pixels.
+    paper = bixels.make(pixels, truth.codes, filter="box", model="paper")
+    np.testing.assert_allclose(bixels.render(paper, 1.0, filter="box"), pixels, atol=1e-4)
 
 
 def test_area_model_undoes_the_filtering_of_boundary_free_pixels():
@@ -98,7 +112,7 @@ def test_area_model_undoes_the_filtering_of_boundary_free_pixels():
     pixels = display_model.area_average(truth, 4, "box").astype(np.float32)
     made = bixels.make(pixels, truth.codes, model="area", filter="box", tol=1e-7)
     np.testing.assert_allclose(made.samples, truth.samples, atol=1e-4)
-    np.testing.assert_array_equal(bixels.make(pixels, truth.codes, filter="box").samples, pixels)
+    np.testing.assert_array_equal(bixels.make(pixels, truth.codes, model="paper").samples, pixels)
 
 
 def test_report_records_the_solve():
@@ -145,10 +159,10 @@ def test_progress_errors_propagate():
     ({"tol": math.nan}, "tolerance must be positive"),
     ({"max_iter": 0}, "max_iter must be at least 1"),
     ({"step": 2.0}, r"step \(the paper's lambda\) must lie in \(0, 2\)"),
-    ({"filter": "lanczos"}, 'filter must be "tent" or "box"'),
+    ({"filter": "lanczos"}, 'filter must be "box" or "tent"'),
     ({"supersample": 0}, "supersample must lie in 1-64"),
     ({"progress": 3}, "progress must be callable"),
-    ({"model": "gauss"}, 'model must be "display" or "area"'),
+    ({"model": "gauss"}, 'model must be "area" or "paper"'),
 ])
 def test_bad_arguments_raise_clear_errors(kwargs, message):
     codes = np.full((4, 5), 0xC0, np.uint8)
@@ -160,9 +174,7 @@ def test_bad_arguments_raise_clear_errors(kwargs, message):
 def test_bad_inputs_raise_clear_errors():
     p = np.zeros((4, 5), np.float32)
     codes = np.full((4, 5), 0xC0, np.uint8)
-    with pytest.raises(bixels.BixelsError, match="exactly one of codes, boundaries or labels, got none"):
-        bixels.make(p)
-    with pytest.raises(bixels.BixelsError, match="got codes, labels"):
+    with pytest.raises(bixels.BixelsError, match="at most one of codes, boundaries or labels, got codes, labels"):
         bixels.make(p, codes, labels=np.zeros((4, 5), int))
     with pytest.raises(bixels.BixelsError, match=r"labels must have shape \(H \* f, W \* f\)"):
         bixels.make(p, labels=np.zeros((5, 5), int))

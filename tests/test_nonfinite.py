@@ -91,11 +91,16 @@ def tiles_reading(codes: np.ndarray, x: int, y: int) -> set[tuple[int, int]]:
 
 
 def footprint_cells(n_out: int, size: int, scale: float, q: int, filt: str) -> list[set[int]]:
-    """The tile columns (or rows) each output pixel's supersamples and centre fall in."""
+    """The tile columns (or rows) each output pixel's supersamples and centre fall in, and
+    those its whole footprint meets (the area display filters the bilinear part over it)."""
     positions, _ = footprint(n_out, scale, q, filt)
-    positions = np.hstack([positions, pixel_centres(n_out, scale)[:, None]])
+    centres = pixel_centres(n_out, scale)
+    radius = (1.0 if filt == "tent" else 0.5) / scale
+    positions = np.hstack([positions, centres[:, None]])
     cells = np.minimum(np.floor(np.clip(positions, 0, size - 1)), size - 2).astype(int)
-    return [set(row) for row in cells]
+    spans = [range(int(np.floor(np.clip(c - radius, 0, size - 1))), int(np.floor(np.clip(c + radius, 0, size - 1))) + 1)
+             for c in centres]
+    return [set(row) | {min(t, size - 2) for t in span} for row, span in zip(cells, spans)]
 
 
 @settings(max_examples=60)
@@ -127,11 +132,11 @@ def test_a_bad_sample_reaches_only_the_render_pixels_around_tiles_reading_it(arr
 
 
 def test_without_boundaries_samples_and_the_render_at_scale_1_keep_their_neighbours_out():
-    """Weights of zero are not read: evaluated at the samples, and displayed at scale 1, a
-    boundary-free image is exactly its samples, non-finite ones included."""
+    """Weights of zero are not read: evaluated at the samples, and displayed at scale 1 by
+    the paper's model, a boundary-free image is exactly its samples, non-finite ones included."""
     samples = np.random.default_rng(5).random((5, 6, 2), dtype=np.float32)
     samples[1, 2, 0], samples[4, 0, 1], samples[2, 5, 0] = np.nan, -np.inf, np.inf
-    img = bixels.BixelImage(samples)
+    img = bixels.BixelImage(samples, model="paper")
     grid = np.mgrid[0:6, 0:5].reshape(2, -1).T.astype(float)
     assert same_bits(img.evaluate(grid), samples[grid[:, 1].astype(int), grid[:, 0].astype(int)]).all()
     assert same_bits(bixels.render(img, 1), samples).all()

@@ -139,9 +139,16 @@ def test_png_becomes_a_bixel_file_without_boundaries(env, tmp_path):
     info = bixels.read_info(tmp_path / "p.bxl")
     assert info["has_codes"] and info["version"] == 1 and info["channel_types"] == ["float"] * 3
     img = bixels.read(tmp_path / "p.bxl")
-    assert not img.has_boundaries() and (img.codes == 0xC0).all()
-    # OpenImageIO scales by 1/255 where read_pixels divides by 255: they differ by an ulp.
-    np.testing.assert_allclose(img.samples, bixels.read_pixels(tmp_path / "in.png"), rtol=2e-7, atol=0)
+    assert not img.has_boundaries() and (img.codes == 0xC0).all() and img.model == "area"
+    # Made so that the display is the pixels: the samples are deconvolved.
+    np.testing.assert_allclose(bixels.render(img), bixels.read_pixels(tmp_path / "in.png"), atol=1e-5)
+    assert np.abs(img.samples - px).max() > 0.05
+    # Under the paper's model the samples are the pixels. OpenImageIO scales by 1/255 where
+    # read_pixels divides by 255: they differ by an ulp.
+    run(env, OIIOTOOL, tmp_path / "in.png", "--attrib", "bixel:model", "paper", "-o", tmp_path / "q.bxl")
+    paper = bixels.read(tmp_path / "q.bxl")
+    assert paper.model == "paper"
+    np.testing.assert_allclose(paper.samples, bixels.read_pixels(tmp_path / "in.png"), rtol=2e-7, atol=0)
 
 
 def test_half_exr_becomes_a_half_bixel_file_with_the_asked_compression(env, tmp_path):
@@ -150,8 +157,11 @@ def test_half_exr_becomes_a_half_bixel_file_with_the_asked_compression(env, tmp_
     run(env, OIIOTOOL, tmp_path / "in.exr", "--compression", "piz", "-o", tmp_path / "h.bxl")
     info = bixels.read_info(tmp_path / "h.bxl")
     assert (info["channel_names"], info["channel_types"], info["compression"]) == (["Y"], ["half"], "piz")
-    np.testing.assert_array_equal(bixels.read(tmp_path / "h.bxl").samples,
-                                  px.astype(np.float16).astype(np.float32))
+    halves = px.astype(np.float16).astype(np.float32)
+    # The made samples are stored as HALF: the display is the pixels to HALF's precision.
+    np.testing.assert_allclose(bixels.render(bixels.read(tmp_path / "h.bxl")), halves, atol=2e-3)
+    run(env, OIIOTOOL, tmp_path / "in.exr", "--attrib", "bixel:model", "paper", "-o", tmp_path / "p.bxl")
+    np.testing.assert_array_equal(bixels.read(tmp_path / "p.bxl").samples, halves)
 
 
 def test_writing_codes_over_255_is_an_error(env, tmp_path):

@@ -66,20 +66,23 @@ def test_oiiotool_with_bixel_boundaries_writes_what_bixels_make_writes(env, tmp_
     assert "bixel:boundaries" not in stored and "bixel:filter" not in stored
 
 
-def test_bixel_filter_tent_gives_what_bixels_make_gives_by_default(env, tmp_path):
-    """`bixels make` (the command) defaults to the box filter, bixels.make (the function) to tent."""
+def test_bixel_filter_and_model_attributes_choose_make_options(env, tmp_path):
+    """bixel:filter and bixel:model give what bixels.make gives with the same options."""
     png, svg = tmp_path / "in.png", tmp_path / "shapes.svg"
     bixels.write_pixels(png, pixels())
     svg.write_text(CURVED)
     r = oiiotool(env, png, "--attrib", "bixel:boundaries", svg, "--attrib", "bixel:filter", "tent",
-                 "-o", tmp_path / "plugin.bxl")
+                 "--attrib", "bixel:model", "paper", "-o", tmp_path / "plugin.bxl")
     assert r.returncode == 0, r.stdout + r.stderr
-    ours, theirs = bixels.read(tmp_path / "plugin.bxl"), bixels.make(bixels.read_pixels(png), boundaries=svg)
+    ours = bixels.read(tmp_path / "plugin.bxl")
+    theirs = bixels.make(bixels.read_pixels(png), boundaries=svg, filter="tent", model="paper")
+    assert ours.model == "paper"
     np.testing.assert_array_equal(ours.codes, theirs.codes)
     np.testing.assert_allclose(ours.samples, theirs.samples, rtol=0, atol=1e-5)
+    assert np.abs(ours.samples - bixels.make(bixels.read_pixels(png), boundaries=svg).samples).max() > 1e-3
 
 
-@pytest.mark.parametrize("problem", ["missing", "bad", "too small", "with codes", "bad filter"])
+@pytest.mark.parametrize("problem", ["missing", "bad", "too small", "with codes", "bad filter", "bad model"])
 def test_boundary_errors_name_the_problem_and_leave_no_file(env, tmp_path, problem):
     png, svg, out = tmp_path / "in.png", tmp_path / "b.svg", tmp_path / "out.bxl"
     bixels.write_pixels(png, pixels(1, 1) if problem == "too small" else pixels())
@@ -88,6 +91,8 @@ def test_boundary_errors_name_the_problem_and_leave_no_file(env, tmp_path, probl
     args = [png, "--attrib", "bixel:boundaries", tmp_path / "none.svg" if problem == "missing" else svg]
     if problem == "bad filter":
         args += ["--attrib", "bixel:filter", "gauss"]
+    if problem == "bad model":
+        args += ["--attrib", "bixel:model", "display"]
     if problem == "with codes":  # a code channel and an SVG: two sources of boundaries
         bixels.write(tmp_path / "coded.bxl", bixels.BixelImage(pixels(), np.full((16, 24), 0xC0, np.uint8)))
         args = ["--iconfig", "bixel:raw", "1", tmp_path / "coded.bxl", "--attrib", "bixel:boundaries", svg]
@@ -95,7 +100,8 @@ def test_boundary_errors_name_the_problem_and_leave_no_file(env, tmp_path, probl
     message = r.stdout + r.stderr
     assert r.returncode != 0, message
     expected = {"missing": "none.svg: cannot read", "bad": "line 2: <path>", "too small": "at least 2 x 2",
-                "with codes": "give the boundaries one way", "bad filter": "box or tent, got gauss"}[problem]
+                "with codes": "give the boundaries one way", "bad filter": 'bixel:filter must be "box" or "tent", got "gauss"',
+                "bad model": 'bixel:model must be "area" or "paper", got "display"'}[problem]
     assert expected in message, message
     assert not out.exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out.bxl")]  # no temporary left

@@ -93,7 +93,7 @@ def test_baselines_place_output_pixel_centres_by_the_spec(method, tol, scale):
 @pytest.mark.parametrize("scale", [3, 3.7])
 def test_bilinear_baseline_is_bixels_render_without_boundaries(scale):
     pixels = np.random.default_rng(6).random((9, 12, 3)).astype(np.float32)
-    plain = bixels.BixelImage(pixels, np.full((9, 12), 0xC0, np.uint8))
+    plain = bixels.BixelImage(pixels, np.full((9, 12), 0xC0, np.uint8), model="paper")
     assert np.abs(quality.enlarge(pixels, scale, "bilinear") - bixels.render(plain, scale)).max() < 1e-5
 
 

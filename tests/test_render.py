@@ -27,9 +27,9 @@ def vertical_boundary(height=24, width=24, column=10, i=2, left=0.0, right=1.0):
 
 
 @given(bixel_arrays(codes=st.just(0xC0)), scales, filters, st.integers(1, 5))
-def test_boundary_free_display_is_bilinear_resize(arrays, scale, filt, q):
+def test_boundary_free_paper_display_is_bilinear_resize(arrays, scale, filt, q):
     samples, codes = arrays
-    img = bixels.BixelImage(samples, codes)
+    img = bixels.BixelImage(samples, codes, model="paper")
     out = bixels.render(img, scale, supersample=q, filter=filt)
     wo, ho = display_model.output_size(img.width, img.height, scale)
     assert out.shape == (ho, wo, img.channels) and out.dtype == np.float32
@@ -39,24 +39,25 @@ def test_boundary_free_display_is_bilinear_resize(arrays, scale, filt, q):
 
 
 @given(bixel_arrays(codes=st.just(0xC0), max_size=12))
-def test_scale_one_without_boundaries_gives_the_samples_exactly(arrays):
+def test_paper_display_at_scale_one_without_boundaries_gives_the_samples_exactly(arrays):
     samples, codes = arrays
-    np.testing.assert_array_equal(bixels.render(bixels.BixelImage(samples, codes)), samples)
+    np.testing.assert_array_equal(bixels.render(bixels.BixelImage(samples, codes), model="paper"), samples)
 
 
 @settings(max_examples=60)
 @given(bixel_arrays(max_size=6), scales, filters, st.integers(1, 4))
-def test_display_matches_the_spec_model(arrays, scale, filt, q):
+def test_paper_display_matches_the_spec_model(arrays, scale, filt, q):
     img = bixels.BixelImage(*arrays)
-    out = bixels.render(img, scale, supersample=q, filter=filt)
+    out = bixels.render(img, scale, supersample=q, filter=filt, model="paper")
     np.testing.assert_allclose(out, display_model.display(img, scale, q, filt), atol=2e-5)
 
 
 def test_many_channels_match_the_spec_model():
     rng = np.random.default_rng(9)
     img = bixels.BixelImage(rng.uniform(-1, 1, (5, 6, 20)).astype(np.float32),
-                            rng.integers(0, 256, (5, 6)).astype(np.uint8))
-    np.testing.assert_allclose(bixels.render(img, 2.5), display_model.display(img, 2.5), atol=2e-5)
+                            rng.integers(0, 256, (5, 6)).astype(np.uint8), model="paper")
+    np.testing.assert_allclose(bixels.render(img, 2.5, filter="tent"), display_model.display(img, 2.5, 4, "tent"),
+                               atol=2e-5)
 
 
 @given(bixel_arrays(max_size=8), scales, filters, st.floats(-3, 3), st.floats(-3, 3))
@@ -195,7 +196,8 @@ def test_single_row_and_column_images_render_as_lines():
     ({"supersample": 0}, "supersample must lie in 1-64"),
     ({"supersample": 65}, "supersample must lie in 1-64"),
     ({"threads": -1}, "threads must be 0"),
-    ({"filter": "gauss"}, 'filter must be "tent" or "box"'),
+    ({"filter": "gauss"}, 'filter must be "box" or "tent"'),
+    ({"model": "display"}, 'model must be "area" or "paper"'),
     ({"roi": (0, 0, 5, 4)}, "roi"),
     ({"roi": (2, 0, 2, 3)}, "non-empty window"),
     ({"roi": (-1, 0, 2, 3)}, "inside the output of 4 x 3"),

@@ -24,18 +24,21 @@ filters = st.sampled_from(["tent", "box"])
 REPO = Path(__file__).resolve().parents[1]
 
 
-def warp_model(img, inverse, size, scale, q=4, filt="tent", background=None):
+def warp_model(img, inverse, size, scale, q=4, filt="tent", background=None, model="paper"):
     """An independent reading of the warp, float64 (H', W', C): the spec's display
     (display_model) with every destination point inverse-mapped before it is evaluated by
     BixelImage.evaluate / evaluate_bilinear; with a background, the filtered share of
-    supersamples outside [-0.5, W - 0.5] x [-0.5, H - 0.5] shows it instead."""
+    supersamples outside [-0.5, W - 0.5] x [-0.5, H - 0.5] shows it instead. Under the
+    model "area" the supersamples carry the whole bixel value and there is no base."""
     wo, ho = display_model.output_size(*size, scale)
     xs, wx = display_model.footprint(wo, scale, q, filt)
     ys, wy = display_model.footprint(ho, scale, q, filt)
     px, py = np.meshgrid(xs.ravel(), ys.ravel())
     sx, sy = inverse(px.ravel(), py.ravel())
     points = np.column_stack([sx, sy])
-    residue = img.evaluate(points).astype(np.float64) - img.evaluate_bilinear(points)
+    residue = img.evaluate(points).astype(np.float64)
+    if model == "paper":
+        residue -= img.evaluate_bilinear(points)
     outside = ((sx < -0.5) | (sy < -0.5) | (sx > img.width - 0.5) | (sy > img.height - 0.5))
     if background is not None:
         residue[outside] = 0
@@ -43,7 +46,7 @@ def warp_model(img, inverse, size, scale, q=4, filt="tent", background=None):
     filtered = np.einsum("vk,uw,vkuwc->vuc", wy, wx, residue)
     cx, cy = np.meshgrid(display_model.pixel_centres(wo, scale), display_model.pixel_centres(ho, scale))
     centres = np.column_stack(inverse(cx.ravel(), cy.ravel()))
-    base = bilinear(img.samples, centres).reshape(ho, wo, img.channels)
+    base = bilinear(img.samples, centres).reshape(ho, wo, img.channels) * (model == "paper")
     if background is None:
         return base + filtered
     share = np.einsum("vk,uw,vkuw->vu", wy, wx, outside.reshape(ho, ys.shape[1], wo, xs.shape[1]))[..., None]
@@ -60,8 +63,8 @@ def affine_inverse(m):
 
 @settings(max_examples=60, deadline=None)
 @given(bixel_arrays(), scales, filters, st.integers(1, 5), st.booleans())
-def test_identity_warp_is_render(arrays, scale, filt, q, antialias):
-    img = bixels.BixelImage(*arrays)
+def test_identity_warp_is_render_under_the_paper_model(arrays, scale, filt, q, antialias):
+    img = bixels.BixelImage(*arrays, model="paper")
     expected = bixels.render(img, scale, supersample=q, filter=filt, antialias=antialias)
     for transform in (IDENTITY, lambda x, y: (x, y)):
         got = bixels.warp(img, transform, scale, supersample=q, filter=filt, antialias=antialias)
@@ -71,6 +74,7 @@ def test_identity_warp_is_render(arrays, scale, filt, q, antialias):
 
 def test_identity_warp_of_a_scene_is_render_bit_for_bit():
     img = vertical_boundary()
+    img.model = "paper"
     for scale, filt in ((1.0, "tent"), (8.0, "tent"), (2.7, "box")):
         np.testing.assert_array_equal(bixels.warp(img, IDENTITY, scale, filter=filt),
                                       bixels.render(img, scale, filter=filt))
@@ -78,6 +82,7 @@ def test_identity_warp_of_a_scene_is_render_bit_for_bit():
 
 def test_non_finite_samples_stay_where_render_puts_them():
     img = vertical_boundary()
+    img.model = "paper"
     img.samples[5, 3] = np.nan
     img.samples[12, 14] = np.inf
     for scale in (1.0, 3.0):
@@ -86,13 +91,14 @@ def test_non_finite_samples_stay_where_render_puts_them():
 
 def test_identity_with_a_background_is_render_inside():
     img = vertical_boundary()
+    img.model = "paper"
     np.testing.assert_array_equal(bixels.warp(img, IDENTITY, 3.0, background=7.0, filter="box"),
                                   bixels.render(img, 3.0, filter="box"))
     # The tent reaches half an output pixel past the image's footprint: only the outermost
     # ring of pixels takes in some background.
-    tent = bixels.warp(img, IDENTITY, 3.0, background=7.0)
-    np.testing.assert_array_equal(tent[1:-1, 1:-1], bixels.render(img, 3.0)[1:-1, 1:-1])
-    assert np.all(tent[0] > bixels.render(img, 3.0)[0])
+    tent = bixels.warp(img, IDENTITY, 3.0, background=7.0, filter="tent")
+    np.testing.assert_array_equal(tent[1:-1, 1:-1], bixels.render(img, 3.0, filter="tent")[1:-1, 1:-1])
+    assert np.all(tent[0] > bixels.render(img, 3.0, filter="tent")[0])
 
 
 # ------------------------------------------------------------------ sharpness under a warp
@@ -171,8 +177,8 @@ def small_images(draw):
 
 @settings(max_examples=40, deadline=None)
 @given(small_images(), st.sampled_from(["swirl", "perspective", "affine"]), scales, filters,
-       st.integers(1, 4), st.sampled_from([None, 0.25]))
-def test_values_match_the_numpy_model(img, kind, scale, filt, q, background):
+       st.integers(1, 4), st.sampled_from([None, 0.25]), st.sampled_from(["area", "paper"]))
+def test_values_match_the_numpy_model(img, kind, scale, filt, q, background, model):
     w, h = img.width, img.height
     if kind == "swirl":
         inverse = transforms.swirl(((w - 1) / 2, (h - 1) / 2), 0.6 * max(w, h), 70.0)
@@ -181,15 +187,16 @@ def test_values_match_the_numpy_model(img, kind, scale, filt, q, background):
     else:
         inverse = affine_inverse(np.array([[0.8, 0.45, 0.61], [-0.4, 0.9, 1.37]]))
     size = (w + 1, h)
-    got = bixels.warp(img, inverse, scale, size=size, supersample=q, filter=filt, background=background)
-    expected = warp_model(img, inverse, size, scale, q, filt, background)
+    got = bixels.warp(img, inverse, scale, size=size, supersample=q, filter=filt, background=background,
+                      model=model)
+    expected = warp_model(img, inverse, size, scale, q, filt, background, model)
     np.testing.assert_allclose(got, expected, rtol=0, atol=1e-5)
 
 
 def test_background_shows_outside_the_image_with_an_antialiased_edge():
     img = bixels.BixelImage(np.ones((8, 8, 3), np.float32))
     shift = np.array([[1.0, 0, 4.0], [0, 1, 0]])  # the image covers destination x in [3.5, 11.5]
-    out = bixels.warp(img, shift, 4.0, size=(16, 8), background=(0.0, 0.5, 1.0))
+    out = bixels.warp(img, shift, 4.0, size=(16, 8), background=(0.0, 0.5, 1.0), filter="tent")
     centres = (np.arange(out.shape[1]) + 0.5) / 4 - 0.5
     np.testing.assert_array_equal(out[:, centres < 3.0], np.broadcast_to([0, 0.5, 1], out[:, centres < 3.0].shape))
     # Inside, but for the top and bottom rows, whose tent reaches past the image's y extent.

@@ -3,7 +3,8 @@
 // feed, the filter weights times (1, dx, dy, dx dy) are summed per region over the
 // supersamples (four moments, whatever the channel count), then multiplied into the
 // region's residue patch to give the weights of the samples it reads. Workers own bands of
-// output rows, as in render, so no two write one row.
+// output rows, as in render, so no two write one row. Under the model Area the bilinear
+// part F - I takes render's exact weights (BilinearAxis).
 #include "bixels/display_operator.hpp"
 
 #include <algorithm>
@@ -13,6 +14,7 @@
 
 #include "bixels/error.hpp"
 #include "bixels/parallel.hpp"
+#include "bilinear_axis.hpp"
 #include "filter_axis.hpp"
 #include "residue.hpp"
 
@@ -31,26 +33,10 @@ void fed_pixels(const FilterAxis& axis, std::int64_t ja, std::int64_t jb, int si
     hi = std::min<std::int64_t>(-axis.pixel_of(-(jb + axis.margin())), size);
 }
 
-// The filter's average of the bilinear interpolant along one axis: pixel u's weights on
-// samples u - 1, u, u + 1 (clamped positions put theirs on the edge sample).
-std::vector<double> bilinear_average(const FilterAxis& axis, const AxisCells& cells, int size) {
-    std::vector<double> k(std::size_t(size) * 3, 0.0);
-    for (int u = 0; u < size; ++u)
-        for (int t = 0; t < axis.footprint_length(); ++t) {
-            const std::size_t e = std::size_t(axis.first_supersample(u) + t - cells.first);
-            const int c = cells.cell[e], c1 = std::min(c + 1, size - 1);
-            const double w = axis.footprint_weight(t), f = cells.frac[e];
-            if (c < u - 1 || c1 > u + 1) throw std::logic_error("bixels: a bilinear average reaches too far");
-            k[std::size_t(u) * 3 + std::size_t(c - u + 1)] += w * (1.0 - f);
-            k[std::size_t(u) * 3 + std::size_t(c1 - u + 1)] += w * f;
-        }
-    return k;
-}
-
 }  // namespace
 
 DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supersample, int threads,
-                                 PixelModel model)
+                                 DisplayModel model)
     : width_(img.width()), height_(img.height()) {
     if (supersample < 1 || supersample > kMaxSupersample)
         throw Error("display operator supersample must lie in 1-" + std::to_string(kMaxSupersample) +
@@ -60,7 +46,7 @@ DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supe
         throw Error("display operator: image of " + std::to_string(width_) + " x " +
                     std::to_string(height_) + " samples is too large");
     const int W = width_, H = height_;
-    const bool area = model == PixelModel::Area;
+    const bool area = model == DisplayModel::Area;
     const bool tiled = W >= 2 && H >= 2;  // no tiles, no boundaries
     const FilterAxis axis(1.0, supersample, filter);
     const AxisCells sx(img, true, axis.first_supersample(0), axis.end_supersample(W - 1),
@@ -101,15 +87,18 @@ DisplayOperator::DisplayOperator(const Image& img, RenderFilter filter, int supe
             pixels_.push_back(std::uint32_t(p));
         }
     std::vector<double> stencils(pixels_.size() * kStencil, 0.0);
-    if (area) {  // F - I, separable
-        const std::vector<double> kx = bilinear_average(axis, sx, W), ky = bilinear_average(axis, sy, H);
+    if (area) {  // F - I, separable, with render's own weights
+        const BilinearAxis kx(W, 1.0, filter, model, 0, W), ky(H, 1.0, filter, model, 0, H);
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 double* st = stencils.data() + std::size_t(index[std::size_t(y) * W + x]) * kStencil;
-                for (int oy = -1; oy <= 1; ++oy)
-                    for (int ox = -1; ox <= 1; ++ox)
-                        st[(oy + kRadius) * (2 * kRadius + 1) + ox + kRadius] +=
-                            ky[std::size_t(y) * 3 + std::size_t(oy + 1)] * kx[std::size_t(x) * 3 + std::size_t(ox + 1)];
+                for (int j = 0; j < ky.count(y); ++j)
+                    for (int i = 0; i < kx.count(x); ++i) {
+                        const int ox = kx.first(x) + i - x, oy = ky.first(y) + j - y;
+                        if (ox < -kRadius || ox > kRadius || oy < -kRadius || oy > kRadius)
+                            throw std::logic_error("bixels: a bilinear average reaches too far");
+                        st[(oy + kRadius) * (2 * kRadius + 1) + ox + kRadius] += ky.weights(y)[j] * kx.weights(x)[i];
+                    }
                 st[kRadius * (2 * kRadius + 1) + kRadius] -= 1.0;
             }
     }

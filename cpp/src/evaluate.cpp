@@ -11,20 +11,6 @@ namespace bixels {
 
 namespace {
 
-// One axis of locate(): the clamped coordinate split into cell index and fraction. With a
-// single sample on this axis there is no cell: index 0, fraction 0.
-inline void split_axis(double p, int size, int& cell, double& frac) {
-    if (size < 2) {
-        cell = 0;
-        frac = 0.0;
-        return;
-    }
-    const double hi = double(size - 1);
-    p = p < 0.0 ? 0.0 : (p > hi ? hi : p);
-    cell = std::min(int(p), size - 2);
-    frac = p - cell;
-}
-
 inline void fill_nan(float* out, int channels) {
     std::fill(out, out + channels, std::numeric_limits<float>::quiet_NaN());
 }
@@ -70,8 +56,8 @@ inline void apply_patch(const Image& img, const TilePoint& t, const PatchMatrix&
 
 TilePoint locate(const Image& img, double px, double py) {
     TilePoint t;
-    split_axis(px, img.width(), t.tx, t.dx);
-    split_axis(py, img.height(), t.ty, t.dy);
+    locate_axis(px, img.width(), t.tx, t.dx);
+    locate_axis(py, img.height(), t.ty, t.dy);
     return t;
 }
 

@@ -163,6 +163,15 @@ FileInfo check_header(const std::string& path, const Imf::Header& header) {
     if (point_bits != 0 && point_bits != Code::kPointBits)
         throw read_error(path, "bixel:pointBits is " + std::to_string(point_bits) + ", this reader knows " +
                                    std::to_string(Code::kPointBits));
+    if (const auto* model = header.findTypedAttribute<Imf::StringAttribute>(kModelAttribute)) {
+        try {
+            info.model = parse_model(model->value(), kModelAttribute);
+        } catch (const Error& e) {
+            throw read_error(path, e.what());
+        }
+    } else if (header.find(kModelAttribute) != header.end()) {
+        throw read_error(path, std::string("attribute ") + kModelAttribute + " is not a string");
+    }
     info.compression = exr_layout::compression_name(header.compression());
     info.metadata = read_metadata(header);
     return info;
@@ -209,6 +218,7 @@ Image read(const std::string& path, FileInfo* info_out) {
     const int W = info.width, H = info.height, C = int(info.channel_names.size());
     Image img(W, H, C);
     img.set_channel_names(info.channel_names);
+    img.set_model(info.model);
     try {
         o.stream->seekg(0);
         Imf::InputFile file(*o.stream);

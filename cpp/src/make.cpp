@@ -203,8 +203,10 @@ private:
 };
 
 void check_options(const Image& pixels, const MakeOptions& opt) {
-    if (opt.model != PixelModel::Display && opt.model != PixelModel::Area)
-        throw Error("make pixel model must be Display or Area");
+    if (opt.model != DisplayModel::Area && opt.model != DisplayModel::Paper)
+        throw Error("make model must be Area or Paper");
+    if (opt.filter != RenderFilter::Box && opt.filter != RenderFilter::Tent)
+        throw Error("make filter must be Box or Tent");
     if (opt.method != MakeMethod::Gmres && opt.method != MakeMethod::ConjugateGradient &&
         opt.method != MakeMethod::Paper)
         throw Error("make method must be Gmres, ConjugateGradient or Paper");
@@ -254,6 +256,7 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
     report.method = opt.method;
     const DisplayOperator op(pixels, opt.filter, opt.supersample, opt.threads, opt.model);
     Image out = pixels;
+    out.set_model(opt.model);
     if (op.rows() > 0) {
         const BandSystem sys(op, pixels);
         report.unknowns = sys.size();

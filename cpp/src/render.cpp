@@ -1,5 +1,7 @@
-// Display (spec section 6). The output is the bilinear image at the pixel centres plus the
-// residue filtered from the supersample grid. The residue is zero outside boundary tiles,
+// Display (spec section 6). The output is the bilinear part (BilinearAxis: filtered exactly
+// under the Area model, at the pixel centre under Paper) plus the residue filtered from the
+// supersample grid. The bilinear part is separable: each sample row a worker meets is
+// filtered horizontally once (BaseRows), and each output row combines a few of them. The residue is zero outside boundary tiles,
 // so supersample rows are walked only across the boundary tiles of their tile row
 // (BoundaryTiles), split there into runs of one region (TileLayout). Along a run the
 // residue is linear in x, so each output pixel takes the run through two of the filter's
@@ -17,6 +19,7 @@
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
 #include "bixels/parallel.hpp"
+#include "bilinear_axis.hpp"
 #include "filter_axis.hpp"
 #include "residue.hpp"
 
@@ -33,6 +36,8 @@ void check_render_options(const RenderOptions& opt) {
                     std::to_string(opt.threads));
     if (opt.filter != RenderFilter::Tent && opt.filter != RenderFilter::Box)
         throw Error("render filter must be Tent or Box");
+    if (opt.model && *opt.model != DisplayModel::Area && *opt.model != DisplayModel::Paper)
+        throw Error("render model must be Area or Paper");
 }
 
 namespace {
@@ -42,8 +47,8 @@ public:
     Renderer(const Image& img, const RenderOptions& opt, const RenderRoi& roi)
         : img_(img), opt_(opt), roi_(roi),
           ax_(opt.scale, opt.supersample, opt.filter), ay_(opt.scale, opt.supersample, opt.filter),
-          px_(img, true, roi.x0, roi.x1, [&](std::int64_t u) { return ax_.pixel_centre(u); }),
-          py_(img, false, roi.y0, roi.y1, [&](std::int64_t v) { return ay_.pixel_centre(v); }),
+          bx_(img.width(), opt.scale, opt.filter, display_model(img, opt), roi.x0, roi.x1),
+          by_(img.height(), opt.scale, opt.filter, display_model(img, opt), roi.y0, roi.y1),
           sx_(img, true, ax_.first_supersample(roi.x0), ax_.end_supersample(roi.x1 - 1),
               [&](std::int64_t j) { return ax_.supersample_position(j); }),
           sy_(img, false, ay_.first_supersample(roi.y0), ay_.end_supersample(roi.y1 - 1),
@@ -61,7 +66,8 @@ public:
         const std::size_t row_floats = std::size_t(roi_.width()) * img_.channels();
         if (!opt_.antialias) return point_sampled_rows(v0, v1, out, row_floats);
         if (tiles_.empty()) {
-            for (int v = v0; v < v1; ++v) finish_row(v, nullptr, out + (v - v0) * row_floats);
+            BaseRows base(*this);
+            for (int v = v0; v < v1; ++v) finish_row(v, nullptr, base, out + (v - v0) * row_floats);
             return;
         }
         Workspace ws(*this);
@@ -99,15 +105,28 @@ private:
         TileLayout layout;
     };
 
+    // Sample rows filtered horizontally over the roi's columns, a ring of as many rows as
+    // an output row reads, keyed by sample row.
+    struct BaseRows {
+        std::vector<double> values;  // slot-major, then roi columns, then channels
+        std::vector<int> row;        // the sample row in each slot, -1: none
+        std::vector<const double*> rows;  // the rows of the output row being finished
+
+        explicit BaseRows(const Renderer& r)
+            : values(std::size_t(r.by_.max_count()) * std::size_t(r.roi_.width()) * r.img_.channels()),
+              row(std::size_t(r.by_.max_count()), -1), rows(row.size()) {}
+    };
+
     // One worker's scratch, allocated once per band of rows.
     struct Workspace {
         const Renderer& r;
         Accumulator acc[2];
+        BaseRows base;
         std::vector<CachedTile> tiles;
         std::vector<double> polys;
 
         explicit Workspace(const Renderer& rr)
-            : r(rr), tiles(std::size_t(rr.tiles_.longest_row())),
+            : r(rr), base(rr), tiles(std::size_t(rr.tiles_.longest_row())),
               polys(tiles.size() * kMaxResidueRegions * rr.img_.channels() * 4) {
             for (auto& a : acc) a.sum.assign(std::size_t(rr.roi_.width()) * rr.img_.channels(), 0.0);
         }
@@ -116,36 +135,54 @@ private:
         }
         void finish(int v, float* out) {
             Accumulator& a = acc[v & 1];
-            if (a.lo >= a.hi) return r.finish_row(v, nullptr, out);
-            r.finish_row(v, &a, out);
+            if (a.lo >= a.hi) return r.finish_row(v, nullptr, base, out);
+            r.finish_row(v, &a, base, out);
             std::fill(column(a, a.lo), column(a, a.hi), 0.0);
             a.lo = std::numeric_limits<std::int64_t>::max();
             a.hi = 0;
         }
     };
 
-    // Bilinear at the pixel centres of row v, plus the accumulated residue if any.
-    void finish_row(int v, const Accumulator* acc, float* out) const {
-        const int C = img_.channels(), W = img_.width();
-        const int ty = py_.cell[std::size_t(v - roi_.y0)];
-        const double fy = py_.frac[std::size_t(v - roi_.y0)];
-        const float* row0 = img_.sample(0, ty);
-        const float* row1 = img_.sample(0, std::min(ty + 1, img_.height() - 1));
+    // A sample of weight zero is not read, so that a NaN or infinite neighbour cannot reach
+    // a pixel whose footprint (or centre) only touches it.
+    static double term(double w, double v) { return w != 0.0 ? w * v : 0.0; }
+
+    // Sample row j filtered horizontally: sum_i wx[u][i] S(i, j) for the roi's columns u.
+    const double* base_row(BaseRows& base, int j) const {
+        const std::size_t C = std::size_t(img_.channels()), width = std::size_t(roi_.width());
+        const std::size_t slot = std::size_t(j) % base.row.size();
+        double* h = base.values.data() + slot * width * C;
+        if (base.row[slot] == j) return h;
+        base.row[slot] = j;
+        const float* samples = img_.sample(0, j);
+        for (int u = roi_.x0; u < roi_.x1; ++u, h += C) {
+            const float* s = samples + std::size_t(bx_.first(u)) * C;
+            const double* w = bx_.weights(u);
+            const int n = bx_.count(u);
+            for (std::size_t c = 0; c < C; ++c) {
+                double sum = 0.0;
+                for (int i = 0; i < n; ++i) sum += term(w[i], s[std::size_t(i) * C + c]);
+                h[c] = sum;
+            }
+        }
+        return base.values.data() + slot * width * C;
+    }
+
+    // The bilinear part of row v, plus the accumulated residue if any.
+    void finish_row(int v, const Accumulator* acc, BaseRows& base, float* out) const {
+        const std::size_t C = std::size_t(img_.channels());
+        const int first = by_.first(v), n = by_.count(v);
+        const double* wy = by_.weights(v);
+        for (int t = 0; t < n; ++t) base.rows[std::size_t(t)] = base_row(base, first + t);
         const std::int64_t lo = acc ? acc->lo : 0, hi = acc ? acc->hi : 0;
         for (int u = roi_.x0; u < roi_.x1; ++u) {
-            const int tx = px_.cell[std::size_t(u - roi_.x0)], x1 = std::min(tx + 1, W - 1);
-            const double fx = px_.frac[std::size_t(u - roi_.x0)];
-            const float *a = row0 + std::size_t(tx) * C, *b = row0 + std::size_t(x1) * C;
-            const float *c = row1 + std::size_t(x1) * C, *d = row1 + std::size_t(tx) * C;
-            const double wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy), wc = fx * fy, wd = (1 - fx) * fy;
-            float* o = out + std::size_t(u - roi_.x0) * C;
-            const double* s = u >= lo && u < hi ? acc->sum.data() + std::size_t(u - roi_.x0) * C : nullptr;
-            // As evaluate_bilinear: a sample of weight zero is not read, so that a NaN or
-            // infinite neighbour cannot reach a pixel centre lying on a sample or tile side.
-            auto term = [](double w, float v) { return w != 0.0 ? w * v : 0.0; };
-            for (int ch = 0; ch < C; ++ch) {
-                const double bilinear = term(wa, a[ch]) + term(wb, b[ch]) + term(wc, c[ch]) + term(wd, d[ch]);
-                o[ch] = float(s ? bilinear + s[ch] : bilinear);
+            const std::size_t e = std::size_t(u - roi_.x0) * C;
+            float* o = out + e;
+            const double* s = u >= lo && u < hi ? acc->sum.data() + e : nullptr;
+            for (std::size_t c = 0; c < C; ++c) {
+                double bilinear = 0.0;
+                for (int t = 0; t < n; ++t) bilinear += term(wy[t], base.rows[std::size_t(t)][e + c]);
+                o[c] = float(s ? bilinear + s[c] : bilinear);
             }
         }
     }
@@ -252,7 +289,7 @@ private:
     RenderOptions opt_;
     RenderRoi roi_;
     FilterAxis ax_, ay_;
-    AxisCells px_, py_;  // pixel centres of the roi's columns and rows
+    BilinearAxis bx_, by_;  // the bilinear part's weights for the roi's columns and rows
     AxisCells sx_, sy_;  // the supersample columns and rows feeding them
     BoundaryTiles tiles_;
     int tx0_ = 0;

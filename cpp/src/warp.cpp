@@ -2,7 +2,10 @@
 // the destination; each supersample is inverse-mapped on its own, so nothing of render's
 // run structure survives a general map: the residue is evaluated point by point, in the
 // same region polynomials render uses (residue_polynomial), and skipped at once in tiles
-// without a cut; the bilinear base at the centres is computed as render computes it. A
+// without a cut. Under the model Paper the bilinear base is taken at the mapped centres;
+// under Area the mapped footprint is no longer a box of the source grid, so the bilinear
+// part is filtered from the same supersamples as the residue (every supersample then
+// carries the whole bixel value). A
 // supersample row feeds up to footprint_length() output rows, so each row's residue is
 // filtered horizontally once, over its runs of non-zero values, and kept in a ring of that
 // many rows, from which every output row it feeds takes it with its vertical weight.
@@ -140,6 +143,7 @@ public:
         : img_(img), opt_(opt), roi_(roi),
           ax_(opt.display.scale, opt.display.supersample, opt.display.filter),
           ay_(opt.display.scale, opt.display.supersample, opt.display.filter),
+          area_(opt.display.antialias && display_model(img, opt.display) == DisplayModel::Area),
           background_(!opt.background.empty()),
           channels_(std::size_t(img.channels()) + (background_ ? 1 : 0)),
           has_tiles_(img.width() >= 2 && img.height() >= 2 && img.has_boundaries()) {
@@ -273,8 +277,9 @@ private:
         return row;
     }
 
-    // The residue at source point p into r (channels_ values: the channels, then with a
-    // background 1 when p is outside the image, else 0); false, leaving r, where all are zero.
+    // What supersample p adds to the filter into r (channels_ values: the channels, then
+    // with a background 1 when p is outside the image, else 0): the residue, or under the
+    // Area model the whole bixel value; false, leaving r, where all are zero.
     bool residue(const double* p, TileCache& tiles, double* r) const {
         const int C = img_.channels();
         if (background_ && outside(p)) {
@@ -282,46 +287,56 @@ private:
             r[C] = 1.0;
             return true;
         }
-        if (!has_tiles_) return false;
         const TilePoint t = locate(img_, p[0], p[1]);
-        if (!tile_has_cut(img_, t.tx, t.ty)) return false;
-        const double* poly = tiles.polynomial(t.tx, t.ty, t.dx, t.dy);
-        if (!poly) return false;
-        for (int ch = 0; ch < C; ++ch) {
+        if (area_) bilinear(t, r);
+        const double* poly = has_tiles_ && tile_has_cut(img_, t.tx, t.ty)
+                                 ? tiles.polynomial(t.tx, t.ty, t.dx, t.dy) : nullptr;
+        if (!poly && !area_) return false;
+        for (int ch = 0; poly && ch < C; ++ch) {
             const double* pc = poly + ch * 4;
-            r[ch] = (pc[0] + pc[2] * t.dy) + (pc[1] + pc[3] * t.dy) * t.dx;
+            const double value = (pc[0] + pc[2] * t.dy) + (pc[1] + pc[3] * t.dy) * t.dx;
+            r[ch] = area_ ? r[ch] + value : value;
         }
         if (background_) r[C] = 0.0;
         return true;
     }
 
-    // Bilinear at the mapped pixel centres of row v plus the filtered residue in acc over
-    // output columns [lo, hi); with a background, blended by the share outside.
+    // The boundary-free bilinear value at t into out. A sample of weight zero is not read,
+    // so that a NaN or infinite neighbour cannot reach a point on a sample or tile side.
+    void bilinear(const TilePoint& t, double* out) const {
+        const int C = img_.channels(), W = img_.width();
+        const float* row0 = img_.sample(0, t.ty);
+        const float* row1 = img_.sample(0, std::min(t.ty + 1, img_.height() - 1));
+        const int x1 = std::min(t.tx + 1, W - 1);
+        const float *a = row0 + std::size_t(t.tx) * C, *b = row0 + std::size_t(x1) * C;
+        const float *c = row1 + std::size_t(x1) * C, *d = row1 + std::size_t(t.tx) * C;
+        const double fx = t.dx, fy = t.dy;
+        const double wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy), wc = fx * fy, wd = (1 - fx) * fy;
+        auto term = [](double w, float sample) { return w != 0.0 ? w * sample : 0.0; };
+        for (int ch = 0; ch < C; ++ch)
+            out[ch] = term(wa, a[ch]) + term(wb, b[ch]) + term(wc, c[ch]) + term(wd, d[ch]);
+    }
+
+    // The bilinear base (Paper: at the mapped pixel centres of row v; Area: none, it is in
+    // acc) plus the filtered values in acc over output columns [lo, hi); with a
+    // background, the share outside shows it instead of the base.
     void finish_row(const double* centres, int v, std::int64_t lo, std::int64_t hi,
                     const double* acc, float* out) const {
-        const int C = img_.channels(), W = img_.width();
+        const int C = img_.channels();
+        double base[kMaxBaseChannels];
+        std::vector<double> wide(C > kMaxBaseChannels ? std::size_t(C) : 0);
+        double* b = C > kMaxBaseChannels ? wide.data() : base;
         for (int u = roi_.x0; u < roi_.x1; ++u) {
             const std::size_t i = std::size_t(u - roi_.x0);
             const double* p = source(centres + 2 * i, ax_.pixel_centre(u), ay_.pixel_centre(v));
-            const TilePoint t = locate(img_, p[0], p[1]);
-            // Render's bilinear base, term by term (written out there too: a shared helper
-            // slowed render's loop by 5%). A sample of weight zero is not read, so that a
-            // NaN or infinite neighbour cannot reach a centre on a sample or tile side.
-            const float* row0 = img_.sample(0, t.ty);
-            const float* row1 = img_.sample(0, std::min(t.ty + 1, img_.height() - 1));
-            const int x1 = std::min(t.tx + 1, W - 1);
-            const float *a = row0 + std::size_t(t.tx) * C, *b = row0 + std::size_t(x1) * C;
-            const float *c = row1 + std::size_t(x1) * C, *d = row1 + std::size_t(t.tx) * C;
-            const double fx = t.dx, fy = t.dy;
-            const double wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy), wc = fx * fy, wd = (1 - fx) * fy;
-            auto term = [](double w, float sample) { return w != 0.0 ? w * sample : 0.0; };
+            if (area_) std::fill(b, b + C, 0.0);
+            else bilinear(locate(img_, p[0], p[1]), b);
             const double* s = u >= lo && u < hi ? acc + i * channels_ : nullptr;
             const double out_share = s && background_ ? s[C] : 0.0;
             float* o = out + i * std::size_t(C);
             for (int ch = 0; ch < C; ++ch) {
-                const double base = term(wa, a[ch]) + term(wb, b[ch]) + term(wc, c[ch]) + term(wd, d[ch]);
-                const double value = s ? base + s[ch] : base;
-                o[ch] = float(out_share != 0.0 ? value - out_share * base + out_share * opt_.background[ch]
+                const double value = s ? b[ch] + s[ch] : b[ch];
+                o[ch] = float(out_share != 0.0 ? value - out_share * b[ch] + out_share * opt_.background[ch]
                                                : value);
             }
         }
@@ -343,6 +358,8 @@ private:
     const WarpOptions& opt_;
     RenderRoi roi_;
     FilterAxis ax_, ay_;
+    static constexpr int kMaxBaseChannels = 16;  // on the stack; more channels allocate per row
+    bool area_;             // the Area model: the bilinear part is filtered from the supersamples
     bool background_;
     std::size_t channels_;  // residue values per supersample: the channels, + 1 with a background
     bool has_tiles_;        // false when no supersample can have a residue

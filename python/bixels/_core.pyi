@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'read_svg', 'render', 'render_strips', 'resize', 'warp_bixels', 'warp_pixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'warp_bixels', 'warp_pixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -21,17 +21,19 @@ class BixelImage:
     A bixel image: W x H samples of C float32 channels, each with one code byte that places
     sharp boundaries between samples (see the spec, section 2).
     
-    BixelImage(samples, codes=None, channel_names=None)
+    BixelImage(samples, codes=None, channel_names=None, model="area")
     
     samples: array (H, W) or (H, W, C) of real numbers, stored as float32.
     codes: integer array (H, W) of code bytes 0-255; default all 0xC0 (no boundaries).
     channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1, ...
+    model: the display model the samples are for (spec section 6), "area" or "paper"; render
+    and warp show the image with it, files store it as bixel:model.
     """
     def __copy__(self) -> BixelImage:
         ...
     def __deepcopy__(self, memo: dict) -> BixelImage:
         ...
-    def __init__(self, samples: typing.Any, codes: typing.Any = None, channel_names: typing.Any = None) -> None:
+    def __init__(self, samples: typing.Any, codes: typing.Any = None, channel_names: typing.Any = None, model: str = 'area') -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -98,6 +100,14 @@ class BixelImage:
         Number of sample rows H.
         """
     @property
+    def model(self) -> str:
+        """
+        The display model the samples are for, "area" or "paper" (spec section 6).
+        """
+    @model.setter
+    def model(self, arg1: str) -> None:
+        ...
+    @property
     def samples(self) -> numpy.typing.NDArray[numpy.float32]:
         """
         The samples as a float32 (H, W, C) array viewing the image's memory.
@@ -149,7 +159,7 @@ class MakeReport:
     @property
     def unknowns(self) -> int:
         """
-        Samples whose display reads a boundary: the solve's unknowns per channel.
+        Samples solved for, per channel: every sample under the model "area", those whose display reads a boundary under "paper".
         """
 class RasterReport:
     """
@@ -223,7 +233,9 @@ class ResizeReport:
     footprint reached into another region, which was left out of the average.
     unmapped_points: boundary points the map could not take, left out. max_inverse_residual:
     with only an inverse transform, the largest |inverse(q) - p| of the boundary points placed
-    by Newton's method, in source samples.
+    by Newton's method, in source samples. make_residual: under the model "area", the final
+    residual of making the new samples from the source's display (MakeReport.final_residual).
+    Under "area" the sample counts describe the first, region-aware estimate only.
     """
     def __repr__(self) -> str:
         ...
@@ -239,6 +251,9 @@ class ResizeReport:
         ...
     @property
     def dropped_segments(self) -> int:
+        ...
+    @property
+    def make_residual(self) -> float:
         ...
     @property
     def max_inverse_residual(self) -> float:
@@ -284,10 +299,10 @@ def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.Suppo
     found by marching squares with linear interpolation, rasterised as vector boundaries.
     Returns Rasterized for the W x H samples.
     """
-def make_bixels(pixels: BixelImage, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'tent', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'display', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> tuple:
+def make_bixels(pixels: BixelImage, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'area', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> tuple:
     """
     The solver behind bixels.make: pixels is a BixelImage holding the pixels P as samples and
-    the boundaries as codes. Returns (BixelImage, MakeReport).
+    the boundaries as codes. Returns (BixelImage, MakeReport); the image carries the model.
     """
 def mask_contours(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> list:
     """
@@ -331,20 +346,27 @@ def read_svg(path: os.PathLike | str | bytes, width: typing.SupportsInt | typing
     boundaries, or is too large to read (over 2 million points, 200,000 path commands, 40,000
     shapes, or elements nested over 200 deep).
     """
-def render(img: BixelImage, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'tent', roi: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
+def render(img: BixelImage, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'box', model: typing.Any = None, roi: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
     """
     Display a bixel image as pixels at any scale > 0 (spec section 6).
     
     Returns float32 (H', W', C) with W' = round(W * scale), H' = round(H * scale); output pixel
     (u, v) has its centre at sample coordinate ((u + 0.5) / scale - 0.5, (v + 0.5) / scale - 0.5).
-    The value is the boundary-free bilinear image at the centre plus the residue (with
-    boundaries minus bilinear) taken at supersample x supersample points per output pixel and
-    filtered by `filter`: "tent" (one output pixel radius) or "box" (the pixel's footprint).
-    antialias=False point-samples the bixel image at the pixel centres instead (sharp, aliased).
-    roi=(x0, y0, x1, y1) renders only output pixels [x0, x1) x [y0, y1), exactly as the
-    corresponding crop of the whole render. threads: 0 = all cores.
+    model: None (the image's own, img.model), "area" or "paper". Under "area" each output pixel
+    is the bixel image filtered over the pixel's footprint: the boundary-free bilinear part
+    exactly, the residue (with boundaries minus bilinear) from supersample x supersample points
+    where the footprint meets a boundary tile. Under "paper" (the paper's display) the bilinear
+    part is taken at the pixel centre. filter: "box" (the pixel's footprint: area sampling) or
+    "tent" (one output pixel radius). antialias=False point-samples the bixel image at the
+    pixel centres instead (sharp, aliased). roi=(x0, y0, x1, y1) renders only output pixels
+    [x0, x1) x [y0, y1), exactly as the corresponding crop of the whole render. threads: 0 =
+    all cores.
     """
-def render_strips(img: BixelImage, sink: collections.abc.Callable, strip_rows: typing.SupportsInt | typing.SupportsIndex = 256, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'tent') -> None:
+def render_size(img: BixelImage, scale: typing.SupportsFloat | typing.SupportsIndex) -> tuple[int, int]:
+    """
+    (width, height) of render(img, scale): round(W * scale) x round(H * scale), halves up.
+    """
+def render_strips(img: BixelImage, sink: collections.abc.Callable, strip_rows: typing.SupportsInt | typing.SupportsIndex = 256, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'box', model: typing.Any = None) -> None:
     """
     Render strip by strip, for outputs too large to hold: calls sink(y0, strip) for consecutive
     float32 strips (rows, W', C) of at most strip_rows output rows, top to bottom. The strips
@@ -372,7 +394,7 @@ def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None,
     given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
     and rasterised again. return_report=True returns (BixelImage, ResizeReport).
     """
-def warp_pixels(img: BixelImage, transform: typing.Any, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, size: typing.Any = None, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, filter: str = 'tent', background: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float32]:
+def warp_pixels(img: BixelImage, transform: typing.Any, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, size: typing.Any = None, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, filter: str = 'box', model: typing.Any = None, background: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float32]:
     """
     The pixel output of bixels.warp: img moved by `transform` (a (2, 3) affine matrix source ->
     destination, a callable inverse map f(x, y) -> (xs, ys), or an (H, W, 2) displacement field)
@@ -392,5 +414,6 @@ def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, 
     the file cannot be written, BixelsError for bad arguments.
     """
 COMPRESSIONS: tuple = ('none', 'rle', 'zips', 'zip', 'piz', 'pxr24', 'b44', 'b44a', 'dwaa', 'dwab')
+DEFAULTS: dict = {'render': {'scale': 1.0, 'supersample': 4, 'filter': 'box', 'threads': 0}, 'make': {'method': 'gmres', 'tol': 1e-06, 'filter': 'box', 'model': 'area', 'supersample': 4, 'step': 1.0}}
 SVG_CHORD_TOLERANCE: float = 0.02
 __version__: str = '0.1.0'

@@ -21,6 +21,23 @@ import bixels
 STRIP_THRESHOLD = 16_000_000
 STREAMED_FORMATS = (".tif", ".tiff")
 
+# The library's defaults and names (spec section 6), from the C++ options structs.
+RENDER_DEFAULTS = bixels._core.DEFAULTS["render"]
+MAKE_DEFAULTS = bixels._core.DEFAULTS["make"]
+FILTERS = ["box", "tent"]
+MODELS = ["area", "paper"]
+
+
+def display_arguments(p: argparse.ArgumentParser, supersample_help: str) -> None:
+    """The display options of render and warp, with the library's defaults."""
+    p.add_argument("--supersample", type=int, default=RENDER_DEFAULTS["supersample"],
+                   help=f"{supersample_help} (default {RENDER_DEFAULTS['supersample']})")
+    p.add_argument("--filter", choices=FILTERS, default=RENDER_DEFAULTS["filter"],
+                   help=f"box (the pixel's footprint) or tent (default: {RENDER_DEFAULTS['filter']})")
+    p.add_argument("--model", choices=MODELS, default=None,
+                   help="area (the bixel image averaged over each pixel) or paper (the paper's "
+                        "display) (default: the file's bixel:model)")
+
 
 class Progress:
     """A tqdm bar on a terminal, nothing otherwise (or with --quiet)."""
@@ -106,15 +123,17 @@ def cmd_make(args: argparse.Namespace) -> None:
         raster = bixels.codes_from_labels(labels, factor)
         print_raster_report(args, raster.report)
         codes = raster.codes
-    else:
+    elif args.mask:
         raster = bixels.codes_from_mask(mask_from_image(args.mask))
         print_raster_report(args, raster.report)
         codes = raster.codes
+    else:  # no boundaries: bixels whose display is the pixels
+        codes = None
     bar = Progress(args.quiet, args.max_iter, "make", "iter")
     try:
         img, report = bixels.make(
             pixels, codes, method=args.solver, tol=args.tol, max_iter=args.max_iter,
-            filter=args.filter, model=args.model,
+            filter=args.filter, model=args.model, supersample=args.supersample,
             progress=lambda i, r: bar.update(residual=f"{r:.2e}"),
             return_report=True)
     finally:
@@ -130,12 +149,12 @@ def cmd_make(args: argparse.Namespace) -> None:
 
 def render_options(args: argparse.Namespace) -> dict:
     return dict(scale=args.scale, supersample=args.supersample, antialias=not args.no_antialias,
-                threads=args.threads, filter=args.filter)
+                threads=args.threads, filter=args.filter, model=args.model)
 
 
 def cmd_render(args: argparse.Namespace) -> None:
     img = bixels.read(args.input)
-    out_w, out_h = round(img.width * args.scale), round(img.height * args.scale)
+    out_w, out_h = bixels._core.render_size(img, args.scale)
     suffix = Path(args.output).suffix.lower()
     if args.roi is None and out_w * out_h > STRIP_THRESHOLD:
         if suffix not in STREAMED_FORMATS:
@@ -262,7 +281,7 @@ def cmd_warp(args: argparse.Namespace) -> None:
         say(args, f"wrote {args.output} ({out.width}x{out.height} bixels)")
         return
     pixels = bixels.warp(img, transform, scale=args.scale, size=args.size, threads=args.threads,
-                         supersample=args.supersample, filter=args.filter)
+                         supersample=args.supersample, filter=args.filter, model=args.model)
     bixels.write_pixels(args.output, pixels, depth=args.depth)
     say(args, f"wrote {args.output} ({pixels.shape[1]}x{pixels.shape[0]})")
 
@@ -351,27 +370,31 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = command("make", cmd_make, "make bixels from pixels and boundaries",
                 "Makes bixels whose display reproduces the pixels, with the given boundaries\n"
-                "(spec section 7), and prints the rasteriser's report and the final residual.")
+                "(spec section 7; none given: no boundaries), and prints the rasteriser's\n"
+                "report and the final residual.")
     p.add_argument("pixels", help="PNG, JPEG, TIFF or EXR pixels")
-    given = p.add_mutually_exclusive_group(required=True)
+    given = p.add_mutually_exclusive_group()
     given.add_argument("-b", "--boundaries", metavar="SVG", help="boundaries as SVG, in pixel units")
     given.add_argument("--labels", metavar="IMAGE", help="a label image: each colour one region "
                        "(at the pixels' size or a whole multiple of it)")
     given.add_argument("--mask", metavar="IMAGE", help="a soft mask: boundaries at its 0.5 level "
                        "(the alpha channel if it has one)")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
-    p.add_argument("--solver", choices=["gmres", "cg", "paper"], default="gmres",
-                   help="gmres (default, fastest), cg (normal equations) or the paper's iteration")
-    p.add_argument("--tol", type=positive_float, default=1e-6,
-                   help="stop at max |display - pixels| <= tol * value range (default 1e-6)")
+    p.add_argument("--solver", choices=["gmres", "cg", "paper"], default=MAKE_DEFAULTS["method"],
+                   help="gmres (fastest), cg (normal equations) or the paper's iteration "
+                        f"(default: {MAKE_DEFAULTS['method']})")
+    p.add_argument("--tol", type=positive_float, default=MAKE_DEFAULTS["tol"],
+                   help=f"stop at max |display - pixels| <= tol * value range (default {MAKE_DEFAULTS['tol']:g})")
     p.add_argument("--max-iter", type=int, default=None, help="iteration limit")
-    p.add_argument("--filter", choices=["box", "tent"], default="box",
+    p.add_argument("--filter", choices=FILTERS, default=MAKE_DEFAULTS["filter"],
                    help="the filter that formed the pixels: box for area-sampled renders and "
-                        "cameras (default), tent")
-    p.add_argument("--model", choices=["display", "area"], default="display",
-                   help="display (the spec: rendering at scale 1 gives back the pixels) or area "
-                        "(the filter's average of the bixel image gives the pixels: sharper "
-                        "edges from area-sampled pixels, outside the spec)")
+                        f"cameras, tent (default: {MAKE_DEFAULTS['filter']})")
+    p.add_argument("--model", choices=MODELS, default=MAKE_DEFAULTS["model"],
+                   help="the display the bixels are made for: area (the bixel image averaged "
+                        "over each pixel gives the pixels) or paper (the paper's display) "
+                        f"(default: {MAKE_DEFAULTS['model']})")
+    p.add_argument("--supersample", type=int, default=MAKE_DEFAULTS["supersample"],
+                   help="q x q samples per pixel near boundaries, as in render")
     p.add_argument("--half", action="store_true", help="store samples as HALF")
 
     p = command("render", cmd_render, "display bixels as anti-aliased pixels at any scale",
@@ -381,8 +404,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("input", metavar="IN.bxl")
     p.add_argument("--scale", type=positive_float, default=1.0)
     p.add_argument("--no-antialias", action="store_true", help="point-sample: sharp and aliased")
-    p.add_argument("--supersample", type=int, default=4, help="q x q samples per pixel near boundaries")
-    p.add_argument("--filter", choices=["tent", "box"], default="tent")
+    display_arguments(p, "q x q samples per pixel near boundaries")
     p.add_argument("--roi", type=roi_type, metavar="X0,Y0,X1,Y1",
                    help="render only these output pixels [X0, X1) x [Y0, Y1)")
     p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
@@ -421,8 +443,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--scale", type=positive_float, default=1.0)
     p.add_argument("--size", type=size_type, metavar="WxH",
                    help="destination size in samples (default: the input's, or the field's)")
-    p.add_argument("--supersample", type=int, default=4, help="q x q samples per pixel")
-    p.add_argument("--filter", choices=["tent", "box"], default="tent")
+    display_arguments(p, "q x q samples per pixel")
     p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
                    help="stored pixel type (default: the format's usual one)")
     p.add_argument("--threads", type=int, default=0, help="0: all cores")

@@ -9,9 +9,8 @@ from ._core import BixelImage, BixelsError
 
 
 def warp(img: BixelImage, transform: Any, scale: float = 1.0, size: tuple[int, int] | None = None,
-         *, output: str = "pixels", supersample: int = 4, antialias: bool = True,
-         filter: str = "tent", background: Any = None, threads: int = 0,
-         return_report: bool = False) -> Any:
+         *, output: str = "pixels", background: Any = None, threads: int = 0,
+         return_report: bool = False, **display: Any) -> Any:
     """The image moved by ``transform``, then enlarged by ``scale`` (paper section 4.2).
 
     Coordinates are sample coordinates: sample (x, y) sits at the point (x, y), y down.
@@ -32,11 +31,16 @@ def warp(img: BixelImage, transform: Any, scale: float = 1.0, size: tuple[int, i
     a displacement field, else the source image's. ``output="pixels"`` returns float32
     (round(height * scale), round(width * scale), C) as ``bixels.render`` does: output pixel
     (u, v) has its centre at destination point ((u + 0.5) / scale - 0.5, (v + 0.5) / scale
-    - 0.5); its value is the boundary-free bilinear image at the inverse-mapped centre plus
-    the residue (bixel minus bilinear) at the inverse-mapped ``supersample`` x
-    ``supersample`` points, filtered by ``filter`` ("tent" or "box"). Boundaries stay sharp
-    under any warp, and with the identity the result is ``bixels.render(img, scale)``.
-    ``antialias=False`` point-samples the bixel image at the mapped pixel centres.
+    - 0.5). The display options (``model``, ``filter``, ``supersample``, ``antialias``)
+    are render's, with its defaults (``bixels._core.warp_pixels`` shows them): under the
+    model "area" (the image's unless ``model`` says otherwise) the value is the bixel image
+    filtered over the pixel's mapped footprint, estimated from its ``supersample`` x
+    ``supersample`` inverse-mapped points; under "paper" it is the boundary-free bilinear
+    image at the inverse-mapped centre plus the filtered residue (bixel minus bilinear) at
+    those points. Boundaries stay sharp under any warp, and with the identity the result is
+    ``bixels.render(img, scale)`` (under "area" to the supersampling's error, as render
+    integrates the bilinear part exactly). ``antialias=False`` point-samples the bixel image
+    at the mapped pixel centres.
 
     Source points outside the samples take the value at the nearest point of the image, as
     evaluation does (``background=None``). With a ``background`` (one number, or one value
@@ -47,17 +51,17 @@ def warp(img: BixelImage, transform: Any, scale: float = 1.0, size: tuple[int, i
     ``output="bixels"`` returns the warped ``BixelImage`` of ``size`` samples instead
     (boundaries pushed through the transform; ``bixels._core.warp_bixels``), with
     ``return_report=True`` as (image, ResizeReport); there ``scale`` must be 1 and the
-    display options do not apply. ``threads``: 0 = all cores.
+    display options do not apply (the warped image keeps the source's model: under "area"
+    its samples are made so that its display is the source's warped display). ``threads``: 0 = all cores.
     """
     if output == "pixels":
         if return_report:
             raise BixelsError('return_report applies to output="bixels" only')
-        return _core.warp_pixels(img, transform, scale, size, supersample=supersample,
-                                 antialias=antialias, filter=filter, background=background,
-                                 threads=threads)
+        return _core.warp_pixels(img, transform, scale, size, background=background,
+                                 threads=threads, **display)
     if output != "bixels":
         raise BixelsError(f'output must be "pixels" or "bixels", got {output!r}')
-    if scale != 1.0 or background is not None:
+    if scale != 1.0 or background is not None or display:
         raise BixelsError('output="bixels" takes no scale or background: compose the scale into '
                           "the transform, or display the result with bixels.render")
     return _core.warp_bixels(img, transform, size, threads=threads, return_report=return_report)

@@ -30,11 +30,10 @@ py::array as_array(const py::handle& obj, const std::string& what);
 // Throws an Error unless the array's dtype kind is one of `kinds` (numpy's letters, e.g.
 // "fiu" for real numbers): "<what> must hold <expected>, got dtype ...".
 void require_kind(const py::array& a, const char* kinds, const std::string& what, const char* expected);
-// The render filter named "tent" or "box", else an Error.
-RenderFilter parse_filter(const std::string& name);
-// Render's keyword arguments as options (the filter by name); checked where used.
+// Render's keyword arguments as options (the filter and model by name, model None: the
+// image's); checked where used.
 RenderOptions render_options(double scale, int supersample, bool antialias, int threads,
-                             const std::string& filter);
+                             const std::string& filter, const py::object& model);
 // Polylines as a list of float64 (N, 2) numpy arrays of (x, y).
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);
 // size=(width, height): two whole numbers from 1 to INT_MAX, else an Error naming `what`.

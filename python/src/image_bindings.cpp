@@ -42,7 +42,7 @@ py::array_t<std::uint8_t, py::array::c_style> codes_array(const py::array& raw, 
 }
 
 Image make_image(const py::object& samples_in, const py::object& codes_in,
-                 const py::object& channel_names) {
+                 const py::object& channel_names, const std::string& model) {
     auto samples = samples_array(as_array(samples_in, "samples"));
     const py::ssize_t h = samples.shape(0), w = samples.shape(1);
     const py::ssize_t c = samples.ndim() == 3 ? samples.shape(2) : 1;
@@ -55,6 +55,7 @@ Image make_image(const py::object& samples_in, const py::object& codes_in,
     }
     Image img(int(w), int(h), int(c), std::move(s), std::move(codes));
     if (!channel_names.is_none()) img.set_channel_names(channel_names.cast<std::vector<std::string>>());
+    img.set_model(parse_model(model));
     return img;
 }
 
@@ -99,14 +100,16 @@ void bind_image(py::module_& m) {
 A bixel image: W x H samples of C float32 channels, each with one code byte that places
 sharp boundaries between samples (see the spec, section 2).
 
-BixelImage(samples, codes=None, channel_names=None)
+BixelImage(samples, codes=None, channel_names=None, model="area")
 
 samples: array (H, W) or (H, W, C) of real numbers, stored as float32.
 codes: integer array (H, W) of code bytes 0-255; default all 0xC0 (no boundaries).
 channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1, ...
+model: the display model the samples are for (spec section 6), "area" or "paper"; render
+and warp show the image with it, files store it as bixel:model.
 )doc")
         .def(py::init(&make_image), py::arg("samples"), py::arg("codes") = py::none(),
-             py::arg("channel_names") = py::none())
+             py::arg("channel_names") = py::none(), py::arg("model") = model_name(Image().model()))
         .def_property_readonly("width", &Image::width, "Number of sample columns W.")
         .def_property_readonly("height", &Image::height, "Number of sample rows H.")
         .def_property_readonly("channels", &Image::channels, "Number of channels C.")
@@ -126,6 +129,10 @@ channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1,
             "channel_names", [](const Image& img) { return img.channel_names(); },
             [](Image& img, std::vector<std::string> names) { img.set_channel_names(std::move(names)); },
             "Channel names, used when writing files.")
+        .def_property(
+            "model", [](const Image& img) { return model_name(img.model()); },
+            [](Image& img, const std::string& name) { img.set_model(parse_model(name)); },
+            "The display model the samples are for, \"area\" or \"paper\" (spec section 6).")
         .def("has_boundaries", &Image::has_boundaries, "True when some sample edge is cut.")
         .def("boundary_stats",
              [](const Image& img) {

@@ -54,6 +54,7 @@ py::dict info_dict(const FileInfo& info) {
     d["channel_types"] = types;
     d["has_codes"] = info.has_codes;
     d["version"] = info.version;
+    d["model"] = model_name(info.model);
     d["compression"] = info.compression;
     d["attributes"] = metadata_dict(info.metadata);
     return d;

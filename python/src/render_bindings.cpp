@@ -12,28 +12,24 @@
 
 namespace bixels::python {
 
-RenderFilter parse_filter(const std::string& name) {
-    if (name == "tent") return RenderFilter::Tent;
-    if (name == "box") return RenderFilter::Box;
-    throw Error("filter must be \"tent\" or \"box\", got \"" + name + "\"");
-}
-
 RenderOptions render_options(double scale, int supersample, bool antialias, int threads,
-                             const std::string& filter) {
+                             const std::string& filter, const py::object& model) {
     RenderOptions opt;
     opt.scale = scale;
     opt.supersample = supersample;
     opt.antialias = antialias;
     opt.threads = threads;
     opt.filter = parse_filter(filter);
+    if (!model.is_none()) opt.model = parse_model(model.cast<std::string>());
     return opt;
 }
 
 namespace {
 
 py::array_t<float> render_image(const Image& img, double scale, int supersample, bool antialias,
-                                int threads, const std::string& filter, const py::object& roi_in) {
-    const RenderOptions opt = render_options(scale, supersample, antialias, threads, filter);
+                                int threads, const std::string& filter, const py::object& model,
+                                const py::object& roi_in) {
+    const RenderOptions opt = render_options(scale, supersample, antialias, threads, filter, model);
     int width, height;
     render_size(img, opt.scale, width, height);
     RenderRoi roi{0, 0, width, height};
@@ -60,8 +56,9 @@ py::array_t<float> render_image(const Image& img, double scale, int supersample,
 }
 
 void render_image_strips(const Image& img, const py::function& sink, int strip_rows, double scale,
-                         int supersample, bool antialias, int threads, const std::string& filter) {
-    const RenderOptions opt = render_options(scale, supersample, antialias, threads, filter);
+                         int supersample, bool antialias, int threads, const std::string& filter,
+                         const py::object& model) {
+    const RenderOptions opt = render_options(scale, supersample, antialias, threads, filter, model);
     int width, height;
     render_size(img, opt.scale, width, height);
     const py::ssize_t C = img.channels();
@@ -79,12 +76,6 @@ MakeMethod parse_method(const std::string& name) {
     if (name == "cg") return MakeMethod::ConjugateGradient;
     if (name == "paper") return MakeMethod::Paper;
     throw Error("method must be \"gmres\", \"cg\" or \"paper\", got \"" + name + "\"");
-}
-
-PixelModel parse_model(const std::string& name) {
-    if (name == "display") return PixelModel::Display;
-    if (name == "area") return PixelModel::Area;
-    throw Error("model must be \"display\" or \"area\", got \"" + name + "\"");
 }
 
 py::tuple make_image(const Image& pixels, const std::string& method, double tol,
@@ -120,23 +111,30 @@ py::tuple make_image(const Image& pixels, const std::string& method, double tol,
 }  // namespace
 
 void bind_render(py::module_& m) {
-    m.def("render", &render_image, py::arg("img"), py::arg("scale") = 1.0,
-          py::arg("supersample") = 4, py::arg("antialias") = true, py::arg("threads") = 0,
-          py::arg("filter") = "tent", py::arg("roi") = py::none(), R"doc(
+    const RenderOptions defaults;
+    m.def("render", &render_image, py::arg("img"), py::arg("scale") = defaults.scale,
+          py::arg("supersample") = defaults.supersample, py::arg("antialias") = defaults.antialias,
+          py::arg("threads") = defaults.threads, py::arg("filter") = filter_name(defaults.filter),
+          py::arg("model") = py::none(), py::arg("roi") = py::none(), R"doc(
 Display a bixel image as pixels at any scale > 0 (spec section 6).
 
 Returns float32 (H', W', C) with W' = round(W * scale), H' = round(H * scale); output pixel
 (u, v) has its centre at sample coordinate ((u + 0.5) / scale - 0.5, (v + 0.5) / scale - 0.5).
-The value is the boundary-free bilinear image at the centre plus the residue (with
-boundaries minus bilinear) taken at supersample x supersample points per output pixel and
-filtered by `filter`: "tent" (one output pixel radius) or "box" (the pixel's footprint).
-antialias=False point-samples the bixel image at the pixel centres instead (sharp, aliased).
-roi=(x0, y0, x1, y1) renders only output pixels [x0, x1) x [y0, y1), exactly as the
-corresponding crop of the whole render. threads: 0 = all cores.
+model: None (the image's own, img.model), "area" or "paper". Under "area" each output pixel
+is the bixel image filtered over the pixel's footprint: the boundary-free bilinear part
+exactly, the residue (with boundaries minus bilinear) from supersample x supersample points
+where the footprint meets a boundary tile. Under "paper" (the paper's display) the bilinear
+part is taken at the pixel centre. filter: "box" (the pixel's footprint: area sampling) or
+"tent" (one output pixel radius). antialias=False point-samples the bixel image at the
+pixel centres instead (sharp, aliased). roi=(x0, y0, x1, y1) renders only output pixels
+[x0, x1) x [y0, y1), exactly as the corresponding crop of the whole render. threads: 0 =
+all cores.
 )doc");
     m.def("render_strips", &render_image_strips, py::arg("img"), py::arg("sink"),
-          py::arg("strip_rows") = 256, py::arg("scale") = 1.0, py::arg("supersample") = 4,
-          py::arg("antialias") = true, py::arg("threads") = 0, py::arg("filter") = "tent", R"doc(
+          py::arg("strip_rows") = 256, py::arg("scale") = defaults.scale,
+          py::arg("supersample") = defaults.supersample, py::arg("antialias") = defaults.antialias,
+          py::arg("threads") = defaults.threads, py::arg("filter") = filter_name(defaults.filter),
+          py::arg("model") = py::none(), R"doc(
 Render strip by strip, for outputs too large to hold: calls sink(y0, strip) for consecutive
 float32 strips (rows, W', C) of at most strip_rows output rows, top to bottom. The strips
 put together equal render(img, ...) with the same options.
@@ -152,7 +150,8 @@ put together equal render(img, ...) with the same options.
         .def_readonly("operator_applications", &MakeReport::operator_applications,
                       "Products with the display operator or its transpose in the solve.")
         .def_readonly("unknowns", &MakeReport::unknowns,
-                      "Samples whose display reads a boundary: the solve's unknowns per channel.")
+                      "Samples solved for, per channel: every sample under the model \"area\", "
+                      "those whose display reads a boundary under \"paper\".")
         .def_readonly("seconds", &MakeReport::seconds, "Time to assemble the operator and solve.")
         .def_readonly("final_residual", &MakeReport::final_residual,
                       "The residual of the returned float32 samples, relative to the value range; "
@@ -167,12 +166,42 @@ put together equal render(img, ...) with the same options.
                    std::to_string(r.final_residual) + " seconds=" + std::to_string(r.seconds) + ">";
         });
 
-    m.def("make_bixels", &make_image, py::arg("pixels"), py::arg("method") = "gmres",
-          py::arg("tol") = 1e-6, py::arg("max_iter") = py::none(), py::arg("filter") = "tent",
-          py::arg("supersample") = 4, py::arg("model") = "display", py::arg("step") = 1.0,
-          py::arg("threads") = 0, py::arg("progress") = py::none(), R"doc(
+    m.def(
+        "render_size",
+        [](const Image& img, double scale) {
+            int width, height;
+            render_size(img, scale, width, height);
+            return py::make_tuple(width, height);
+        },
+        py::arg("img"), py::arg("scale"),
+        "(width, height) of render(img, scale): round(W * scale) x round(H * scale), halves up.");
+
+    const MakeOptions make_defaults;
+    // The library's defaults, for the command line's options and help (one place: the
+    // C++ options structs).
+    py::dict render_defaults_dict, make_defaults_dict;
+    render_defaults_dict["scale"] = defaults.scale;
+    render_defaults_dict["supersample"] = defaults.supersample;
+    render_defaults_dict["filter"] = filter_name(defaults.filter);
+    render_defaults_dict["threads"] = defaults.threads;
+    make_defaults_dict["method"] = method_name(make_defaults.method);
+    make_defaults_dict["tol"] = make_defaults.tolerance;
+    make_defaults_dict["filter"] = filter_name(make_defaults.filter);
+    make_defaults_dict["model"] = model_name(make_defaults.model);
+    make_defaults_dict["supersample"] = make_defaults.supersample;
+    make_defaults_dict["step"] = make_defaults.step;
+    py::dict all_defaults;
+    all_defaults["render"] = render_defaults_dict;
+    all_defaults["make"] = make_defaults_dict;
+    m.attr("DEFAULTS") = all_defaults;
+
+    m.def("make_bixels", &make_image, py::arg("pixels"), py::arg("method") = method_name(make_defaults.method),
+          py::arg("tol") = make_defaults.tolerance, py::arg("max_iter") = py::none(),
+          py::arg("filter") = filter_name(make_defaults.filter), py::arg("supersample") = make_defaults.supersample,
+          py::arg("model") = model_name(make_defaults.model), py::arg("step") = make_defaults.step,
+          py::arg("threads") = make_defaults.threads, py::arg("progress") = py::none(), R"doc(
 The solver behind bixels.make: pixels is a BixelImage holding the pixels P as samples and
-the boundaries as codes. Returns (BixelImage, MakeReport).
+the boundaries as codes. Returns (BixelImage, MakeReport); the image carries the model.
 )doc");
 }
 

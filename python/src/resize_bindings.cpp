@@ -102,7 +102,9 @@ averaged over their footprint (where the map shrinks); region_limited_samples: t
 footprint reached into another region, which was left out of the average.
 unmapped_points: boundary points the map could not take, left out. max_inverse_residual:
 with only an inverse transform, the largest |inverse(q) - p| of the boundary points placed
-by Newton's method, in source samples.
+by Newton's method, in source samples. make_residual: under the model "area", the final
+residual of making the new samples from the source's display (MakeReport.final_residual).
+Under "area" the sample counts describe the first, region-aware estimate only.
 )doc";
 
 }  // namespace
@@ -120,6 +122,7 @@ void bind_resize(py::module_& m) {
         .def_readonly("region_limited_samples", &ResizeReport::region_limited_samples)
         .def_readonly("unmapped_points", &ResizeReport::unmapped_points)
         .def_readonly("max_inverse_residual", &ResizeReport::max_inverse_residual)
+        .def_readonly("make_residual", &ResizeReport::make_residual)
         .def("as_dict",
              [](const ResizeReport& r) {
                  py::dict d;
@@ -134,6 +137,7 @@ void bind_resize(py::module_& m) {
                  d["region_limited_samples"] = r.region_limited_samples;
                  d["unmapped_points"] = r.unmapped_points;
                  d["max_inverse_residual"] = r.max_inverse_residual;
+                 d["make_residual"] = r.make_residual;
                  return d;
              },
              "The report's fields as a dict (raster as a dict too).")

@@ -28,10 +28,11 @@ std::vector<float> parse_background(const py::object& background, int channels) 
 
 py::array_t<float> warp_pixels(const Image& img, const py::object& transform, double scale,
                                const py::object& size, int supersample, bool antialias,
-                               const std::string& filter, const py::object& background, int threads) {
+                               const std::string& filter, const py::object& model,
+                               const py::object& background, int threads) {
     const Transform t = to_transform(transform);
     WarpOptions opt;
-    opt.display = render_options(scale, supersample, antialias, threads, filter);
+    opt.display = render_options(scale, supersample, antialias, threads, filter, model);
     if (!size.is_none()) {
         parse_size(size, "warp", opt.width, opt.height);
     } else if (t.field_width) {
@@ -67,9 +68,11 @@ py::array_t<float> warp_pixels(const Image& img, const py::object& transform, do
 }  // namespace
 
 void bind_warp(py::module_& m) {
-    m.def("warp_pixels", &warp_pixels, py::arg("img"), py::arg("transform"), py::arg("scale") = 1.0,
-          py::arg("size") = py::none(), py::arg("supersample") = 4, py::arg("antialias") = true,
-          py::arg("filter") = "tent", py::arg("background") = py::none(), py::arg("threads") = 0,
+    const RenderOptions defaults;
+    m.def("warp_pixels", &warp_pixels, py::arg("img"), py::arg("transform"), py::arg("scale") = defaults.scale,
+          py::arg("size") = py::none(), py::arg("supersample") = defaults.supersample,
+          py::arg("antialias") = defaults.antialias, py::arg("filter") = filter_name(defaults.filter),
+          py::arg("model") = py::none(), py::arg("background") = py::none(), py::arg("threads") = defaults.threads,
           R"doc(
 The pixel output of bixels.warp: img moved by `transform` (a (2, 3) affine matrix source ->
 destination, a callable inverse map f(x, y) -> (xs, ys), or an (H, W, 2) displacement field)

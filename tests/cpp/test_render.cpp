@@ -72,38 +72,44 @@ TEST(Render, RejectsBadOptions) {
 }
 
 TEST(DisplayOperator, AppliesAsRenderAtScaleOne) {
-    for (RenderFilter filter : {RenderFilter::Tent, RenderFilter::Box})
-        for (int q : {1, 3, 4}) {
-            const Image img = random_bixels(11, 10, 3, 4 + unsigned(q));
-            const DisplayOperator op(img, filter, q);
-            EXPECT_GT(op.rows(), 0u);
-            std::vector<float> applied(img.sample_count() * 3);
-            op.apply(img.samples(), 3, applied.data());
-            RenderOptions opt;
-            opt.filter = filter;
-            opt.supersample = q;
-            EXPECT_LT(max_difference(applied, render(img, opt)), 2e-6f);
-        }
+    for (DisplayModel model : {DisplayModel::Area, DisplayModel::Paper})
+        for (RenderFilter filter : {RenderFilter::Tent, RenderFilter::Box})
+            for (int q : {1, 3, 4}) {
+                const Image img = random_bixels(11, 10, 3, 4 + unsigned(q));
+                const DisplayOperator op(img, filter, q, 0, model);
+                EXPECT_GT(op.rows(), 0u);
+                std::vector<float> applied(img.sample_count() * 3);
+                op.apply(img.samples(), 3, applied.data());
+                RenderOptions opt;
+                opt.filter = filter;
+                opt.supersample = q;
+                opt.model = model;
+                EXPECT_LT(max_difference(applied, render(img, opt)), 2e-6f);
+            }
 }
 
-TEST(DisplayOperator, IsEmptyWithoutBoundaries) {
+TEST(DisplayOperator, PaperModelIsEmptyWithoutBoundaries) {
     Image img(6, 5, 1);
-    EXPECT_EQ(DisplayOperator(img).rows(), 0u);
+    EXPECT_EQ(DisplayOperator(img, RenderFilter::Box, 4, 0, DisplayModel::Paper).rows(), 0u);
+    EXPECT_EQ(DisplayOperator(img, RenderFilter::Box, 4, 0, DisplayModel::Area).rows(), img.sample_count());
 }
 
 TEST(Make, DisplayOfTheResultReproducesThePixels) {
-    for (MakeMethod method : {MakeMethod::Gmres, MakeMethod::ConjugateGradient, MakeMethod::Paper}) {
-        const Image pixels = random_bixels(12, 9, 2, 9);
-        MakeOptions opt;
-        opt.method = method;
-        MakeReport report;
-        const Image made = make(pixels, opt, &report);
-        EXPECT_TRUE(report.converged);
-        const std::vector<float> shown = render(made, RenderOptions{});
-        const std::vector<float> target(pixels.samples(), pixels.samples() + shown.size());
-        EXPECT_LT(max_difference(shown, target), 1e-5f);
-        EXPECT_GT(report.residuals.size(), 1u);
-    }
+    for (DisplayModel model : {DisplayModel::Area, DisplayModel::Paper})
+        for (MakeMethod method : {MakeMethod::Gmres, MakeMethod::ConjugateGradient, MakeMethod::Paper}) {
+            const Image pixels = random_bixels(12, 9, 2, 9);
+            MakeOptions opt;
+            opt.method = method;
+            opt.model = model;
+            MakeReport report;
+            const Image made = make(pixels, opt, &report);
+            EXPECT_TRUE(report.converged);
+            EXPECT_EQ(made.model(), model);
+            const std::vector<float> shown = render(made, RenderOptions{});  // with the image's model
+            const std::vector<float> target(pixels.samples(), pixels.samples() + shown.size());
+            EXPECT_LT(max_difference(shown, target), 1e-5f);
+            EXPECT_GT(report.residuals.size(), 1u);
+        }
 }
 
 TEST(DisplayOperator, AreaModelAveragesTheBilinearInterpolant) {
@@ -111,7 +117,7 @@ TEST(DisplayOperator, AreaModelAveragesTheBilinearInterpolant) {
     std::mt19937 rng(11);
     std::uniform_real_distribution<float> value(0, 1);
     for (std::size_t k = 0; k < img.sample_count(); ++k) img.samples()[k] = value(rng);
-    const DisplayOperator op(img, RenderFilter::Box, 4, 0, PixelModel::Area);
+    const DisplayOperator op(img, RenderFilter::Box, 4, 0, DisplayModel::Area);
     EXPECT_EQ(op.rows(), img.sample_count());
     std::vector<float> out(img.sample_count());
     op.apply(img.samples(), 1, out.data());

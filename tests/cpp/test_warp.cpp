@@ -25,11 +25,28 @@ WarpOptions options_for(const Image& img, double scale) {
 TEST(Warp, IdentityIsRender) {
     const Image img = random_bixels(11, 9, 3, 4);
     for (double scale : {1.0, 2.5, 0.6}) {
-        const WarpOptions opt = options_for(img, scale);
+        WarpOptions opt = options_for(img, scale);
+        opt.display.model = DisplayModel::Paper;
         const std::vector<float> rendered = render(img, opt.display);
         const std::vector<float> warped = warp(img, AffineMap::identity(), opt);
         ASSERT_EQ(warped.size(), rendered.size());
         for (std::size_t i = 0; i < warped.size(); ++i) EXPECT_NEAR(warped[i], rendered[i], 2e-6);
+    }
+}
+
+// Under the Area model warp filters the bilinear part from its supersamples, render
+// exactly: the two agree where no supersample slice straddles a sample line (the box at
+// whole scales, q even), and to the midpoint rule's error elsewhere.
+TEST(Warp, IdentityIsRenderUnderTheAreaModel) {
+    const Image img = random_bixels(11, 9, 3, 4);
+    for (double scale : {1.0, 2.0, 2.5, 0.6}) {
+        WarpOptions opt = options_for(img, scale);
+        opt.display.model = DisplayModel::Area;
+        const std::vector<float> rendered = render(img, opt.display);
+        const std::vector<float> warped = warp(img, AffineMap::identity(), opt);
+        ASSERT_EQ(warped.size(), rendered.size());
+        const double tolerance = scale == std::round(scale) ? 2e-6 : 0.02;
+        for (std::size_t i = 0; i < warped.size(); ++i) EXPECT_NEAR(warped[i], rendered[i], tolerance);
     }
 }
 

@@ -1,35 +1,25 @@
 // The display operator D of a bixel image (spec section 7): render at scale 1, as a linear
-// map of the samples for fixed codes. At scale 1 the bilinear part is the identity, so
-// D = I + R with R the filtered residue; R's row for pixel p is non-zero only where p's
-// filter footprint touches a boundary tile, and reads samples within two of p. The Area
-// model replaces the identity with the filter's average of the bilinear interpolant.
+// map of the samples for fixed codes, D = F + R. F is the bilinear part: under the model
+// Paper the identity, under Area the filter's exact average of the bilinear interpolant, a
+// 3 x 3 stencil. R is the filtered residue; its row for pixel p is non-zero only where
+// p's filter footprint touches a boundary tile, and reads samples within two of p.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
+#include "bixels/display_model.hpp"
 #include "bixels/image.hpp"
 #include "bixels/render.hpp"
 
 namespace bixels {
 
-// What the operator maps samples to.
-enum class PixelModel {
-    Display,  // render at scale 1 (spec section 7): D = I + R
-    // The filter's average of the bixel function over each pixel, as the filter forms the
-    // pixels of a scene (the box: an area-sampled render): D = F + R, F the filter's
-    // average of the bilinear interpolant, a 3 x 3 stencil. Not the spec's model; see
-    // benchmarks/bench_quality.py for what it changes.
-    Area,
-};
-
 class DisplayOperator {
 public:
     // Assembles the operator for the codes of `img` (its samples are not read) with
-    // render's filter and supersampling at scale 1. Its rows are kept as D - I.
-    DisplayOperator(const Image& img, RenderFilter filter = RenderFilter::Tent, int supersample = 4,
-                    int threads = 0, PixelModel model = PixelModel::Display);
+    // render's filter, supersampling and model at scale 1. Its rows are kept as D - I.
+    DisplayOperator(const Image& img, RenderFilter filter, int supersample, int threads, DisplayModel model);
 
     int width() const { return width_; }
     int height() const { return height_; }

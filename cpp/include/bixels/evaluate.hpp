@@ -25,7 +25,21 @@ struct TilePoint {
     int tx = 0, ty = 0;
     double dx = 0, dy = 0;
 };
-// Requires an image of at least 2 x 2 samples and finite coordinates.
+// One axis of locate(): the clamped coordinate split into cell index and fraction. With a
+// single sample on this axis there is no cell: index 0, fraction 0.
+inline void locate_axis(double p, int size, int& cell, double& frac) {
+    if (size < 2) {
+        cell = 0;
+        frac = 0.0;
+        return;
+    }
+    const double top = double(size - 1);
+    p = p < 0.0 ? 0.0 : (p > top ? top : p);
+    cell = int(p) < size - 2 ? int(p) : size - 2;
+    frac = p - cell;
+}
+
+// Requires finite coordinates.
 TilePoint locate(const Image& img, double px, double py);
 
 // Value at (px, py) into out[0 .. channels). Allocation-free.

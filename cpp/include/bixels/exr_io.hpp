@@ -1,6 +1,7 @@
 // Bixel files (spec section 8): single-part scanline OpenEXR files holding the sample
 // channels (HALF or FLOAT) plus a UINT channel `bixel.code` with the code bytes, and the
-// attributes bixel:version (1) and bixel:pointBits (3).
+// attributes bixel:version (1), bixel:pointBits (3) and bixel:model (the display model the
+// samples were made for; a file without it reads as the model Paper).
 //
 // Every failure throws bixels::FileError whose message names the file and the problem:
 // a missing or unreadable file, one that is not OpenEXR, truncated or corrupt data, a
@@ -24,6 +25,7 @@ namespace bixels {
 inline constexpr const char* kCodeChannel = "bixel.code";
 inline constexpr const char* kVersionAttribute = "bixel:version";
 inline constexpr const char* kPointBitsAttribute = "bixel:pointBits";
+inline constexpr const char* kModelAttribute = "bixel:model";  // string: model_name()
 inline constexpr int kFileVersion = 1;
 
 // Files larger than this are refused: at most 2^28 samples (16384 x 16384) and 2^30
@@ -45,6 +47,7 @@ struct FileInfo {
     std::vector<SampleType> channel_types;
     bool has_codes = false;  // false for a plain EXR: read() gives no boundaries
     int version = 0;         // bixel:version, 0 when absent
+    DisplayModel model = DisplayModel::Paper;  // bixel:model; Paper when absent (version 1)
     std::string compression; // one of compression_names()
     Metadata metadata;
 };
@@ -56,7 +59,8 @@ FileInfo read_info(const std::string& path);
 // bixel file); false for missing and unreadable files. Never throws.
 bool is_openexr_file(const std::string& path);
 
-// Reads the whole file; a file without bixel.code gives codes 0xC0 (no boundaries).
+// Reads the whole file; a file without bixel.code gives codes 0xC0 (no boundaries). The
+// image's model is the file's.
 // Codes are kept as stored. When `info` is given it receives the header as read_info.
 Image read(const std::string& path, FileInfo* info = nullptr);
 
@@ -69,7 +73,7 @@ struct WriteOptions {
     Metadata metadata;  // names must not be reserved_attribute() names
 };
 
-// Writes the image with canonicalized codes (Image::canonicalize_codes). The file is
+// Writes the image with canonicalized codes (Image::canonicalize_codes) and its model. The file is
 // written to a temporary file in the same folder and renamed into place, so a failed
 // write leaves no partial file and keeps any old one. Throws bixels::Error for bad
 // options (unknown compression, reserved attribute names, channel names that are empty,

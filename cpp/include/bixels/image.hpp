@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bixels/code.hpp"
+#include "bixels/display_model.hpp"
 
 namespace bixels {
 
@@ -47,6 +48,11 @@ public:
     // Is the sample edge (x,y)-(x,y+1) intact? As above for V of the last row.
     bool v_intact(int x, int y) const { return y + 1 >= height_ || code(x, y).v_intact(); }
 
+    // The display model the samples were made for (spec sections 6 and 8): render and
+    // warp show the image with it unless told otherwise. New images: Area.
+    DisplayModel model() const { return model_; }
+    void set_model(DisplayModel model) { model_ = model; }
+
     // True when some sample edge is cut.
     bool has_boundaries() const;
 
@@ -65,6 +71,7 @@ private:
     std::vector<float> samples_;
     std::vector<std::uint8_t> codes_;
     std::vector<std::string> channel_names_;
+    DisplayModel model_ = DisplayModel::Area;
 };
 
 }  // namespace bixels

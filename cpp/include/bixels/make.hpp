@@ -1,9 +1,11 @@
 // Making bixels from pixels and boundaries (spec section 7, paper section 6): given pixels
 // P and boundaries as codes, find samples S whose display at scale 1 reproduces P,
-// D(S) = P. D is linear and sparse for fixed codes (bixels/display_operator.hpp), and
-// D(S) = S wherever a pixel's filter footprint meets no boundary tile, so S = P there and
-// only the samples near boundaries are unknowns of a small sparse system. (With the Area
-// pixel model every sample is an unknown.)
+// D(S) = P, under the model and filter that formed the pixels, so that
+// render(make(P), scale 1) = P to the solver's tolerance. D is linear and sparse for fixed
+// codes (bixels/display_operator.hpp). Under the model Area every sample is an unknown (the
+// boundary-free part deconvolves the filter's stencil); under Paper D(S) = S wherever a
+// pixel's filter footprint meets no boundary tile, so S = P there and only the samples
+// near boundaries are unknowns.
 #pragma once
 
 #include <cstddef>
@@ -25,9 +27,9 @@ enum class MakeMethod {
 
 struct MakeOptions {
     MakeMethod method = MakeMethod::Gmres;
-    RenderFilter filter = RenderFilter::Tent;  // the filter that formed the pixels
-    int supersample = 4;                       // as in render
-    PixelModel model = PixelModel::Display;    // what D is (display_operator.hpp)
+    RenderFilter filter = RenderOptions().filter;  // the filter that formed the pixels
+    int supersample = RenderOptions().supersample;
+    DisplayModel model = DisplayModel::Area;   // what D is; the made image carries it
     // Stop once max |D(S) - P| <= tolerance * (max P - min P), over all channels.
     double tolerance = 1e-6;
     int max_iterations = 0;  // 0: the method's default (see default_max_iterations)
@@ -42,7 +44,7 @@ struct MakeReport {
     MakeMethod method = MakeMethod::Gmres;
     std::vector<double> residuals;          // [0] at S = P, then after each iteration
     std::size_t operator_applications = 0;  // products with D or its transpose, in the solve
-    std::size_t unknowns = 0;               // samples whose display reads a boundary
+    std::size_t unknowns = 0;               // samples solved for (per channel)
     double seconds = 0;                     // assembling D and solving
     // Of the returned samples: float32 rounding can leave it above the tolerance when the
     // value range is small next to the values.

@@ -1,31 +1,37 @@
 // Display: bixels to anti-aliased pixels at any scale (spec section 6, paper section 5).
 //
 // Output pixel (u, v) of a render at scale s has its centre at sample coordinate
-// ((u + 0.5) / s - 0.5, (v + 0.5) / s - 0.5). The output is the boundary-free (bilinear)
-// image at the pixel centres plus the residue (with-boundaries minus bilinear, taken at
-// q x q supersamples per output pixel) filtered down to the output grid.
+// ((u + 0.5) / s - 0.5, (v + 0.5) / s - 0.5). Under the model Area (the default) it is the
+// bixel image filtered over the pixel's footprint: the boundary-free bilinear part exactly
+// (bilinear_axis.hpp), the residue (with-boundaries minus bilinear) from q x q supersamples
+// where the footprint meets a boundary tile. Under the model Paper the bilinear part is
+// taken at the pixel centre instead.
 #pragma once
 
 #include <cstddef>
 #include <functional>
 #include <vector>
 
+#include <optional>
+
+#include "bixels/display_model.hpp"
 #include "bixels/image.hpp"
 
 namespace bixels {
-
-enum class RenderFilter {
-    Tent,  // tent of one output pixel radius (default)
-    Box,   // box over the output pixel's footprint: what area-sampled renders do
-};
 
 struct RenderOptions {
     double scale = 1.0;        // > 0; output is round(W * scale) x round(H * scale)
     int supersample = 4;       // q: q x q residue samples per output pixel
     bool antialias = true;     // false: point-sample the bixel image at pixel centres
-    RenderFilter filter = RenderFilter::Tent;
+    RenderFilter filter = RenderFilter::Box;
+    std::optional<DisplayModel> model;  // empty: the image's own (Image::model)
     int threads = 0;           // 0: all cores
 };
+
+// The model a display of `img` with `opt` uses.
+inline DisplayModel display_model(const Image& img, const RenderOptions& opt) {
+    return opt.model.value_or(img.model());
+}
 
 // An output pixel window [x0, x1) x [y0, y1).
 struct RenderRoi {
