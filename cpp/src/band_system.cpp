@@ -7,7 +7,7 @@
 namespace bixels {
 
 BandSystem::BandSystem(const DisplayOperator& op, const Image& pixels)
-    : p_(pixels), channels_(pixels.channels()) {
+    : op_(op), p_(pixels), channels_(pixels.channels()) {
     const std::size_t n = op.rows(), C = std::size_t(channels_);
     std::vector<std::int32_t> unknown(std::size_t(op.width()) * op.height(), -1);
     pixels_.resize(n);
@@ -55,7 +55,7 @@ BandSystem::BandSystem(const DisplayOperator& op, const Image& pixels)
         }
 }
 
-std::vector<double> BandSystem::pixels_in_band() const {
+std::vector<double> BandSystem::start() const {
     const std::size_t C = std::size_t(channels_);
     std::vector<double> x(size() * C);
     for (std::size_t i = 0; i < size(); ++i)
@@ -91,6 +91,16 @@ void BandSystem::multiply(const std::vector<double>& x, std::vector<double>& y, 
 void BandSystem::multiply_transpose(const std::vector<double>& x, std::vector<double>& y,
                                     int threads) const {
     product(at_, x, y, threads);
+}
+
+void BandSystem::samples(const std::vector<double>& x, Image& out, int /*threads*/) const {
+    const std::size_t C = std::size_t(channels_);
+    for (std::size_t i = 0; i < size(); ++i)
+        for (std::size_t c = 0; c < C; ++c) out.samples()[std::size_t(pixels_[i]) * C + c] = float(x[i * C + c]);
+}
+
+void BandSystem::display(const float* samples, float* shown, int /*threads*/) const {
+    op_.apply(samples, channels_, shown);
 }
 
 }  // namespace bixels

@@ -1,5 +1,6 @@
-// The equations make solves: D(S) = P restricted to the samples near boundaries. With
-// B the pixels whose row of D = I + R is not the identity, S = P outside B and
+// The equations make solves under the model Paper: D(S) = P restricted to the samples near
+// boundaries (under Area, for the paper's iteration, every sample). With B the pixels whose
+// row of D = I + R is not the identity, S = P outside B and
 //     (I + R_BB) S_B = P_B - R_B,outside P_outside,
 // a square sparse system A x = b with C right-hand sides (one per channel).
 #pragma once
@@ -10,23 +11,23 @@
 
 #include "bixels/display_operator.hpp"
 #include "bixels/image.hpp"
+#include "linear_system.hpp"
 
 namespace bixels {
 
-class BandSystem {
+class BandSystem final : public LinearSystem {
 public:
+    // op: a display operator, its rows kept as D - I.
     BandSystem(const DisplayOperator& op, const Image& pixels);
 
-    std::size_t size() const { return pixels_.size(); }  // unknowns per channel
-    int channels() const { return channels_; }
-    std::uint32_t pixel(std::size_t i) const { return pixels_[i]; }
-    // Vectors hold size() x channels() doubles, unknown-major.
-    const std::vector<double>& rhs() const { return b_; }
-    std::vector<double> pixels_in_band() const;  // P_B, the paper's starting point
-
-    // y = A x and y = A^T x, on `threads` threads.
-    void multiply(const std::vector<double>& x, std::vector<double>& y, int threads) const;
-    void multiply_transpose(const std::vector<double>& x, std::vector<double>& y, int threads) const;
+    std::size_t size() const override { return pixels_.size(); }
+    int channels() const override { return channels_; }
+    const std::vector<double>& rhs() const override { return b_; }
+    std::vector<double> start() const override;  // P_B, the paper's starting point
+    void multiply(const std::vector<double>& x, std::vector<double>& y, int threads) const override;
+    void multiply_transpose(const std::vector<double>& x, std::vector<double>& y, int threads) const override;
+    void samples(const std::vector<double>& x, Image& out, int threads) const override;
+    void display(const float* samples, float* shown, int threads) const override;
 
 private:
     struct Sparse {  // compressed rows
@@ -36,6 +37,7 @@ private:
     };
     void product(const Sparse& m, const std::vector<double>& x, std::vector<double>& y, int threads) const;
 
+    const DisplayOperator& op_;
     const Image& p_;
     int channels_;
     std::vector<std::uint32_t> pixels_;

@@ -1,5 +1,5 @@
-// Solving D(S) = P on the samples near boundaries (band_system.hpp): A x = b, A = I + R_BB
-// not symmetric. GMRES (the default) takes one product per iteration; conjugate gradients
+// Solving D(S) = P as a sparse system A x = b of the band of samples near boundaries
+// (band_system.hpp under the model Paper, area_system.hpp under Area), A not symmetric. GMRES (the default) takes one product per iteration; conjugate gradients
 // on the normal equations A^T A x = A^T b (CGLS) two; the paper's iteration
 // x <- x + step (b - A x) one. All start from S = P and stop on the same residual,
 // max |b - A x| over the range of P.
@@ -8,8 +8,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <memory>
 #include <string>
 
+#include "area_system.hpp"
 #include "band_system.hpp"
 #include "bixels/display_operator.hpp"
 #include "bixels/error.hpp"
@@ -39,16 +41,16 @@ void channel_axpy(const double* scale, const std::vector<double>& x, double keep
         for (std::size_t c = 0; c < C; ++c) y[i + c] = keep * y[i + c] + scale[c] * x[i + c];
 }
 
-constexpr int kGmresRestart = 10;
+constexpr int kGmresRestart = 30;
 
 class Solver {
 public:
-    Solver(const BandSystem& sys, const MakeOptions& opt, double range, MakeReport& report)
+    Solver(const LinearSystem& sys, const MakeOptions& opt, double range, MakeReport& report)
         : sys_(sys), opt_(opt), range_(range), report_(report),
           max_iter_(opt.max_iterations > 0 ? opt.max_iterations : default_max_iterations(opt.method)) {}
 
     std::vector<double> solve() {
-        std::vector<double> x = sys_.pixels_in_band();
+        std::vector<double> x = sys_.start();
         std::vector<double> r = residual(x);
         if (record(0, r)) return x;
         switch (opt_.method) {
@@ -195,7 +197,7 @@ private:
         return x;
     }
 
-    const BandSystem& sys_;
+    const LinearSystem& sys_;
     const MakeOptions& opt_;
     double range_;
     MakeReport& report_;
@@ -254,25 +256,33 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     MakeReport report;
     report.method = opt.method;
-    const DisplayOperator op(pixels, opt.filter, opt.supersample, opt.threads, opt.model);
+    // Under the model Area the Krylov methods solve for F S on the band (area_system.hpp);
+    // the paper's iteration, a fixed step on S itself, takes every sample as an unknown of
+    // D = F + R. Under Paper the operator's rows hold R: D = I + R.
+    const bool band_of_f = opt.model == DisplayModel::Area && opt.method != MakeMethod::Paper;
+    const DisplayOperator op(pixels, opt.filter, opt.supersample, opt.threads,
+                             band_of_f ? DisplayModel::Paper : opt.model);
+    std::unique_ptr<LinearSystem> sys;
+    if (band_of_f)
+        sys = std::make_unique<AreaSystem>(op, pixels, opt.filter, opt.threads);
+    else if (op.rows() > 0)
+        sys = std::make_unique<BandSystem>(op, pixels);
     Image out = pixels;
     out.set_model(opt.model);
-    if (op.rows() > 0) {
-        const BandSystem sys(op, pixels);
-        report.unknowns = sys.size();
-        const double range = value_range(pixels);
-        const std::vector<double> x = Solver(sys, opt, range, report).solve();
+    if (sys) {
         const std::size_t C = std::size_t(pixels.channels());
-        for (std::size_t i = 0; i < sys.size(); ++i)
-            for (std::size_t c = 0; c < C; ++c)
-                out.samples()[std::size_t(sys.pixel(i)) * C + c] = float(x[i * C + c]);
+        report.unknowns = opt.model == DisplayModel::Area ? pixels.sample_count() : sys->size();
+        const double range = value_range(pixels);
+        const std::vector<double> x = sys->size() > 0 ? Solver(*sys, opt, range, report).solve() : sys->start();
+        sys->samples(x, out, opt.threads);
         // The residual of what is returned: the float samples through D.
         std::vector<float> shown(pixels.sample_count() * C);
-        op.apply(out.samples(), pixels.channels(), shown.data());
+        sys->display(out.samples(), shown.data(), opt.threads);
         double worst = 0.0;
         for (std::size_t i = 0; i < shown.size(); ++i)
             worst = std::max(worst, std::abs(double(shown[i]) - double(pixels.samples()[i])));
         report.final_residual = worst / range;
+        if (report.residuals.empty()) report.residuals.push_back(report.final_residual);
     } else {
         report.residuals.push_back(0.0);
     }
