@@ -68,6 +68,7 @@ def test_make_render_info_boundaries_overlay(scene: Path):
     assert f"{WIDTH} x {HEIGHT}" in info and "R float, G float, B float" in info
     assert f"boundary points: {stats['points']}" in info
     assert f"closed loops: {stats['closed_loops']}" in info and stats["closed_loops"] == 1
+    assert "display model: area" in info
 
     run("boundaries", "disk.bxl", "-o", "out.svg", cwd=scene)
     np.testing.assert_array_equal(bixels.rasterize(str(scene / "out.svg"), WIDTH, HEIGHT).codes, img.codes)
@@ -189,3 +190,28 @@ def test_warp_refuses_a_field_without_two_channels(scene: Path):
     run("make", "pixels.png", "-b", "disk.svg", "-o", "disk.bxl", cwd=scene)
     done = run("warp", "disk.bxl", "--field", "mask.png", "-o", "x.png", cwd=scene, ok=False)
     assert done.returncode == 1 and "needs two channels" in done.stderr
+
+
+def test_make_without_boundaries_displays_the_pixels_and_render_takes_the_model(scene: Path):
+    run("make", "pixels.png", "-o", "plain.bxl", cwd=scene)
+    img = bixels.read(scene / "plain.bxl")
+    assert not img.has_boundaries() and img.model == "area"
+    run("render", "plain.bxl", "-o", "back.exr", cwd=scene)
+    np.testing.assert_allclose(bixels.read_pixels(scene / "back.exr"), bixels.read_pixels(scene / "pixels.png"),
+                               atol=1e-5)
+    run("render", "plain.bxl", "--model", "paper", "-o", "samples.exr", cwd=scene)
+    np.testing.assert_allclose(bixels.read_pixels(scene / "samples.exr"), img.samples, atol=1e-6)
+
+
+def test_strip_render_size_rounds_halves_up_as_the_library(scene: Path, monkeypatch, capsys):
+    """A render written strip by strip takes its size from the library, which rounds halves
+    up: 33 x 2.5 = 82.5 and 47 x 1.5 = 70.5 give 83 and 71 (Python's round(): 82 and 70)."""
+    bixels.write(scene / "odd.bxl", bixels.BixelImage(np.random.default_rng(3).random((33, 47, 3), np.float32)))
+    monkeypatch.setattr(cli, "STRIP_THRESHOLD", 100)
+    for scale, size in ((2.5, (118, 83)), (1.5, (71, 50))):
+        out = scene / f"odd-{scale}.tif"
+        assert cli.main(["render", str(scene / "odd.bxl"), "--scale", str(scale), "-o", str(out), "-q"]) == 0
+        strips = bixels.read_pixels(out)
+        assert strips.shape[1::-1] == size
+        whole = bixels.render(bixels.read(scene / "odd.bxl"), scale)
+        np.testing.assert_allclose(strips, np.clip(whole, 0, 1), atol=1 / 65535 + 1e-6)

@@ -298,6 +298,7 @@ def cmd_info(args: argparse.Namespace) -> None:
         + ("" if header["has_codes"] else " (a plain OpenEXR file: no boundaries)"),
         f"  channels: {types}",
         f"  compression: {header['compression']}",
+        f"  display model: {header['model']}",
         f"  boundary points: {s['points']} in {s['tile_share']:.1%} of {s['tiles']} tiles",
         f"  segments: {s['segments']} ({s['edge_exits']} leaving the image)",
         f"  junctions: {s['junctions']}",
