@@ -203,15 +203,24 @@ def test_make_without_boundaries_displays_the_pixels_and_render_takes_the_model(
     np.testing.assert_allclose(bixels.read_pixels(scene / "samples.exr"), img.samples, atol=1e-6)
 
 
-def test_strip_render_size_rounds_halves_up_as_the_library(scene: Path, monkeypatch, capsys):
+def test_strip_render_size_rounds_halves_up_as_the_library(scene: Path, monkeypatch):
     """A render written strip by strip takes its size from the library, which rounds halves
-    up: 33 x 2.5 = 82.5 and 47 x 1.5 = 70.5 give 83 and 71 (Python's round(): 82 and 70)."""
-    bixels.write(scene / "odd.bxl", bixels.BixelImage(np.random.default_rng(3).random((33, 47, 3), np.float32)))
+    up: 33 x 2.5 = 82.5 and 47 x 1.5 = 70.5 give 83 and 71 (Python's round(): 82 and 70);
+    and it is the file the whole-image writer writes (depth, compression, alpha tag)."""
+    import tifffile
+
+    rgba = np.random.default_rng(3).random((33, 47, 4), np.float32)
+    bixels.write(scene / "odd.bxl", bixels.BixelImage(rgba))
     monkeypatch.setattr(cli, "STRIP_THRESHOLD", 100)
     for scale, size in ((2.5, (118, 83)), (1.5, (71, 50))):
-        out = scene / f"odd-{scale}.tif"
+        out, whole_out = scene / f"odd-{scale}.tif", scene / f"whole-{scale}.tif"
         assert cli.main(["render", str(scene / "odd.bxl"), "--scale", str(scale), "-o", str(out), "-q"]) == 0
+        whole = bixels.render(bixels.read(scene / "odd.bxl"), scale)
+        bixels.write_pixels(whole_out, whole)
         strips = bixels.read_pixels(out)
         assert strips.shape[1::-1] == size
-        whole = bixels.render(bixels.read(scene / "odd.bxl"), scale)
-        np.testing.assert_allclose(strips, np.clip(whole, 0, 1), atol=1 / 65535 + 1e-6)
+        np.testing.assert_array_equal(strips, bixels.read_pixels(whole_out))
+        with tifffile.TiffFile(out) as a, tifffile.TiffFile(whole_out) as b:
+            pa, pb = a.pages[0], b.pages[0]
+            assert (pa.dtype, pa.compression, pa.extrasamples) == (pb.dtype, pb.compression, pb.extrasamples)
+            assert pa.compression != 1 and pa.dtype == np.uint8 and len(pa.extrasamples) == 1

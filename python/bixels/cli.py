@@ -8,7 +8,6 @@ problem and exit with status 1; ``--debug`` shows the traceback instead.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 from pathlib import Path
 from typing import Callable, Optional, Sequence
@@ -170,25 +169,20 @@ def cmd_render(args: argparse.Namespace) -> None:
 
 
 def write_tiff_strips(args: argparse.Namespace, img, out_w: int, out_h: int) -> None:
-    """Renders and writes a huge output strip by strip, never holding it whole."""
+    """Renders and writes a huge output strip by strip, never holding it whole: a worker
+    renders the next strip while the writer compresses the last."""
     import queue
     import threading
 
-    import tifffile
+    from .pixels import TIFF_ROWS, write_pixel_strips
 
-    depth = args.depth or "uint16"
-    dtype = {"uint8": np.uint8, "uint16": np.uint16, "float": np.float32}[depth]
-    top = {"uint8": 255, "uint16": 65535, "float": None}[depth]
-    rows = 256
     strips: "queue.Queue" = queue.Queue(maxsize=2)
     bar = Progress(args.quiet, out_h, "render", "rows")
 
     def produce() -> None:
-        def sink(y0: int, strip: np.ndarray) -> None:
-            strips.put(strip if top is None else
-                       np.rint(np.clip(np.nan_to_num(strip), 0, 1) * top).astype(dtype))
         try:
-            bixels.render_strips(img, sink, strip_rows=rows, **render_options(args))
+            bixels.render_strips(img, lambda y0, strip: strips.put(strip), strip_rows=TIFF_ROWS,
+                                 **render_options(args))
             strips.put(None)
         except BaseException as e:  # handed to the writer, which raises it
             strips.put(e)
@@ -205,17 +199,8 @@ def write_tiff_strips(args: argparse.Namespace, img, out_w: int, out_h: int) -> 
 
     worker = threading.Thread(target=produce, daemon=True)
     worker.start()
-    path = Path(args.output)
-    tmp = path.with_name(f".{path.name}.tmp-{os.getpid()}")
     try:
-        tifffile.imwrite(tmp, consume(), shape=(out_h, out_w, img.channels), dtype=dtype,
-                         rowsperstrip=rows, photometric="rgb" if img.channels >= 3 else "minisblack",
-                         extrasamples=["unassalpha"] * (img.channels - 3) if img.channels > 3 else None,
-                         bigtiff=True)
-        os.replace(tmp, path)
-    except BaseException:
-        tmp.unlink(missing_ok=True)
-        raise
+        write_pixel_strips(args.output, (out_h, out_w, img.channels), consume(), depth=args.depth)
     finally:
         bar.close()
         worker.join(timeout=1)

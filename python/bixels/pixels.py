@@ -15,7 +15,7 @@ from __future__ import annotations
 import io
 import os
 from pathlib import Path
-from typing import Optional, Union
+from typing import Iterable, Optional, Union
 
 import numpy as np
 
@@ -24,6 +24,7 @@ from ._core import BixelsError, BixelsFileError
 from .atomic import atomic_write
 
 PathLike = Union[str, "os.PathLike[str]"]
+TIFF_ROWS = 256  # rows per TIFF strip: write_pixel_strips takes strips of this many rows
 
 _PNG, _JPEG, _TIFF, _EXR = "png", "jpeg", "tiff", "exr"
 _FORMATS = {".png": _PNG, ".jpg": _JPEG, ".jpeg": _JPEG, ".tif": _TIFF, ".tiff": _TIFF, ".exr": _EXR}
@@ -118,22 +119,48 @@ def write_pixels(path: PathLike, pixels: np.ndarray, depth: Optional[str] = None
     if fmt == _EXR:
         atomic_write(name, lambda tmp: _write_exr(tmp, a, depth), "pixel file")
         return
-    stored = _quantize(a, depth)
     if fmt == _TIFF:
-        import tifffile
-        buffer = io.BytesIO()
-        extra = {"extrasamples": ["unassalpha"]} if stored.shape[2] in (2, 4) else {}
-        tifffile.imwrite(buffer, stored, compression="zlib",
-                         photometric="rgb" if stored.shape[2] >= 3 else "minisblack", **extra)
-        data = buffer.getvalue()
+        strips = (a[y:y + TIFF_ROWS] for y in range(0, a.shape[0], TIFF_ROWS))
+        atomic_write(name, lambda tmp: _write_tiff(tmp, a.shape, strips, depth), "pixel file")
+        return
+    import imagecodecs
+    stored = _quantize(a, depth)
+    plane = np.ascontiguousarray(stored[:, :, 0] if stored.shape[2] == 1 else stored)
+    if fmt == _PNG:
+        data = imagecodecs.png_encode(plane)
     else:
-        import imagecodecs
-        plane = np.ascontiguousarray(stored[:, :, 0] if stored.shape[2] == 1 else stored)
-        if fmt == _PNG:
-            data = imagecodecs.png_encode(plane)
-        else:
-            data = imagecodecs.jpeg8_encode(plane, level=95, subsampling="444")
+        data = imagecodecs.jpeg8_encode(plane, level=95, subsampling="444")
     atomic_write(name, lambda tmp: Path(tmp).write_bytes(data), "pixel file")
+
+
+def write_pixel_strips(path: PathLike, shape: tuple[int, int, int], strips: Iterable[np.ndarray],
+                       depth: Optional[str] = None) -> None:
+    """Writes a TIFF of float pixels given as consecutive strips of ``TIFF_ROWS`` rows (the
+    last may be shorter), for images too large to hold: the same file write_pixels writes
+    for the whole image (depth, compression, atomic rename), never holding it whole."""
+    name = os.fspath(path)
+    if _format(path) != _TIFF:
+        raise BixelsError(f"'{name}' is written strip by strip, which needs a TIFF output")
+    depth = depth or _DEPTHS[_TIFF][0]
+    if depth not in _DEPTHS[_TIFF]:
+        raise BixelsError(f"TIFF stores depth {', '.join(_DEPTHS[_TIFF])}, not '{depth}'")
+    if shape[2] not in _CHANNELS[_TIFF]:
+        raise BixelsError(f"TIFF stores {', '.join(map(str, _CHANNELS[_TIFF]))} channels, not {shape[2]}")
+    atomic_write(name, lambda tmp: _write_tiff(tmp, shape, strips, depth), "pixel file")
+
+
+def _write_tiff(tmp: str, shape: tuple[int, int, int], strips: Iterable[np.ndarray], depth: str) -> None:
+    """Strips of rows, each quantised and zlib-compressed as it comes."""
+    import zlib
+
+    import tifffile
+    dtype = {"uint8": np.uint8, "uint16": np.uint16, "float": np.float32}[depth]
+    encoded = (zlib.compress(np.ascontiguousarray(_quantize(np.asarray(s, np.float32), depth)).tobytes(), 6)
+               for s in strips)
+    extra = {"extrasamples": ["unassalpha"]} if shape[2] in (2, 4) else {}
+    size = int(np.prod(shape)) * np.dtype(dtype).itemsize
+    tifffile.imwrite(tmp, encoded, shape=tuple(shape), dtype=dtype, rowsperstrip=TIFF_ROWS, compression="zlib",
+                     photometric="rgb" if shape[2] >= 3 else "minisblack", bigtiff=size > 2**31, **extra)
 
 
 def _quantize(a: np.ndarray, depth: str) -> np.ndarray:
