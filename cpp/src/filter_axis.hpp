@@ -10,14 +10,18 @@
 
 #include <algorithm>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "bixels/evaluate.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/render.hpp"
 
 namespace bixels {
 
 constexpr int kMaxSupersample = 64;
+static_assert(kMaxOutputSide <= std::numeric_limits<int>::max() / kMaxSupersample,
+              "every supersample index of an output axis fits an int");
 
 // Positions along one axis, located in the tile grid the way evaluate() does it.
 struct AxisCells {

@@ -18,6 +18,7 @@
 
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/parallel.hpp"
 #include "bilinear_axis.hpp"
 #include "filter_axis.hpp"
@@ -300,17 +301,8 @@ private:
 }  // namespace
 
 void render_size(const Image& img, double scale, int& width, int& height) {
-    if (!(scale > 0.0) || !std::isfinite(scale))
-        throw Error("render scale must be positive and finite, got " + std::to_string(scale));
-    const double w = std::round(img.width() * scale), h = std::round(img.height() * scale);
-    if (w < 1 || h < 1)
-        throw Error("render scale " + std::to_string(scale) + " leaves no output pixels for a " +
-                    std::to_string(img.width()) + " x " + std::to_string(img.height()) + " image");
-    if (w > std::numeric_limits<int>::max() / kMaxSupersample ||
-        h > std::numeric_limits<int>::max() / kMaxSupersample)
-        throw Error("render scale " + std::to_string(scale) + " gives an output too large to address");
-    width = int(w);
-    height = int(h);
+    width = scaled_size(img.width(), scale, "render");
+    height = scaled_size(img.height(), scale, "render");
 }
 
 void check_roi_inside(const RenderRoi& roi, int width, int height, const char* operation) {

@@ -5,21 +5,11 @@
 
 #include "bixels/coordinate_map.hpp"
 #include "bixels/error.hpp"
+#include "bixels/output_size.hpp"
 
 namespace bixels {
 
 namespace {
-
-int resized_axis(int size, double scale, const char* axis) {
-    if (!(scale > 0.0) || !std::isfinite(scale))
-        throw Error(std::string("resize scale ") + axis + " must be positive and finite, got " + std::to_string(scale));
-    const double n = std::round(size * scale);  // halves up, as render_size
-    if (n > 1e9)
-        throw Error(std::string("resize scale ") + axis + " " + std::to_string(scale) + " gives an output too large (" +
-                    std::to_string(n) + " samples along " + axis + ")");
-    return int(n);
-}
-
 
 // The grid of new sample X at source (X + 0.5) / s - 0.5 on each axis.
 Image resize_by(const Image& src, double scale_x, double scale_y, int width, int height,
@@ -32,7 +22,8 @@ Image resize_by(const Image& src, double scale_x, double scale_y, int width, int
 }  // namespace
 
 void resize_size(const Image& src, double scale_x, double scale_y, int& width, int& height) {
-    const int w = resized_axis(src.width(), scale_x, "x"), h = resized_axis(src.height(), scale_y, "y");
+    const int w = scaled_size(src.width(), scale_x, "resize", "x");
+    const int h = scaled_size(src.height(), scale_y, "resize", "y");
     if (w < 2 || h < 2)
         throw Error("resize by (" + std::to_string(scale_x) + ", " + std::to_string(scale_y) + ") turns " +
                     std::to_string(src.width()) + " x " + std::to_string(src.height()) + " samples into " +

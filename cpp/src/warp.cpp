@@ -21,6 +21,7 @@
 
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/parallel.hpp"
 #include "bixels/tile.hpp"
 #include "filter_axis.hpp"
@@ -370,22 +371,11 @@ private:
 }  // namespace
 
 void warp_size(const WarpOptions& opt, int& width, int& height) {
-    const double scale = opt.display.scale;
-    if (!(scale > 0.0) || !std::isfinite(scale))
-        throw Error("warp scale must be positive and finite, got " + std::to_string(scale));
     if (opt.width < 1 || opt.height < 1)
         throw Error("warp destination size must be at least 1 x 1 samples, got " +
                     std::to_string(opt.width) + " x " + std::to_string(opt.height));
-    const double w = std::round(opt.width * scale), h = std::round(opt.height * scale);
-    if (w < 1 || h < 1)
-        throw Error("warp scale " + std::to_string(scale) + " leaves no output pixels for a " +
-                    std::to_string(opt.width) + " x " + std::to_string(opt.height) + " destination");
-    if (w > std::numeric_limits<int>::max() / kMaxSupersample ||
-        h > std::numeric_limits<int>::max() / kMaxSupersample)
-        throw Error("warp output " + std::to_string(w) + " x " + std::to_string(h) +
-                    " pixels is too large to address");
-    width = int(w);
-    height = int(h);
+    width = scaled_size(opt.width, opt.display.scale, "warp");
+    height = scaled_size(opt.height, opt.display.scale, "warp");
 }
 
 void warp(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt,

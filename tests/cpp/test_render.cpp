@@ -6,6 +6,7 @@
 #include "bixels/display_operator.hpp"
 #include "bixels/error.hpp"
 #include "bixels/make.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/render.hpp"
 #include "random_bixels.hpp"
 
@@ -130,4 +131,18 @@ TEST(DisplayOperator, AreaModelAveragesTheBilinearInterpolant) {
                 for (int ox = -1; ox <= 1; ++ox) expected += k[oy + 1] * k[ox + 1] * img.sample(x + ox, y + oy)[0];
             EXPECT_NEAR(out[std::size_t(y) * 7 + x], expected, 1e-6);
         }
+}
+
+TEST(OutputSize, RoundsHalvesUpAndRefusesWhatHasNoPixels) {
+    EXPECT_EQ(scaled_size(3, 0.5, "render"), 2);    // 1.5
+    EXPECT_EQ(scaled_size(33, 2.5, "render"), 83);  // 82.5
+    EXPECT_EQ(scaled_size(47, 1.5, "render"), 71);  // 70.5
+    EXPECT_EQ(scaled_size(10, 0.14, "render"), 1);  // 1.4
+    EXPECT_THROW(scaled_size(10, 0.04, "render"), Error);
+    EXPECT_THROW(scaled_size(10, -1.0, "render"), Error);
+    EXPECT_THROW(scaled_size(1 << 20, 1e6, "render"), Error);
+    int w, h;
+    render_size(Image(47, 33, 1), 2.5, w, h);
+    EXPECT_EQ(w, 118);
+    EXPECT_EQ(h, 83);
 }
