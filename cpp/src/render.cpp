@@ -22,6 +22,7 @@
 #include "bixels/parallel.hpp"
 #include "bilinear_axis.hpp"
 #include "filter_axis.hpp"
+#include "output_forms.hpp"
 #include "residue.hpp"
 
 namespace bixels {
@@ -334,29 +335,17 @@ void render(const Image& img, const RenderOptions& opt, const RenderRoi& roi, fl
 std::vector<float> render(const Image& img, const RenderOptions& opt) {
     int width, height;
     render_size(img, opt.scale, width, height);
-    const double floats = double(width) * double(height) * img.channels();
-    if (floats > double(std::numeric_limits<std::ptrdiff_t>::max() / 8))
-        throw Error("render output " + std::to_string(width) + " x " + std::to_string(height) +
-                    " is too large to hold; render it in strips");
-    std::vector<float> out(static_cast<std::size_t>(floats));
-    render(img, opt, RenderRoi{0, 0, width, height}, out.data());
-    return out;
+    return whole_output(width, height, img.channels(), "render",
+                        [&](const RenderRoi& roi, float* data) { render(img, opt, roi, data); });
 }
 
 void render_strips(const Image& img, const RenderOptions& opt, int strip_rows,
                    const std::function<void(int y0, int rows, const float* data)>& sink) {
     check_render_options(opt);
-    if (strip_rows < 1)
-        throw Error("render strip rows must be at least 1, got " + std::to_string(strip_rows));
     int width, height;
     render_size(img, opt.scale, width, height);
-    const int rows = std::min(strip_rows, height);
-    std::vector<float> strip(std::size_t(rows) * width * img.channels());
-    for (int y0 = 0; y0 < height; y0 += rows) {
-        const int n = std::min(rows, height - y0);
-        render(img, opt, RenderRoi{0, y0, width, y0 + n}, strip.data());
-        sink(y0, n, strip.data());
-    }
+    output_in_strips(width, height, img.channels(), strip_rows, "render",
+                     [&](const RenderRoi& roi, float* data) { render(img, opt, roi, data); }, sink);
 }
 
 }  // namespace bixels

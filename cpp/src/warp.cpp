@@ -25,6 +25,7 @@
 #include "bixels/parallel.hpp"
 #include "bixels/tile.hpp"
 #include "filter_axis.hpp"
+#include "output_forms.hpp"
 #include "residue.hpp"
 
 namespace bixels {
@@ -417,30 +418,18 @@ void warp(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt
 std::vector<float> warp(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt) {
     int width, height;
     warp_size(opt, width, height);
-    const double floats = double(width) * double(height) * img.channels();
-    if (floats > double(std::numeric_limits<std::ptrdiff_t>::max() / 8))
-        throw Error("warp output " + std::to_string(width) + " x " + std::to_string(height) +
-                    " is too large to hold; warp it in strips");
-    std::vector<float> out(static_cast<std::size_t>(floats));
-    warp(img, inverse, opt, RenderRoi{0, 0, width, height}, out.data());
-    return out;
+    return whole_output(width, height, img.channels(), "warp",
+                        [&](const RenderRoi& roi, float* data) { warp(img, inverse, opt, roi, data); });
 }
 
 void warp_strips(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt,
                  int strip_rows,
                  const std::function<void(int y0, int rows, const float* data)>& sink) {
     check_options(img, opt);
-    if (strip_rows < 1)
-        throw Error("warp strip rows must be at least 1, got " + std::to_string(strip_rows));
     int width, height;
     warp_size(opt, width, height);
-    const int rows = std::min(strip_rows, height);
-    std::vector<float> strip(std::size_t(rows) * width * img.channels());
-    for (int y0 = 0; y0 < height; y0 += rows) {
-        const int n = std::min(rows, height - y0);
-        warp(img, inverse, opt, RenderRoi{0, y0, width, y0 + n}, strip.data());
-        sink(y0, n, strip.data());
-    }
+    output_in_strips(width, height, img.channels(), strip_rows, "warp",
+                     [&](const RenderRoi& roi, float* data) { warp(img, inverse, opt, roi, data); }, sink);
 }
 
 }  // namespace bixels
