@@ -111,6 +111,7 @@ def test_bad_scale_hints_are_errors(env, disc, tmp_path):
 @pytest.mark.parametrize("half", [False, True])
 def test_raw_round_trip_is_bit_for_bit(env, tmp_path, half):
     img = random_image(19, 13, 4, seed=22)
+    img.model = "paper" if half else "area"
     bixels.write(tmp_path / "x.bxl", img, half=half, attributes={"note": "raw"})
     run(env, OIIOTOOL, "--iconfig", "bixel:raw", "1", tmp_path / "x.bxl", "-d", "half" if half else "float",
         "-d", "bixel.code=uint", "-o", tmp_path / "r.bxl")
@@ -121,6 +122,7 @@ def test_raw_round_trip_is_bit_for_bit(env, tmp_path, half):
     np.testing.assert_array_equal(after.samples.view(np.uint32), before.samples.view(np.uint32))
     np.testing.assert_array_equal(after.codes, canonical_codes(img))
     assert bixels.read_info(tmp_path / "r.bxl")["attributes"]["note"] == "raw"
+    assert after.model == before.model == img.model  # bixel:model travels through the raw read
 
 
 def test_raw_codes_survive_oiiotool_converting_every_channel_to_float(env, disc, tmp_path):
