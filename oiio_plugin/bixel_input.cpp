@@ -101,7 +101,7 @@ bool BixelInput::open(const std::string& name, OIIO::ImageSpec& newspec, const O
         raw_ = config.get_int_attribute("bixel:raw", 0) != 0;
         render_ = RenderOptions();
         render_.scale = number_hint(config, "bixel:scale", render_.scale);
-        render_.threads = threads();
+        render_.threads = plugin_threads(threads());
         if (const std::string model = config.get_string_attribute(kModelAttribute); !model.empty())
             render_.model = parse_model(model, kModelAttribute);
         render_.filter = parse_filter(config.get_string_attribute("bixel:filter", filter_name(render_.filter)),

@@ -111,7 +111,7 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
         options_.metadata = metadata_of(spec);  // bixel:* attributes are the layout's, not copied
 
         make_options_ = MakeOptions();
-        make_options_.threads = threads();
+        make_options_.threads = plugin_threads(threads());
         const std::string model = spec.get_string_attribute(kModelAttribute, model_name(make_options_.model));
         make_options_.model = parse_model(model, kModelAttribute);
         make_options_.filter = parse_filter(

@@ -16,4 +16,9 @@ OIIO::ImageOutput* create_output();
 void add_metadata(OIIO::ImageSpec& spec, const Metadata& metadata);
 Metadata metadata_of(const OIIO::ImageSpec& spec);
 
+// The threads a reader or writer uses: its own setting (ImageInput/ImageOutput::threads()),
+// or when that is 0 OpenImageIO's global "threads" attribute, as OpenImageIO's own plugins
+// do; 0 there too means all cores.
+inline int plugin_threads(int own) { return own ? own : OIIO::get_int_attribute("threads", 0); }
+
 }  // namespace bixels::oiio

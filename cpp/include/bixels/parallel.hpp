@@ -1,20 +1,25 @@
 // Splitting work over threads, in the manner of OpenImageIO's parallel_image: the caller
-// gives a range and a function of a sub-range; threads == 0 means all cores.
+// gives a range and a function of a sub-range; threads == 0 means all cores. The threads
+// come from one persistent pool (made once, grown on demand: a task never waits behind
+// another caller's, so workers that wait on each other, as the rasteriser's wavefront
+// does, always run at once). A parallel_for called from inside one runs serially
+// (resolve_threads gives 1 there), so nested calls do not multiply the threads.
 #pragma once
 
 #include <algorithm>
 #include <cstddef>
-#include <exception>
-#include <thread>
-#include <vector>
+#include <functional>
 
 namespace bixels {
 
-inline int resolve_threads(int threads) {
-    if (threads > 0) return threads;
-    const unsigned hw = std::thread::hardware_concurrency();
-    return hw ? int(hw) : 1;
-}
+// threads > 0: that many; 0: all cores; inside a parallel_for: 1.
+int resolve_threads(int threads);
+
+namespace detail {
+// Runs task(0) on this thread and task(1) .. task(workers - 1) on the pool, and returns
+// when all have; the first exception any threw is rethrown here.
+void run_on_pool(std::size_t workers, const std::function<void(std::size_t)>& task);
+}  // namespace detail
 
 // Calls f(begin, end) on disjoint sub-ranges of [begin, end) on up to `threads` threads.
 // Ranges shorter than min_chunk per thread run on fewer threads. The first exception
@@ -29,23 +34,11 @@ void parallel_for(std::size_t begin, std::size_t end, int threads, std::size_t m
         f(begin, end);
         return;
     }
-    std::vector<std::thread> pool;
-    std::vector<std::exception_ptr> errors(workers);
     const std::size_t step = (n + workers - 1) / workers;
-    for (std::size_t w = 0; w < workers; ++w) {
+    detail::run_on_pool(workers, [&](std::size_t w) {
         const std::size_t b = begin + w * step, e = std::min(end, b + step);
-        if (b >= e) break;
-        pool.emplace_back([&, w, b, e] {
-            try {
-                f(b, e);
-            } catch (...) {
-                errors[w] = std::current_exception();
-            }
-        });
-    }
-    for (auto& t : pool) t.join();
-    for (auto& e : errors)
-        if (e) std::rethrow_exception(e);
+        if (b < e) f(b, e);
+    });
 }
 
 }  // namespace bixels
