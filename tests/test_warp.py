@@ -301,23 +301,17 @@ def test_bad_options_raise_clear_errors():
     bad("background", IDENTITY, background=(1.0, 2.0))
     bad("background", IDENTITY, background=np.zeros((2, 3)))
     bad("finite", IDENTITY, background=np.nan)
-    bad("output", IDENTITY, output="vector")
-    bad("no scale", IDENTITY, 2.0, output="bixels")
 
 
-def test_bixel_output_is_a_bixel_image():
-    if not hasattr(_core, "warp_bixels"):
-        pytest.skip("bixels._core.warp_bixels (warp to bixels, another engineer's work) is not built")
+def test_warp_bixels_is_the_warped_bixel_image():
     img = vertical_boundary()
     turn = transforms.rotation(20.0, (11.5, 11.5))
-    out = bixels.warp(img, turn, size=(30, 26), output="bixels")
-    direct = _core.warp_bixels(img, turn, (30, 26))
+    out = bixels.warp_bixels(img, turn, size=(30, 26))
     assert isinstance(out, bixels.BixelImage) and (out.width, out.height) == (30, 26)
-    np.testing.assert_array_equal(out.samples, direct.samples)
-    np.testing.assert_array_equal(out.codes, direct.codes)
-    image, report = bixels.warp(img, turn, output="bixels", return_report=True)
-    assert isinstance(image, bixels.BixelImage) and report is not None
-    bad("return_report", IDENTITY, return_report=True)
+    assert out.has_boundaries() and out.model == img.model
+    image, report = bixels.warp_bixels(img, turn, return_report=True)
+    assert isinstance(image, bixels.BixelImage) and (image.width, image.height) == (img.width, img.height)
+    assert report.raster.cut_edges > 0
 
 
 # ------------------------------------------------------------------ the gallery

@@ -241,6 +241,6 @@ def test_sizes_are_read_as_for_pixel_warps():
     # One size rule for both outputs: whole numbers, floats included.
     img = planar_regions()
     m = np.array([[1.0, 0, 0], [0, 1.0, 0]])
-    out = bixels.warp(img, m, size=(20.0, 16.0), output="bixels")
+    out = bixels.warp_bixels(img, m, size=(20.0, 16.0))
     assert (out.width, out.height) == (20, 16)
     assert bixels.warp(img, m, size=(20.0, 16.0)).shape[:2] == (16, 20)

@@ -17,7 +17,7 @@ from .boundary_io import boundaries_to_svg, rasterize
 from .overlay import overlay
 from .making import make
 from . import transforms
-from .warping import warp
+from ._core import warp, warp_bixels
 
 __all__ = [
     "BixelImage",
@@ -49,4 +49,5 @@ __all__ = [
     "ResizeReport",
     "transforms",
     "warp",
+    "warp_bixels",
 ]

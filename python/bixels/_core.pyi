@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'warp_bixels', 'warp_pixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -382,26 +382,54 @@ def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None
     new grid and rasterised again; islands too small for it are dropped. return_report=True
     returns (BixelImage, ResizeReport). threads: 0 = all cores.
     """
+def warp(img: BixelImage, transform: typing.Any, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, size: typing.Any = None, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, filter: str = 'box', model: typing.Any = None, background: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float32]:
+    """
+    The image moved by `transform`, then shown enlarged by `scale` as anti-aliased pixels
+    (paper section 4.2); bixels.warp_bixels gives the warped bixels instead.
+    
+    Coordinates are sample coordinates: sample (x, y) sits at the point (x, y), y down.
+    `transform` is one of
+    - a (2, 3) affine matrix taking source points to destination points,
+      x' = m[0,0] x + m[0,1] y + m[0,2], y' = m[1,0] x + m[1,1] y + m[1,2];
+    - a callable f(x, y) -> (xs, ys), the *inverse* map: given float64 arrays of destination
+      coordinates it returns the source coordinates shown there, arrays of the same size. It
+      is called from the calling thread in large batches; its exceptions propagate;
+    - a displacement field, an (H, W, 2) array at the destination samples: destination point p
+      shows source point p + field(p), the field interpolated bilinearly.
+    bixels.transforms makes rotations, swirls, homographies and fields.
+    
+    The destination has size = (width, height) samples: by default the field's size for a
+    displacement field, else the source image's. Returns float32 (round(height * scale),
+    round(width * scale), C) as bixels.render does: output pixel (u, v) has its centre at
+    destination point ((u + 0.5) / scale - 0.5, (v + 0.5) / scale - 0.5). The display options
+    (model, filter, supersample, antialias) are render's, with its defaults: under the model
+    "area" (the image's unless `model` says otherwise) the value is the bixel image filtered
+    over the pixel's mapped footprint, estimated from its supersample x supersample
+    inverse-mapped points; under "paper" it is the boundary-free bilinear image at the
+    inverse-mapped centre plus the filtered residue at those points. Boundaries stay sharp
+    under any warp; with the identity the result is bixels.render(img, scale) (under "area" to
+    the supersampling's error, as render integrates the bilinear part exactly).
+    antialias=False point-samples the bixel image at the mapped pixel centres.
+    
+    background=None: source points outside the samples take the value at the nearest point of
+    the image, as evaluation does. A background (one number, or one value per channel) makes
+    the image cover [-0.5, W - 0.5] x [-0.5, H - 0.5] and the filtered share of supersamples
+    outside it show the background: an anti-aliased edge (a zero background with premultiplied
+    alpha makes the outside transparent). threads: 0 = all cores.
+    """
 def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False) -> typing.Any:
     """
     The bixel image resampled through a transform into a new BixelImage of size=(width,
     height) samples (default: a displacement field's size, else the source's). transform: a
     (2, 3) affine matrix source -> destination, a callable f(x, y) -> (xs, ys) taking
     destination coordinates to source ones, or an (H, W, 2) displacement field at the
-    destination samples (source = p + field(p)). Samples: the source evaluated at the inverse-
-    mapped position where the map enlarges, its region-aware footprint average where it
-    shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
+    destination samples (source = p + field(p)), as bixels.warp takes it. The new image keeps
+    the source's model. Samples, under the model "area": made (as bixels.make) so that the new
+    image's display is the source's warped display, bixels.warp(img, transform, size=size);
+    under "paper": the source evaluated at the inverse-mapped position where the map enlarges,
+    its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
     given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
     and rasterised again. return_report=True returns (BixelImage, ResizeReport).
-    """
-def warp_pixels(img: BixelImage, transform: typing.Any, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, size: typing.Any = None, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, filter: str = 'box', model: typing.Any = None, background: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float32]:
-    """
-    The pixel output of bixels.warp: img moved by `transform` (a (2, 3) affine matrix source ->
-    destination, a callable inverse map f(x, y) -> (xs, ys), or an (H, W, 2) displacement field)
-    onto a destination of `size` = (width, height) samples, displayed at `scale` as render
-    displays. Returns float32 (round(height * scale), round(width * scale), C). Default size:
-    the field's for a displacement field, else the image's. background=None clamps source points
-    to the edge; a number or one value per channel shows it outside the image, anti-aliased.
     """
 def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None) -> None:
     """

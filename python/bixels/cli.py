@@ -260,8 +260,7 @@ def cmd_warp(args: argparse.Namespace) -> None:
     transform = warp_transform(args, img)
     if Path(args.output).suffix.lower() == ".bxl":
         # Display options do not apply to bixels: warp refuses a scale, the others are unused.
-        out = bixels.warp(img, transform, scale=args.scale, size=args.size, output="bixels",
-                          threads=args.threads)
+        out = bixels.warp_bixels(img, transform, size=args.size, threads=args.threads)
         bixels.write(args.output, out)
         say(args, f"wrote {args.output} ({out.width}x{out.height} bixels)")
         return

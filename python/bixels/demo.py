@@ -1,9 +1,10 @@
 """``bixels demo``: the main job on the bundled example scene.
 
 The scene (shapes with gradients, a word from font outlines, a thin acute wedge) is
-area-sampled into pixels with its exact boundaries; bixels are made from the two, enlarged
-8x and compared with bilinear and bicubic enlargement of the same pixels and with the
-truth rendered at 8x.
+area-sampled into pixels with its exact boundaries; bixels are made from the two under the
+default display model "area" (and, for comparison, the paper's model "paper"), enlarged 8x
+and compared with bilinear and bicubic enlargement of the same pixels and with the truth
+rendered at 8x: edge-band PSNR and the 10-90% edge rise (bixels.quality).
 """
 
 from __future__ import annotations
@@ -20,7 +21,10 @@ import bixels
 from . import quality, scenes
 
 SCALE = 8
-METHODS = ("bixels", "bilinear", "bicubic")
+# Scored against the truth; the comparison picture shows all but bixels-paper (the bixels
+# made and displayed with model="paper").
+METHODS = ("bixels", "bixels-paper", "bilinear", "bicubic")
+PICTURED = ("bixels", "bilinear", "bicubic")
 
 
 def labelled_row(panels: dict[str, np.ndarray]) -> np.ndarray:
@@ -69,18 +73,18 @@ def run_demo(folder: Path, quiet: bool = False) -> dict[str, float]:
     bixels.write_pixels(folder / "demo-pixels.png", pixels)
 
     raster = bixels.rasterize(str(svg_in), scene.width, scene.height)
-    img, report = bixels.make(pixels, raster.codes, filter="box", return_report=True)
+    img, report = bixels.make(pixels, raster.codes, return_report=True)
     bxl = folder / "demo.bxl"
     bixels.write(bxl, img)
     say(f"made {scene.width}x{scene.height} bixels: {raster.report.tiles_used} boundary points, "
         f"final residual {report.final_residual:.2g}")
 
-    enlarged = {"bixels": bixels.render(img, SCALE)}
-    for method in METHODS[1:]:
-        enlarged[method] = quality.enlarge(pixels, SCALE, method)
+    paper = bixels.make(pixels, raster.codes, model="paper")
+    enlarged = {"bixels": bixels.render(img, SCALE), "bixels-paper": bixels.render(paper, SCALE),
+                **{m: quality.enlarge(pixels, SCALE, m) for m in ("bilinear", "bicubic")}}
     comparison = folder / "demo-comparison.png"
     bixels.write_pixels(comparison, labelled_row({"truth": truth, **{
-        f"{m} {SCALE}x": enlarged[m] for m in METHODS}}))
+        f"{m} {SCALE}x": enlarged[m] for m in PICTURED}}))
     overlay = folder / "demo-overlay.png"
     bixels.overlay(img, overlay, scale=SCALE)
     svg_out = folder / "demo-extracted.svg"
@@ -88,6 +92,7 @@ def run_demo(folder: Path, quiet: bool = False) -> dict[str, float]:
 
     band = quality.edge_band(outlines, truth.shape[:2], SCALE)
     scores = {m: quality.psnr(enlarged[m], truth, band) for m in METHODS}
+    profiles = quality.edge_profiles(truth, outlines, SCALE)
     written = [svg_in, folder / "demo-pixels.png", bxl, comparison, overlay, svg_out]
     oiio = through_oiiotool(bxl, folder / "demo-oiiotool-8x.exr")
     if oiio is not None:
@@ -99,8 +104,9 @@ def run_demo(folder: Path, quiet: bool = False) -> dict[str, float]:
     say(f"edge-band PSNR against the truth at {SCALE}x (pixels within "
         f"{quality.EDGE_BAND_RADIUS:g} px of a boundary):")
     for m in METHODS:
-        say(f"  {m:9s} {scores[m]:6.2f} dB")
-    # The same boundaries with make's area model (outside the spec): sharper, see README.
-    area = bixels.make(pixels, raster.codes, filter="box", model="area")
-    say(f"  (bixels made with model='area': {quality.psnr(bixels.render(area, SCALE), truth, band):.2f} dB)")
+        say(f"  {m:12s} {scores[m]:6.2f} dB")
+    say(f"10-90% edge rise at {SCALE}x in output pixels, across {profiles.edges} points on straight "
+        f"stretches of the boundaries (the truth: {profiles.rise(truth):.2f} px):")
+    for m in METHODS:
+        say(f"  {m:12s} {profiles.rise(enlarged[m]):6.2f} px")
     return scores

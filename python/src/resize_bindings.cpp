@@ -166,9 +166,11 @@ The bixel image resampled through a transform into a new BixelImage of size=(wid
 height) samples (default: a displacement field's size, else the source's). transform: a
 (2, 3) affine matrix source -> destination, a callable f(x, y) -> (xs, ys) taking
 destination coordinates to source ones, or an (H, W, 2) displacement field at the
-destination samples (source = p + field(p)). Samples: the source evaluated at the inverse-
-mapped position where the map enlarges, its region-aware footprint average where it
-shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
+destination samples (source = p + field(p)), as bixels.warp takes it. The new image keeps
+the source's model. Samples, under the model "area": made (as bixels.make) so that the new
+image's display is the source's warped display, bixels.warp(img, transform, size=size);
+under "paper": the source evaluated at the inverse-mapped position where the map enlarges,
+its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
 given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
 and rasterised again. return_report=True returns (BixelImage, ResizeReport).
 )doc");

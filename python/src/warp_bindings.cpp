@@ -69,17 +69,43 @@ py::array_t<float> warp_pixels(const Image& img, const py::object& transform, do
 
 void bind_warp(py::module_& m) {
     const RenderOptions defaults;
-    m.def("warp_pixels", &warp_pixels, py::arg("img"), py::arg("transform"), py::arg("scale") = defaults.scale,
+    m.def("warp", &warp_pixels, py::arg("img"), py::arg("transform"), py::arg("scale") = defaults.scale,
           py::arg("size") = py::none(), py::arg("supersample") = defaults.supersample,
           py::arg("antialias") = defaults.antialias, py::arg("filter") = filter_name(defaults.filter),
           py::arg("model") = py::none(), py::arg("background") = py::none(), py::arg("threads") = defaults.threads,
           R"doc(
-The pixel output of bixels.warp: img moved by `transform` (a (2, 3) affine matrix source ->
-destination, a callable inverse map f(x, y) -> (xs, ys), or an (H, W, 2) displacement field)
-onto a destination of `size` = (width, height) samples, displayed at `scale` as render
-displays. Returns float32 (round(height * scale), round(width * scale), C). Default size:
-the field's for a displacement field, else the image's. background=None clamps source points
-to the edge; a number or one value per channel shows it outside the image, anti-aliased.
+The image moved by `transform`, then shown enlarged by `scale` as anti-aliased pixels
+(paper section 4.2); bixels.warp_bixels gives the warped bixels instead.
+
+Coordinates are sample coordinates: sample (x, y) sits at the point (x, y), y down.
+`transform` is one of
+- a (2, 3) affine matrix taking source points to destination points,
+  x' = m[0,0] x + m[0,1] y + m[0,2], y' = m[1,0] x + m[1,1] y + m[1,2];
+- a callable f(x, y) -> (xs, ys), the *inverse* map: given float64 arrays of destination
+  coordinates it returns the source coordinates shown there, arrays of the same size. It
+  is called from the calling thread in large batches; its exceptions propagate;
+- a displacement field, an (H, W, 2) array at the destination samples: destination point p
+  shows source point p + field(p), the field interpolated bilinearly.
+bixels.transforms makes rotations, swirls, homographies and fields.
+
+The destination has size = (width, height) samples: by default the field's size for a
+displacement field, else the source image's. Returns float32 (round(height * scale),
+round(width * scale), C) as bixels.render does: output pixel (u, v) has its centre at
+destination point ((u + 0.5) / scale - 0.5, (v + 0.5) / scale - 0.5). The display options
+(model, filter, supersample, antialias) are render's, with its defaults: under the model
+"area" (the image's unless `model` says otherwise) the value is the bixel image filtered
+over the pixel's mapped footprint, estimated from its supersample x supersample
+inverse-mapped points; under "paper" it is the boundary-free bilinear image at the
+inverse-mapped centre plus the filtered residue at those points. Boundaries stay sharp
+under any warp; with the identity the result is bixels.render(img, scale) (under "area" to
+the supersampling's error, as render integrates the bilinear part exactly).
+antialias=False point-samples the bixel image at the mapped pixel centres.
+
+background=None: source points outside the samples take the value at the nearest point of
+the image, as evaluation does. A background (one number, or one value per channel) makes
+the image cover [-0.5, W - 0.5] x [-0.5, H - 0.5] and the filtered share of supersamples
+outside it show the background: an anti-aliased edge (a zero background with premultiplied
+alpha makes the outside transparent). threads: 0 = all cores.
 )doc");
 }
 
