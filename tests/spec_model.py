@@ -1,6 +1,8 @@
-"""An independent, slow, pure-Python reading of the spec (sections 1-5), written from the
+"""An independent, slow, pure-Python reading of the spec (sections 1-6), written from the
 text and not from the C++ code: regions by angles around the boundary point, patches from
-corner values. Tests compare the C++ core against it.
+corner values, and the display as the filter's integral of the bixel function (exact for
+the bilinear part by quadrature, from supersamples for the residue). Tests compare the C++
+core against it.
 """
 
 from __future__ import annotations
@@ -214,3 +216,228 @@ class SpecModel:
 
     def evaluate_many(self, points: np.ndarray) -> np.ndarray:
         return np.array([self.evaluate(float(px), float(py)).value for px, py in points])
+
+
+# --- display (section 6, version 2) -----------------------------------------------------
+# The display of a bixel image B at scale s is B filtered onto the output grid: output pixel
+# (u, v) is the integral of F_uv(p) B(p) dp, F_uv the filter centred on the pixel's centre
+# ((u + 0.5) / s - 0.5, (v + 0.5) / s - 0.5), normalised to integrate to 1, and B clamped to
+# the edge outside the sample rectangle. box: the pixel's square of side 1/s; tent: the
+# separable tent of radius 1/s. B = L + R with L the boundary-free bilinear interpolant.
+# Model "area": exact filtered L plus R filtered from q x q supersamples; model "paper": L at
+# the pixel centre plus the same filtered R.
+
+def tile_values(model: SpecModel, tx: int, ty: int, x: np.ndarray, y: np.ndarray) -> np.ndarray:
+    """SpecModel.evaluate for many points (x, y arrays inside tile (tx, ty)) at once, step for
+    step the same reading (regions by angle, dangling ends by the joint line), float64 (N, C)."""
+    dx, dy = x - tx, y - ty
+    whole = {k: model.value(model.corner_pos(tx, ty, k)) for k in CORNERS}
+    out = model.bilinear(whole, dx[:, None], dy[:, None])
+    cuts = model.cut_sides(tx, ty)
+    if not cuts:
+        return out
+    bx, by = model.point(tx, ty)
+    if len(cuts) == 1:
+        (side,) = cuts
+        xp, yp = bx - tx, by - ty
+        near = {"AB": dy < yp, "CD": dy > yp, "DA": dx < xp, "BC": dx > xp}[side]
+        cx, cy = model.crossing(tx, ty, side)
+
+        def orient(px, py):
+            return (cx - bx) * (py - by) - (cy - by) * (px - bx)
+
+        first, second = side[0], side[1]
+        holds_first = (orient(x, y) > 0) == (orient(*model.corner_pos(tx, ty, first)) > 0)
+        t = {"AB": (yp - dy) / yp, "CD": (dy - yp) / (1 - yp),
+             "DA": (xp - dx) / xp, "BC": (dx - xp) / (1 - xp)}[side]
+        along = dx if side in ("AB", "CD") else dy
+        for k, part in ((first, near & holds_first), (second, near & ~holds_first)):
+            L = second if k == first else first
+            e = model.ext(tx, ty, k, "x" if side in ("AB", "CD") else "y", [])
+            lx, ly = OFFSET[L]
+            w_l = along if (lx if side in ("AB", "CD") else ly) else 1 - along
+            out[part] += (e - whole[L])[None, :] * (t * w_l)[part, None]
+        return out
+    cross = sorted(math.atan2(cy - by, cx - bx) for cx, cy in (model.crossing(tx, ty, s) for s in cuts))
+
+    def sector(a: np.ndarray) -> np.ndarray:  # as in evaluate: [cross[i], cross[i + 1]), else the last
+        i = np.searchsorted(cross, a, side="right") - 1
+        return np.where(i < 0, len(cross) - 1, i)
+
+    here = sector(np.arctan2(y - by, x - bx))
+    corner_sector = {k: int(sector(np.array([math.atan2(py - by, px - bx)]))[0])
+                     for k in CORNERS for px, py in [model.corner_pos(tx, ty, k)]}
+    for n in range(len(cross)):
+        part = here == n
+        region = "".join(k for k in CORNERS if corner_sector[k] == n)
+        if part.any():
+            out[part] = model.bilinear(model.corner_values(tx, ty, region, []), dx[part, None], dy[part, None])
+    return out
+
+
+def bixel_values(model: SpecModel, points: np.ndarray, with_spread: bool = False):
+    """B at many (N, 2) points, float64 (N, C), by tile_values (clamped to the sample
+    rectangle; images one sample wide or high by SpecModel.evaluate). with_spread: (values,
+    spread), where a point exactly on a boundary half-segment (bp to a crossing) belongs to
+    either side (README, Known limits): it takes the mean of the values just either side of
+    it, and spread half their difference (0 elsewhere)."""
+    points = np.asarray(points, np.float64).reshape(-1, 2)
+    if model.W < 2 or model.H < 2:
+        values = model.evaluate_many(points)
+        return (values, np.zeros_like(values)) if with_spread else values
+    x = np.clip(points[:, 0], 0, model.W - 1)
+    y = np.clip(points[:, 1], 0, model.H - 1)
+    tx = np.minimum(np.floor(x).astype(int), model.W - 2)
+    ty = np.minimum(np.floor(y).astype(int), model.H - 2)
+    tile = ty * (model.W - 1) + tx
+    out = np.empty((len(points), model.s.shape[2]))
+    normal = np.zeros((len(points), 2))
+    for key in np.unique(tile):
+        at = np.flatnonzero(tile == key)
+        i, j = int(key % (model.W - 1)), int(key // (model.W - 1))
+        out[at] = tile_values(model, i, j, x[at], y[at])
+        if not with_spread:
+            continue
+        bx, by = model.point(i, j)
+        for side in model.cut_sides(i, j):
+            cx, cy = model.crossing(i, j, side)
+            ux, uy = cx - bx, cy - by
+            length = math.hypot(ux, uy)
+            along = ((x[at] - bx) * ux + (y[at] - by) * uy) / length ** 2
+            across = ((x[at] - bx) * uy - (y[at] - by) * ux) / length
+            on = (np.abs(across) <= 1e-9) & (along >= -1e-9) & (along <= 1 + 1e-9)
+            normal[at[on]] = (-uy / length, ux / length)
+    if not with_spread:
+        return out
+    spread = np.zeros_like(out)
+    tie = np.flatnonzero(normal.any(axis=1))
+    if tie.size:
+        base = np.column_stack([x[tie], y[tie]])
+        a = bixel_values(model, base + 1e-7 * normal[tie])
+        b = bixel_values(model, base - 1e-7 * normal[tie])
+        out[tie], spread[tie] = (a + b) / 2, np.abs(a - b) / 2
+    return out, spread
+
+
+def filter_weight(offset: np.ndarray, scale: float, filt: str) -> np.ndarray:
+    """F along one axis at `offset` samples from the pixel centre; integrates to 1."""
+    radius = (1.0 if filt == "tent" else 0.5) / scale
+    a = np.abs(offset) / radius
+    if filt == "tent":
+        return np.clip(1 - a, 0, None) / radius
+    return np.where(a <= 1, 0.5 / radius, 0.0)
+
+
+def exact_axis_quadrature(n: int, scale: float, filt: str, points: int = 3):
+    """(nodes (n, K), weights (n, K)) along one axis for output indices 0..n-1: Gauss-Legendre
+    on every piece of the footprint between the pieces' breakpoints (its ends, the tent's
+    peak and the integer sample positions, where the clamped L has its kinks), times F. On
+    a piece L times F is a polynomial of degree 2 per axis, so the tensor rule is exact
+    for L: the sum of w_x w_y L(x, y) is the filtered L to rounding."""
+    radius = (1.0 if filt == "tent" else 0.5) / scale
+    g, gw = np.polynomial.legendre.leggauss(points)
+    rows = []
+    for c in (np.arange(n) + 0.5) / scale - 0.5:
+        knots = {c - radius, c + radius} | ({c} if filt == "tent" else set())
+        knots |= {float(k) for k in range(math.floor(c - radius) + 1, math.ceil(c + radius))}
+        knots = sorted(knots)
+        nodes, weights = [], []
+        for a, b in zip(knots[:-1], knots[1:]):
+            if b <= a:
+                continue
+            x = (a + b) / 2 + (b - a) / 2 * g
+            nodes.append(x)
+            weights.append((b - a) / 2 * gw * filter_weight(x - c, scale, filt))
+        rows.append((np.concatenate(nodes), np.concatenate(weights)))
+    k = max(len(r[0]) for r in rows)
+    nodes = np.array([np.pad(r[0], (0, k - len(r[0])), mode="edge") for r in rows])
+    weights = np.array([np.pad(r[1], (0, k - len(r[1]))) for r in rows])
+    return nodes, weights
+
+
+def separable_filter(values_at, xs: np.ndarray, wx: np.ndarray, ys: np.ndarray, wy: np.ndarray) -> np.ndarray:
+    """sum_a sum_b wy[v, a] wx[u, b] f(xs[u, b], ys[v, a]) for every output pixel (v, u),
+    with f = values_at((N, 2) points) -> (N, C) evaluated once per distinct point."""
+    ux, ix = np.unique(xs.ravel(), return_inverse=True)
+    uy, iy = np.unique(ys.ravel(), return_inverse=True)
+    mx = np.zeros((xs.shape[0], len(ux)))
+    my = np.zeros((ys.shape[0], len(uy)))
+    np.add.at(mx, (np.repeat(np.arange(xs.shape[0]), xs.shape[1]), ix.ravel()), wx.ravel())
+    np.add.at(my, (np.repeat(np.arange(ys.shape[0]), ys.shape[1]), iy.ravel()), wy.ravel())
+    px, py = np.meshgrid(ux, uy)
+    grid = values_at(np.column_stack([px.ravel(), py.ravel()])).reshape(len(uy), len(ux), -1)
+    return np.einsum("va,abc,ub->vuc", my, grid, mx, optimize=True)
+
+
+def output_grid(width: int, height: int, scale: float) -> tuple[int, int]:
+    from display_model import output_size
+
+    return output_size(width, height, scale)
+
+
+def filtered_bilinear(samples: np.ndarray, scale: float, filt: str) -> np.ndarray:
+    """The filter's exact integral of L (clamped to the edge) over every output pixel,
+    float64 (H', W', C)."""
+    from strategies import bilinear
+
+    s = np.asarray(samples, np.float64)
+    s = s[:, :, None] if s.ndim == 2 else s
+    wo, ho = output_grid(s.shape[1], s.shape[0], scale)
+    xs, wx = exact_axis_quadrature(wo, scale, filt)
+    ys, wy = exact_axis_quadrature(ho, scale, filt)
+    return separable_filter(lambda p: bilinear(s, p), xs, wx, ys, wy)
+
+
+def filtered_residue(model: SpecModel, scale: float, filt: str, q: int):
+    """R = B - L filtered from q x q supersamples per output pixel at ((j + 0.5) / q) / s - 0.5
+    along each axis (box: the pixel's own q, equal weights; tent: those within one output
+    pixel of its centre, weighted by the tent): (filtered R, spread), float64 (H', W', C),
+    spread bounding what supersamples exactly on a boundary segment can change."""
+    from display_model import footprint
+    from strategies import bilinear
+
+    wo, ho = output_grid(model.W, model.H, scale)
+    xs, wx = footprint(wo, scale, q, filt)
+    ys, wy = footprint(ho, scale, q, filt)
+
+    def residue_and_spread(p):
+        values, spread = bixel_values(model, p, with_spread=True)
+        return np.concatenate([values - bilinear(model.s, p), spread], axis=1)
+
+    both = separable_filter(residue_and_spread, xs, wx, ys, wy)
+    return both[..., :model.s.shape[2]], both[..., model.s.shape[2]:]
+
+
+def display(samples: np.ndarray, codes: np.ndarray, scale: float, model: str = "area",
+            filt: str = "box", q: int = 4, with_spread: bool = False):
+    """The display as section 6 computes it, float64 (H', W', C): under "area" the exact
+    filtered L, under "paper" L at the pixel centre; plus R filtered from q x q supersamples.
+    with_spread: (display, spread), see filtered_residue."""
+    from display_model import pixel_centres
+    from strategies import bilinear
+
+    m = SpecModel(samples, codes)
+    wo, ho = output_grid(m.W, m.H, scale)
+    if model == "area":
+        base = filtered_bilinear(m.s, scale, filt)
+    else:
+        cx, cy = np.meshgrid(pixel_centres(wo, scale), pixel_centres(ho, scale))
+        base = bilinear(m.s, np.column_stack([cx.ravel(), cy.ravel()])).reshape(ho, wo, -1)
+    residue, spread = filtered_residue(m, scale, filt, q)
+    return (base + residue, spread) if with_spread else base + residue
+
+
+def dense_display(samples: np.ndarray, codes: np.ndarray, scale: float, filt: str = "box",
+                  per_pixel: int = 32, roi: tuple[int, int, int, int] | None = None) -> np.ndarray:
+    """The display's definition under "area" estimated from B itself: the filter's weights on
+    per_pixel x per_pixel points per output pixel (the centres of equal slices, as for the
+    supersamples, so the box takes exactly its own), float64 (H', W', C), or only output
+    pixels [x0, x1) x [y0, y1) of roi."""
+    from display_model import footprint
+
+    m = SpecModel(samples, codes)
+    wo, ho = output_grid(m.W, m.H, scale)
+    x0, y0, x1, y1 = roi or (0, 0, wo, ho)
+    xs, wx = footprint(wo, scale, per_pixel, filt)
+    ys, wy = footprint(ho, scale, per_pixel, filt)
+    return separable_filter(lambda p: bixel_values(m, p), xs[x0:x1], wx[x0:x1], ys[y0:y1], wy[y0:y1])

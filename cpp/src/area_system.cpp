@@ -1,6 +1,8 @@
 #include "area_system.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <stdexcept>
 
 #include "bilinear_axis.hpp"
@@ -58,6 +60,63 @@ void BilinearStencil::solve(double* data, std::size_t stride, std::size_t count,
         const double up = f.upper[u];
         for (std::size_t j = 0; j < count; ++j) x[j] -= up * next[j];
     }
+}
+
+std::vector<bool> unseen_samples(const DisplayOperator& residue, const Image& pixels, RenderFilter filter) {
+    const int W = pixels.width(), H = pixels.height();
+    const BilinearStencil fx(W, filter), fy(H, filter);
+    // F's weight of pixel (u, v) on sample (x, y), zero beyond the tridiagonal.
+    auto along = [](const BilinearStencil& f, int u, int x) {
+        return x == u - 1 ? f.sub(u) : x == u ? f.diag(u) : x == u + 1 ? f.super(u) : 0.0;
+    };
+    auto f_weight = [&](std::uint32_t pixel, std::uint32_t sample) {
+        const int u = int(pixel % std::uint32_t(W)), v = int(pixel / std::uint32_t(W));
+        const int x = int(sample % std::uint32_t(W)), y = int(sample / std::uint32_t(W));
+        return along(fx, u, x) * along(fy, v, y);
+    };
+    // Column sums of |D|: rows outside the band are F's; band rows F + R, entry by entry.
+    std::vector<double> seen(pixels.sample_count(), 0.0);
+    std::vector<bool> in_band(pixels.sample_count(), false);
+    for (std::size_t i = 0; i < residue.rows(); ++i) in_band[residue.row_pixel(i)] = true;
+    for (int v = 0; v < H; ++v)
+        for (int u = 0; u < W; ++u) {
+            const std::uint32_t p = std::uint32_t(v) * std::uint32_t(W) + std::uint32_t(u);
+            if (in_band[p]) continue;
+            for (int y = std::max(0, v - 1); y <= std::min(H - 1, v + 1); ++y)
+                for (int x = std::max(0, u - 1); x <= std::min(W - 1, u + 1); ++x) {
+                    const std::uint32_t q = std::uint32_t(y) * std::uint32_t(W) + std::uint32_t(x);
+                    seen[q] += std::abs(f_weight(p, q));
+                }
+        }
+    for (std::size_t i = 0; i < residue.rows(); ++i) {
+        const std::uint32_t p = residue.row_pixel(i);
+        const int u = int(p % std::uint32_t(W)), v = int(p / std::uint32_t(W));
+        // The row of D: F's 3 x 3 and R's entries (which include all of F's samples or not).
+        std::uint32_t cols[64];
+        double vals[64];
+        int n = 0;
+        auto add = [&](std::uint32_t q, double w) {
+            for (int k = 0; k < n; ++k)
+                if (cols[k] == q) return void(vals[k] += w);
+            if (n == 64) throw std::logic_error("bixels: a display row reads too many samples");
+            cols[n] = q;
+            vals[n++] = w;
+        };
+        for (int y = std::max(0, v - 1); y <= std::min(H - 1, v + 1); ++y)
+            for (int x = std::max(0, u - 1); x <= std::min(W - 1, u + 1); ++x) {
+                const std::uint32_t q = std::uint32_t(y) * std::uint32_t(W) + std::uint32_t(x);
+                add(q, f_weight(p, q));
+            }
+        for (std::size_t e = residue.row_start(i); e < residue.row_start(i + 1); ++e)
+            add(residue.column(e), residue.weight(e));
+        for (int k = 0; k < n; ++k) seen[cols[k]] += std::abs(vals[k]);
+    }
+    constexpr double kUnseen = 1e-9;  // of a weight of order 1: rounding of cancelled terms
+    std::vector<bool> unseen(pixels.sample_count(), false);
+    bool any = false;
+    for (std::size_t q = 0; q < seen.size(); ++q)
+        if (seen[q] < kUnseen) unseen[q] = any = true;
+    return any ? unseen : std::vector<bool>{};
 }
 
 AreaSystem::AreaSystem(const DisplayOperator& residue, const Image& pixels, RenderFilter filter, int threads)

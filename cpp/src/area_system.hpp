@@ -44,6 +44,12 @@ private:
     Factor f_, ft_;
 };
 
+// Samples the display D = F + R (residue: the Paper model's operator, whose rows are R)
+// does not see: every pixel's weight on them is (numerically) zero. It happens where a
+// sample's only region is a sliver no supersample falls in; D is then singular, and make
+// keeps such samples at their pixel values. Empty when there are none.
+std::vector<bool> unseen_samples(const DisplayOperator& residue, const Image& pixels, RenderFilter filter);
+
 class AreaSystem final : public LinearSystem {
 public:
     // residue: the display operator of the model Paper, whose rows are R.

@@ -6,15 +6,18 @@
 
 namespace bixels {
 
-BandSystem::BandSystem(const DisplayOperator& op, const Image& pixels)
+BandSystem::BandSystem(const DisplayOperator& op, const Image& pixels, const std::vector<bool>& pinned)
     : op_(op), p_(pixels), channels_(pixels.channels()) {
-    const std::size_t n = op.rows(), C = std::size_t(channels_);
+    const std::size_t C = std::size_t(channels_);
     std::vector<std::int32_t> unknown(std::size_t(op.width()) * op.height(), -1);
-    pixels_.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        pixels_[i] = op.row_pixel(i);
-        unknown[pixels_[i]] = std::int32_t(i);
+    std::vector<std::size_t> rows;  // the operator's rows that are equations
+    for (std::size_t r = 0; r < op.rows(); ++r) {
+        if (!pinned.empty() && pinned[op.row_pixel(r)]) continue;
+        unknown[op.row_pixel(r)] = std::int32_t(rows.size());
+        rows.push_back(r);
+        pixels_.push_back(op.row_pixel(r));
     }
+    const std::size_t n = rows.size();
     b_.resize(n * C);
     std::vector<std::size_t> column_count(n, 0);
     for (std::size_t i = 0; i < n; ++i) {
@@ -27,7 +30,7 @@ BandSystem::BandSystem(const DisplayOperator& op, const Image& pixels)
             a_.weight.push_back(w);
             ++column_count[j];
         };
-        for (std::size_t e = op.row_start(i); e < op.row_start(i + 1); ++e) {
+        for (std::size_t e = op.row_start(rows[i]); e < op.row_start(rows[i] + 1); ++e) {
             const std::int32_t j = unknown[op.column(e)];
             const double w = op.weight(e);
             if (j < 0) {  // a known sample: moves to the right-hand side

@@ -17,8 +17,9 @@ namespace bixels {
 
 class BandSystem final : public LinearSystem {
 public:
-    // op: a display operator, its rows kept as D - I.
-    BandSystem(const DisplayOperator& op, const Image& pixels);
+    // op: a display operator, its rows kept as D - I. Samples marked in `pinned` (empty:
+    // none) keep their pixel values: neither unknowns nor equations.
+    BandSystem(const DisplayOperator& op, const Image& pixels, const std::vector<bool>& pinned = {});
 
     std::size_t size() const override { return pixels_.size(); }
     int channels() const override { return channels_; }

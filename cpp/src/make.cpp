@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -42,6 +43,9 @@ void channel_axpy(const double* scale, const std::vector<double>& x, double keep
 }
 
 constexpr int kGmresRestart = 30;
+constexpr int kStall = 100;  // CGLS steps without progress before it gives up
+constexpr double kMaxRounding = 1e-4;
+constexpr double kFailed = 1e-3;  // a GMRES result this far off is solved again by least squares
 
 class Solver {
 public:
@@ -175,6 +179,8 @@ private:
         std::vector<double> p = s;
         std::vector<double> gamma(C), next(C), delta(C);
         channel_dots(s, s, C, gamma.data());
+        double best = report_.residuals.back();
+        int best_at = 0;
         for (int it = 1; it <= max_iter_; ++it) {
             sys_.multiply(p, q, opt_.threads);
             ++report_.operator_applications;
@@ -184,6 +190,10 @@ private:
             for (std::size_t c = 0; c < C; ++c) delta[c] = -delta[c];
             channel_axpy(delta.data(), q, 1.0, r, C);
             if (record(it, r)) break;
+            // Least squares of an inconsistent system stall above the tolerance: stop once
+            // 100 steps have not bettered the best residual by a thousandth.
+            if (report_.residuals.back() < best * (1 - 1e-3)) best = report_.residuals.back(), best_at = it;
+            if (it - best_at >= kStall) break;
             sys_.multiply_transpose(r, s, opt_.threads);
             ++report_.operator_applications;
             channel_dots(s, s, C, next.data());
@@ -239,6 +249,29 @@ double value_range(const Image& pixels) {
     return range > 0.0 ? range : 1.0;
 }
 
+double max_magnitude(const Image& img) {
+    const float* s = img.samples();
+    double m = 0.0;
+    for (std::size_t i = 0; i < img.sample_count() * std::size_t(img.channels()); ++i)
+        m = std::max(m, double(std::abs(s[i])));
+    return m;
+}
+
+// max |D(samples) - P| over the value range: the residual of what make returns. Infinite
+// when the display is not finite.
+double shown_residual(const LinearSystem& sys, const Image& samples, const Image& pixels, double range,
+                      int threads) {
+    std::vector<float> shown(pixels.sample_count() * std::size_t(pixels.channels()));
+    sys.display(samples.samples(), shown.data(), threads);
+    double worst = 0.0;
+    for (std::size_t i = 0; i < shown.size(); ++i) {
+        const double d = std::abs(double(shown[i]) - double(pixels.samples()[i]));
+        if (!std::isfinite(d)) return std::numeric_limits<double>::infinity();
+        worst = std::max(worst, d);
+    }
+    return worst / range;
+}
+
 }  // namespace
 
 int default_max_iterations(MakeMethod method) { return method == MakeMethod::Paper ? 20000 : 2000; }
@@ -256,37 +289,64 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
     const auto t0 = std::chrono::steady_clock::now();
     MakeReport report;
     report.method = opt.method;
-    // Under the model Area the Krylov methods solve for F S on the band (area_system.hpp);
-    // the paper's iteration, a fixed step on S itself, takes every sample as an unknown of
-    // D = F + R. Under Paper the operator's rows hold R: D = I + R.
-    const bool band_of_f = opt.model == DisplayModel::Area && opt.method != MakeMethod::Paper;
-    const DisplayOperator op(pixels, opt.filter, opt.supersample, opt.threads,
-                             band_of_f ? DisplayModel::Paper : opt.model);
+    // Under the model Paper D = I + R, and the operator's rows hold R. Under Area the
+    // Krylov methods solve for F S on the band (area_system.hpp); the paper's iteration (a
+    // fixed step on S itself), and a D that does not see every sample, take the samples as
+    // the unknowns of D = F + R, with the unseen ones kept at their pixel values.
+    const DisplayOperator residue(pixels, opt.filter, opt.supersample, opt.threads, DisplayModel::Paper);
+    std::vector<bool> unseen;
+    std::unique_ptr<DisplayOperator> whole;  // D - I under Area, sample by sample
+    if (opt.model == DisplayModel::Area) {
+        unseen = unseen_samples(residue, pixels, opt.filter);
+        report.unseen_samples = std::size_t(std::count(unseen.begin(), unseen.end(), true));
+        if (opt.method == MakeMethod::Paper || !unseen.empty())
+            whole = std::make_unique<DisplayOperator>(pixels, opt.filter, opt.supersample, opt.threads,
+                                                      DisplayModel::Area);
+    }
     std::unique_ptr<LinearSystem> sys;
-    if (band_of_f)
-        sys = std::make_unique<AreaSystem>(op, pixels, opt.filter, opt.threads);
-    else if (op.rows() > 0)
-        sys = std::make_unique<BandSystem>(op, pixels);
+    if (whole)
+        sys = std::make_unique<BandSystem>(*whole, pixels, unseen);
+    else if (opt.model == DisplayModel::Area)
+        sys = std::make_unique<AreaSystem>(residue, pixels, opt.filter, opt.threads);
+    else if (residue.rows() > 0)
+        sys = std::make_unique<BandSystem>(residue, pixels);
     Image out = pixels;
     out.set_model(opt.model);
+    const double range = value_range(pixels);
     if (sys) {
-        const std::size_t C = std::size_t(pixels.channels());
-        report.unknowns = opt.model == DisplayModel::Area ? pixels.sample_count() : sys->size();
-        const double range = value_range(pixels);
+        report.unknowns = opt.model == DisplayModel::Area ? pixels.sample_count() - report.unseen_samples
+                                                          : sys->size();
         const std::vector<double> x = sys->size() > 0 ? Solver(*sys, opt, range, report).solve() : sys->start();
         sys->samples(x, out, opt.threads);
-        // The residual of what is returned: the float samples through D.
-        std::vector<float> shown(pixels.sample_count() * C);
-        sys->display(out.samples(), shown.data(), opt.threads);
-        double worst = 0.0;
-        for (std::size_t i = 0; i < shown.size(); ++i)
-            worst = std::max(worst, std::abs(double(shown[i]) - double(pixels.samples()[i])));
-        report.final_residual = worst / range;
+        report.final_residual = shown_residual(*sys, out, pixels, range, opt.threads);
+        if (!(report.final_residual <= kFailed) && opt.method == MakeMethod::Gmres && sys->size() > 0) {
+            // A D so near singular that GMRES went far off (its residual no longer
+            // describes the samples): least squares from the start (CGLS) leaves the
+            // directions D hardly sees where they started.
+            MakeOptions least_squares = opt;
+            least_squares.method = MakeMethod::ConjugateGradient;
+            MakeReport second;
+            second.method = least_squares.method;
+            Image candidate = out;
+            sys->samples(Solver(*sys, least_squares, range, second).solve(), candidate, opt.threads);
+            const double residual = shown_residual(*sys, candidate, pixels, range, opt.threads);
+            report.operator_applications += second.operator_applications;
+            if (residual < report.final_residual || !std::isfinite(report.final_residual)) {
+                out = std::move(candidate);
+                report.method = second.method;
+                report.residuals.insert(report.residuals.end(), second.residuals.begin(), second.residuals.end());
+                report.final_residual = residual;
+            }
+        }
         if (report.residuals.empty()) report.residuals.push_back(report.final_residual);
     } else {
         report.residuals.push_back(0.0);
     }
-    report.converged = report.residuals.back() <= opt.tolerance;
+    // Reached when the returned float samples show the pixels to the tolerance, or to the
+    // float rounding of a display of samples as large as these (bounded: rounding is no
+    // excuse for a display far off).
+    const double rounding = std::min(kMaxRounding, 4e-7 * std::max(max_magnitude(out), max_magnitude(pixels)) / range);
+    report.converged = report.final_residual <= opt.tolerance + rounding;
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     dst = std::move(out);
     return report;

@@ -152,13 +152,19 @@ put together equal render(img, ...) with the same options.
         .def_readonly("unknowns", &MakeReport::unknowns,
                       "Samples solved for, per channel: every sample under the model \"area\", "
                       "those whose display reads a boundary under \"paper\".")
+        .def_readonly("unseen_samples", &MakeReport::unseen_samples,
+                      "Under the model \"area\": samples no pixel's display weighs (their region a sliver "
+                      "no supersample falls in), kept at their pixel values.")
         .def_readonly("seconds", &MakeReport::seconds, "Time to assemble the operator and solve.")
         .def_readonly("final_residual", &MakeReport::final_residual,
                       "The residual of the returned float32 samples, relative to the value range; "
                       "float32 rounding can leave it above tol when the range is small next to "
                       "the values.")
         .def_readonly("converged", &MakeReport::converged,
-                      "True when the solve reached tol within max_iter.")
+                      "True when the returned samples show the pixels to tol (or to float32 "
+                      "rounding). Not always possible: under the model \"area\" a sample no "
+                      "supersample sees (in a sliver of a region) leaves the display singular; "
+                      "gmres then falls back to least squares (method \"cg\").")
         .def("__repr__", [](const MakeReport& r) {
             return "<MakeReport " + method_name(r.method) + " iterations=" +
                    std::to_string(r.residuals.size() - 1) + " operator_applications=" +

@@ -45,11 +45,19 @@ struct MakeReport {
     std::vector<double> residuals;          // [0] at S = P, then after each iteration
     std::size_t operator_applications = 0;  // products with D or its transpose, in the solve
     std::size_t unknowns = 0;               // samples solved for (per channel)
+    // Model Area: samples no pixel's display weighs (their region a sliver no supersample
+    // falls in), kept at their pixel values; D is singular there and the pixels around
+    // them may not all be reproduced.
+    std::size_t unseen_samples = 0;
     double seconds = 0;                     // assembling D and solving
     // Of the returned samples: float32 rounding can leave it above the tolerance when the
     // value range is small next to the values.
     double final_residual = 0;
-    bool converged = false;  // the solve reached the tolerance within max_iterations
+    // The returned samples show the pixels to the tolerance (or to the float rounding of
+    // values as large as the pixels'). Not always possible: under the model Area a sample
+    // that no supersample sees (in a sliver of a region) leaves D singular; GMRES then
+    // falls back to least squares (method becomes ConjugateGradient) and reports the rest.
+    bool converged = false;
 };
 
 int default_max_iterations(MakeMethod method);
