@@ -119,11 +119,17 @@ std::vector<bool> unseen_samples(const DisplayOperator& residue, const Image& pi
     return any ? unseen : std::vector<bool>{};
 }
 
-AreaSystem::AreaSystem(const DisplayOperator& residue, const Image& pixels, RenderFilter filter, int threads)
+AreaSystem::AreaSystem(const DisplayOperator& residue, const Image& pixels, RenderFilter filter, int threads,
+                       const std::vector<bool>& unseen)
     : residue_(residue), p_(pixels), channels_(pixels.channels()), fx_(pixels.width(), filter),
-      fy_(pixels.height(), filter) {
-    // b = P_B - [R F^-1 (0, P_outside)]_B
+      fy_(pixels.height(), filter), pinned_(residue.rows(), false) {
     const std::size_t C = std::size_t(channels_);
+    std::size_t pins = 0;
+    for (std::size_t i = 0; i < size(); ++i)
+        if (!unseen.empty() && unseen[residue_.row_pixel(i)]) pinned_[i] = true, ++pins;
+    if (!unseen.empty() && pins != std::size_t(std::count(unseen.begin(), unseen.end(), true)))
+        throw std::logic_error("bixels: an unseen sample outside the band of boundary pixels");
+    // b = P_B - [R F^-1 (0, P_outside)]_B; on pinned rows P_j - [F^-1 (0, P_outside)]_j.
     image_.assign(p_.samples(), p_.samples() + p_.sample_count() * C);
     for (std::size_t i = 0; i < size(); ++i)
         std::fill_n(image_.begin() + std::ptrdiff_t(std::size_t(residue_.row_pixel(i)) * C), C, 0.0);
@@ -131,7 +137,10 @@ AreaSystem::AreaSystem(const DisplayOperator& residue, const Image& pixels, Rend
     b_ = start();
     std::vector<double> r(C);
     for (std::size_t i = 0; i < size(); ++i) {
-        residue_row(i, image_.data(), r.data());
+        if (pinned_[i])
+            std::copy_n(image_.begin() + std::ptrdiff_t(std::size_t(residue_.row_pixel(i)) * C), C, r.begin());
+        else
+            residue_row(i, image_.data(), r.data());
         for (std::size_t c = 0; c < C; ++c) b_[i * C + c] -= r[c];
     }
 }
@@ -179,6 +188,11 @@ void AreaSystem::multiply(const std::vector<double>& x, std::vector<double>& y, 
         std::vector<double> wide(C > 16 ? C : 0);
         double* out = C > 16 ? wide.data() : r;
         for (std::size_t i = i0; i < i1; ++i) {
+            if (pinned_[i]) {
+                const double* s = image_.data() + std::size_t(residue_.row_pixel(i)) * C;
+                for (std::size_t c = 0; c < C; ++c) y[i * C + c] = s[c];
+                continue;
+            }
             residue_row(i, image_.data(), out);
             for (std::size_t c = 0; c < C; ++c) y[i * C + c] = x[i * C + c] + out[c];
         }
@@ -188,16 +202,22 @@ void AreaSystem::multiply(const std::vector<double>& x, std::vector<double>& y, 
 void AreaSystem::multiply_transpose(const std::vector<double>& x, std::vector<double>& y, int threads) const {
     const std::size_t C = std::size_t(channels_);
     image_.assign(p_.sample_count() * C, 0.0);
-    for (std::size_t i = 0; i < size(); ++i)  // R^T x, scattered: the columns of R meet
+    for (std::size_t i = 0; i < size(); ++i) {  // R^T x, scattered: the columns of R meet
+        if (pinned_[i]) {  // the row picks sample j of F^-1 Y: its transpose puts x_j there
+            double* v = image_.data() + std::size_t(residue_.row_pixel(i)) * C;
+            for (std::size_t c = 0; c < C; ++c) v[c] += x[i * C + c];
+            continue;
+        }
         for (std::size_t e = residue_.row_start(i); e < residue_.row_start(i + 1); ++e) {
             double* v = image_.data() + std::size_t(residue_.column(e)) * C;
             for (std::size_t c = 0; c < C; ++c) v[c] += residue_.weight(e) * x[i * C + c];
         }
+    }
     invert_bilinear(image_, true, threads);
     y.resize(x.size());
     for (std::size_t i = 0; i < size(); ++i)
         for (std::size_t c = 0; c < C; ++c)
-            y[i * C + c] = x[i * C + c] + image_[std::size_t(residue_.row_pixel(i)) * C + c];
+            y[i * C + c] = (pinned_[i] ? 0.0 : x[i * C + c]) + image_[std::size_t(residue_.row_pixel(i)) * C + c];
 }
 
 void AreaSystem::samples(const std::vector<double>& x, Image& out, int threads) const {

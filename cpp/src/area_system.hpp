@@ -6,7 +6,10 @@
 //     Y_B + [R F^-1 (Y_B, 0)]_B = P_B - [R F^-1 (0, P_outside)]_B,
 // a system of the band's size that is as well conditioned as the paper model's (its
 // boundary-free part is the identity). F^-1 costs two tridiagonal sweeps over the image.
-// Then S = F^-1 Y.
+// Then S = F^-1 Y. A sample D does not see (unseen_samples) leaves D, and so this system,
+// singular: the row of its own pixel (always in the band: D's column there is F's 3 x 3
+// plus R) is replaced by the condition that the sample keep its pixel value,
+// [F^-1 Y]_j = P_j, so that the rest is solved and the pixel takes what cannot be shown.
 #pragma once
 
 #include <cstddef>
@@ -52,8 +55,10 @@ std::vector<bool> unseen_samples(const DisplayOperator& residue, const Image& pi
 
 class AreaSystem final : public LinearSystem {
 public:
-    // residue: the display operator of the model Paper, whose rows are R.
-    AreaSystem(const DisplayOperator& residue, const Image& pixels, RenderFilter filter, int threads);
+    // residue: the display operator of the model Paper, whose rows are R; unseen: the
+    // samples kept at their pixel values (unseen_samples), or empty.
+    AreaSystem(const DisplayOperator& residue, const Image& pixels, RenderFilter filter, int threads,
+               const std::vector<bool>& unseen = {});
 
     std::size_t size() const override { return residue_.rows(); }
     int channels() const override { return channels_; }
@@ -75,6 +80,7 @@ private:
     const Image& p_;
     int channels_;
     BilinearStencil fx_, fy_;
+    std::vector<bool> pinned_;  // per band row: its sample keeps its pixel value (row replaced)
     std::vector<double> b_;
     mutable std::vector<double> image_;  // scratch of multiply: one image of doubles
 };

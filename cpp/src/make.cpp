@@ -43,9 +43,8 @@ void channel_axpy(const double* scale, const std::vector<double>& x, double keep
 }
 
 constexpr int kGmresRestart = 30;
-constexpr int kStall = 100;  // CGLS steps without progress before it gives up
+constexpr int kStall = 60;  // iterations without progress before a solve gives up
 constexpr double kMaxRounding = 1e-4;
-constexpr double kFailed = 1e-3;  // a GMRES result this far off is solved again by least squares
 
 class Solver {
 public:
@@ -74,11 +73,15 @@ private:
         return r;
     }
     // Records the residual after `iteration`; true when it is small enough.
+    // Records the residual after `iteration`; true when it is small enough, or when the
+    // solve has stalled: kStall iterations without halving the residual (a D the pixels
+    // do not fit, see MakeReport::converged).
     bool record(int iteration, const std::vector<double>& r) {
         const double res = max_abs(r) / range_;
         report_.residuals.push_back(res);
         if (iteration > 0 && opt_.progress) opt_.progress(iteration, res);
-        return res <= opt_.tolerance;
+        if (!(res >= best_ * 0.5)) best_ = res, best_at_ = iteration;
+        return res <= opt_.tolerance || iteration - best_at_ >= kStall;
     }
 
     std::vector<double> paper(std::vector<double>& x, std::vector<double>& r) {
@@ -179,8 +182,6 @@ private:
         std::vector<double> p = s;
         std::vector<double> gamma(C), next(C), delta(C);
         channel_dots(s, s, C, gamma.data());
-        double best = report_.residuals.back();
-        int best_at = 0;
         for (int it = 1; it <= max_iter_; ++it) {
             sys_.multiply(p, q, opt_.threads);
             ++report_.operator_applications;
@@ -190,10 +191,6 @@ private:
             for (std::size_t c = 0; c < C; ++c) delta[c] = -delta[c];
             channel_axpy(delta.data(), q, 1.0, r, C);
             if (record(it, r)) break;
-            // Least squares of an inconsistent system stall above the tolerance: stop once
-            // 100 steps have not bettered the best residual by a thousandth.
-            if (report_.residuals.back() < best * (1 - 1e-3)) best = report_.residuals.back(), best_at = it;
-            if (it - best_at >= kStall) break;
             sys_.multiply_transpose(r, s, opt_.threads);
             ++report_.operator_applications;
             channel_dots(s, s, C, next.data());
@@ -212,6 +209,8 @@ private:
     double range_;
     MakeReport& report_;
     int max_iter_;
+    double best_ = std::numeric_limits<double>::infinity();
+    int best_at_ = 0;
 };
 
 void check_options(const Image& pixels, const MakeOptions& opt) {
@@ -291,15 +290,15 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
     report.method = opt.method;
     // Under the model Paper D = I + R, and the operator's rows hold R. Under Area the
     // Krylov methods solve for F S on the band (area_system.hpp); the paper's iteration (a
-    // fixed step on S itself), and a D that does not see every sample, take the samples as
-    // the unknowns of D = F + R, with the unseen ones kept at their pixel values.
+    // fixed step on S itself) takes the samples as the unknowns of D = F + R. Both keep
+    // the samples D does not see at their pixel values.
     const DisplayOperator residue(pixels, opt.filter, opt.supersample, opt.threads, DisplayModel::Paper);
     std::vector<bool> unseen;
     std::unique_ptr<DisplayOperator> whole;  // D - I under Area, sample by sample
     if (opt.model == DisplayModel::Area) {
         unseen = unseen_samples(residue, pixels, opt.filter);
         report.unseen_samples = std::size_t(std::count(unseen.begin(), unseen.end(), true));
-        if (opt.method == MakeMethod::Paper || !unseen.empty())
+        if (opt.method == MakeMethod::Paper)
             whole = std::make_unique<DisplayOperator>(pixels, opt.filter, opt.supersample, opt.threads,
                                                       DisplayModel::Area);
     }
@@ -307,7 +306,7 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
     if (whole)
         sys = std::make_unique<BandSystem>(*whole, pixels, unseen);
     else if (opt.model == DisplayModel::Area)
-        sys = std::make_unique<AreaSystem>(residue, pixels, opt.filter, opt.threads);
+        sys = std::make_unique<AreaSystem>(residue, pixels, opt.filter, opt.threads, unseen);
     else if (residue.rows() > 0)
         sys = std::make_unique<BandSystem>(residue, pixels);
     Image out = pixels;
@@ -319,24 +318,18 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
         const std::vector<double> x = sys->size() > 0 ? Solver(*sys, opt, range, report).solve() : sys->start();
         sys->samples(x, out, opt.threads);
         report.final_residual = shown_residual(*sys, out, pixels, range, opt.threads);
-        if (!(report.final_residual <= kFailed) && opt.method == MakeMethod::Gmres && sys->size() > 0) {
-            // A D so near singular that GMRES went far off (its residual no longer
-            // describes the samples): least squares from the start (CGLS) leaves the
-            // directions D hardly sees where they started.
+        if (!std::isfinite(report.final_residual) && opt.method == MakeMethod::Gmres && sys->size() > 0) {
+            // GMRES sent off by a D so near singular that the display overflowed: least
+            // squares from the start (CGLS) leave the directions D hardly sees where they began.
             MakeOptions least_squares = opt;
             least_squares.method = MakeMethod::ConjugateGradient;
             MakeReport second;
             second.method = least_squares.method;
-            Image candidate = out;
-            sys->samples(Solver(*sys, least_squares, range, second).solve(), candidate, opt.threads);
-            const double residual = shown_residual(*sys, candidate, pixels, range, opt.threads);
+            sys->samples(Solver(*sys, least_squares, range, second).solve(), out, opt.threads);
+            report.final_residual = shown_residual(*sys, out, pixels, range, opt.threads);
             report.operator_applications += second.operator_applications;
-            if (residual < report.final_residual || !std::isfinite(report.final_residual)) {
-                out = std::move(candidate);
-                report.method = second.method;
-                report.residuals.insert(report.residuals.end(), second.residuals.begin(), second.residuals.end());
-                report.final_residual = residual;
-            }
+            report.method = second.method;
+            report.residuals.insert(report.residuals.end(), second.residuals.begin(), second.residuals.end());
         }
         if (report.residuals.empty()) report.residuals.push_back(report.final_residual);
     } else {
