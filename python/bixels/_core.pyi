@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -126,7 +126,7 @@ class MakeReport:
     @property
     def converged(self) -> bool:
         """
-        True when the solve reached tol within max_iter.
+        True when the returned samples show the pixels to tol (or to float32 rounding). Not always possible: under the model "area" a sample no supersample sees (in a sliver of a region) leaves the display singular; gmres then falls back to least squares (method "cg").
         """
     @property
     def final_residual(self) -> float:
@@ -160,6 +160,11 @@ class MakeReport:
     def unknowns(self) -> int:
         """
         Samples solved for, per channel: every sample under the model "area", those whose display reads a boundary under "paper".
+        """
+    @property
+    def unseen_samples(self) -> int:
+        """
+        Under the model "area": samples no pixel's display weighs (their region a sliver no supersample falls in), kept at their pixel values.
         """
 class RasterReport:
     """
@@ -441,6 +446,9 @@ def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, 
     and renamed into place, so a failed write keeps any old file. Raises BixelsFileError when
     the file cannot be written, BixelsError for bad arguments.
     """
+CODE_H_INTACT: int = 64
+CODE_POINT_BITS: int = 3
+CODE_V_INTACT: int = 128
 COMPRESSIONS: tuple = ('none', 'rle', 'zips', 'zip', 'piz', 'pxr24', 'b44', 'b44a', 'dwaa', 'dwab')
 DEFAULTS: dict = {'render': {'scale': 1.0, 'supersample': 4, 'filter': 'box', 'threads': 0}, 'make': {'method': 'gmres', 'tol': 1e-06, 'filter': 'box', 'model': 'area', 'supersample': 4, 'step': 1.0}}
 SVG_CHORD_TOLERANCE: float = 0.02

@@ -96,6 +96,11 @@ py::array_t<float> samples_view(Image& img, py::handle owner) {
 }
 
 void bind_image(py::module_& m) {
+    // The code byte's constants (spec section 2), for bixels.codes.
+    m.attr("CODE_V_INTACT") = Code::kVIntact;
+    m.attr("CODE_H_INTACT") = Code::kHIntact;
+    m.attr("CODE_POINT_BITS") = Code::kPointBits;
+
     py::class_<Image>(m, "BixelImage", R"doc(
 A bixel image: W x H samples of C float32 channels, each with one code byte that places
 sharp boundaries between samples (see the spec, section 2).
