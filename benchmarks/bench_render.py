@@ -3,7 +3,10 @@ its tiles rendered at 8x, in output megapixels per second on 1 and 2 threads, ne
 bilinear resizes of the same samples to the same size in the same run: bixels.render of the
 image without its boundaries (the C++ bilinear path), numpy, and `oiiotool --resize` with
 its triangle (bilinear) filter when oiiotool is installed (its own --runstats time for the
-resize). Target: within 3x of bilinear, single-threaded.
+resize). Target: within 3x of bilinear, single-threaded. Then the same render under the
+two display models, "area" (the default: the bixel image averaged over each output pixel)
+and "paper" (the bilinear part at the pixel centre), on one thread. Target: area at most
+1.2x the paper model's time.
 Prints figures; asserts nothing."""
 
 from __future__ import annotations
@@ -58,7 +61,7 @@ def main() -> None:
     h, w = out.shape[:2]
     mp = w * h / 1e6
     print(f"{args.size} x {args.size} RGB, boundaries in {100 * boundary_tile_share(img):.1f}% of tiles, "
-          f"rendered at {args.scale:g}x to {w} x {h} ({mp:.1f} MP), supersample 4, tent filter")
+          f"rendered at {args.scale:g}x to {w} x {h} ({mp:.1f} MP), supersample 4, box filter, model {img.model}")
     print(f"cores: {os.cpu_count()}; load average {os.getloadavg()[0]:.2f} (other work slows every figure)")
 
     rows = []
@@ -81,6 +84,12 @@ def main() -> None:
     ratio = t["bixels.render, antialiased, 1 thread(s)"] / t["bilinear: bixels.render without boundaries, 1 thread(s)"]
     print(f"single-threaded: bixels take {ratio:.2f}x the C++ bilinear time "
           f"and {t['bixels.render, antialiased, 1 thread(s)'] / t_np:.2f}x numpy's (target: within 3x)")
+
+    models = {m: best_of(args.repeats, lambda: bixels.render(img, args.scale, model=m, threads=1))
+              for m in ("area", "paper")}
+    for m, seconds in models.items():
+        print(f"  {'bixels.render, model ' + m + ', 1 thread':72s} {seconds * 1e3:8.1f} ms  {mp / seconds:7.1f} MP/s")
+    print(f"model area / model paper time, 1 thread: {models['area'] / models['paper']:.2f}x (target <= 1.2x)")
 
 
 if __name__ == "__main__":

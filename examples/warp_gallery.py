@@ -73,9 +73,8 @@ def main() -> None:
 
     scene = scenes.scene(args.scene)
     pixels = scenes.render_truth(scene)
-    # render_truth area-samples the scene: the box filter, and the area model, whose bixels
-    # average to the pixels (the spec's display model leaves a slight halo; README, Known limits).
-    img = bixels.make(pixels, boundaries=scenes.boundaries(scene), filter="box", model="area")
+    # render_truth area-samples the scene, the display that make inverts by default (area, box).
+    img = bixels.make(pixels, boundaries=scenes.boundaries(scene))
     args.out.mkdir(parents=True, exist_ok=True)
     for name, inverse in warps(scene.width, scene.height).items():
         panels = {f"bixels.warp, {args.scale:g}x": bixels.warp(img, inverse, args.scale,
