@@ -15,22 +15,6 @@ inline void fill_nan(float* out, int channels) {
     std::fill(out, out + channels, std::numeric_limits<float>::quiet_NaN());
 }
 
-inline void bilinear_at(const Image& img, const TilePoint& t, float* out) {
-    const int C = img.channels();
-    const int x1 = std::min(t.tx + 1, img.width() - 1), y1 = std::min(t.ty + 1, img.height() - 1);
-    const float* a = img.sample(t.tx, t.ty);
-    const float* b = img.sample(x1, t.ty);
-    const float* c = img.sample(x1, y1);
-    const float* d = img.sample(t.tx, y1);
-    const double wa = (1 - t.dx) * (1 - t.dy), wb = t.dx * (1 - t.dy), wc = t.dx * t.dy,
-                 wd = (1 - t.dx) * t.dy;
-    // A sample of weight zero is not read, so that a NaN or infinite neighbour (0 * inf is
-    // NaN) cannot reach a point lying on a sample or a tile side.
-    auto term = [](double w, float s) { return w != 0.0 ? w * s : 0.0; };
-    for (int ch = 0; ch < C; ++ch)
-        out[ch] = float(term(wa, a[ch]) + term(wb, b[ch]) + term(wc, c[ch]) + term(wd, d[ch]));
-}
-
 inline void apply_patch(const Image& img, const TilePoint& t, const PatchMatrix& m, float* out) {
     const int C = img.channels();
     double w[kNeighbourhood];

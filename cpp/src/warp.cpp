@@ -290,7 +290,7 @@ private:
             return true;
         }
         const TilePoint t = locate(img_, p[0], p[1]);
-        if (area_) bilinear(t, r);
+        if (area_) bilinear_at(img_, t, r);
         const double* poly = has_tiles_ && tile_has_cut(img_, t.tx, t.ty)
                                  ? tiles.polynomial(t.tx, t.ty, t.dx, t.dy) : nullptr;
         if (!poly && !area_) return false;
@@ -301,22 +301,6 @@ private:
         }
         if (background_) r[C] = 0.0;
         return true;
-    }
-
-    // The boundary-free bilinear value at t into out. A sample of weight zero is not read,
-    // so that a NaN or infinite neighbour cannot reach a point on a sample or tile side.
-    void bilinear(const TilePoint& t, double* out) const {
-        const int C = img_.channels(), W = img_.width();
-        const float* row0 = img_.sample(0, t.ty);
-        const float* row1 = img_.sample(0, std::min(t.ty + 1, img_.height() - 1));
-        const int x1 = std::min(t.tx + 1, W - 1);
-        const float *a = row0 + std::size_t(t.tx) * C, *b = row0 + std::size_t(x1) * C;
-        const float *c = row1 + std::size_t(x1) * C, *d = row1 + std::size_t(t.tx) * C;
-        const double fx = t.dx, fy = t.dy;
-        const double wa = (1 - fx) * (1 - fy), wb = fx * (1 - fy), wc = fx * fy, wd = (1 - fx) * fy;
-        auto term = [](double w, float sample) { return w != 0.0 ? w * sample : 0.0; };
-        for (int ch = 0; ch < C; ++ch)
-            out[ch] = term(wa, a[ch]) + term(wb, b[ch]) + term(wc, c[ch]) + term(wd, d[ch]);
     }
 
     // The bilinear base (Paper: at the mapped pixel centres of row v; Area: none, it is in
@@ -332,7 +316,7 @@ private:
             const std::size_t i = std::size_t(u - roi_.x0);
             const double* p = source(centres + 2 * i, ax_.pixel_centre(u), ay_.pixel_centre(v));
             if (area_) std::fill(b, b + C, 0.0);
-            else bilinear(locate(img_, p[0], p[1]), b);
+            else bilinear_at(img_, locate(img_, p[0], p[1]), b);
             const double* s = u >= lo && u < hi ? acc + i * channels_ : nullptr;
             const double out_share = s && background_ ? s[C] : 0.0;
             float* o = out + i * std::size_t(C);

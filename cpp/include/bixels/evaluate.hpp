@@ -42,6 +42,23 @@ inline void locate_axis(double p, int size, int& cell, double& frac) {
 // Requires finite coordinates.
 TilePoint locate(const Image& img, double px, double py);
 
+// The boundary-free bilinear value at t into out[0 .. channels) (float or double): the one
+// bilinear kernel of evaluation and warps. A sample of weight zero is not read, so that a
+// NaN or infinite neighbour (0 * inf is NaN) cannot reach a point on a sample or tile side.
+template <class T>
+void bilinear_at(const Image& img, const TilePoint& t, T* out) {
+    const int C = img.channels();
+    const int x1 = t.tx + 1 < img.width() ? t.tx + 1 : t.tx, y1 = t.ty + 1 < img.height() ? t.ty + 1 : t.ty;
+    const float* a = img.sample(t.tx, t.ty);
+    const float* b = img.sample(x1, t.ty);
+    const float* c = img.sample(x1, y1);
+    const float* d = img.sample(t.tx, y1);
+    const double wa = (1 - t.dx) * (1 - t.dy), wb = t.dx * (1 - t.dy), wc = t.dx * t.dy, wd = (1 - t.dx) * t.dy;
+    auto term = [](double w, float s) { return w != 0.0 ? w * s : 0.0; };
+    for (int ch = 0; ch < C; ++ch)
+        out[ch] = T(term(wa, a[ch]) + term(wb, b[ch]) + term(wc, c[ch]) + term(wd, d[ch]));
+}
+
 // Value at (px, py) into out[0 .. channels). Allocation-free.
 void evaluate(const Image& img, double px, double py, float* out);
 
