@@ -88,9 +88,9 @@ def scene_image(name: str) -> bixels.BixelImage:
 
 @settings(max_examples=40)
 @given(bixel_arrays(min_size=2, max_size=6), st.floats(1.0, 3.5), st.floats(1.0, 3.5))
-def test_enlarged_paper_samples_are_the_source_at_the_new_positions(arrays, sx, sy):
+def test_enlarged_samples_are_the_source_at_the_new_positions(arrays, sx, sy):
     samples, codes = arrays
-    img = bixels.BixelImage(samples, codes, model="paper")
+    img = bixels.BixelImage(samples, codes)
     out = bixels.resize(img, (sx, sy))
     h, w = samples.shape[:2]
     assert (out.width, out.height) == (math.floor(w * sx + 0.5), math.floor(h * sy + 0.5))
@@ -112,32 +112,12 @@ def test_scale_and_size_forms_agree():
 
 def test_identity_keeps_image():
     img = scene_image("wedges")
-    out, report = bixels.resize(img, 1, return_report=True)
-    assert img.model == out.model == "area"
-    # Made again from the image's own display: the same samples, to the solver's tolerance.
-    np.testing.assert_allclose(out.samples, img.samples, atol=1e-4)
-    assert report.make_residual <= 1e-5
-    np.testing.assert_array_equal(canonical(out), canonical(img))
-    img.model = "paper"
-    paper = bixels.resize(img, 1)
-    assert paper.model == "paper"
-    np.testing.assert_array_equal(paper.samples, img.samples)
-
-
-@pytest.mark.parametrize("scale", [2, 0.5, 1.5])
-def test_area_model_resized_display_is_the_source_display(scale):
-    """Under the area model the new samples are made from the source's display over the new
-    grid, so showing them at scale 1 gives that display back."""
-    img = scene_image("shapes")
-    out = bixels.resize(img, scale)
-    shown, target = bixels.render(out), bixels.render(img, scale)
-    assert shown.shape == target.shape
-    # Supersamples lying exactly on a boundary segment (ties, spec: either side) may fall
-    # to the other side under the resize's map than under render's own positions: a few
-    # pixels then differ by one supersample's share (1/16) of the step.
-    off = np.abs(shown - target).max(axis=2)
-    assert off.max() <= 1 / 16 + 1e-4
-    assert np.count_nonzero(off > 2e-4) <= 0.005 * off.size
+    for model in ("area", "paper"):
+        img.model = model
+        out = bixels.resize(img, 1)
+        assert out.model == model
+        np.testing.assert_array_equal(out.samples, img.samples)
+        np.testing.assert_array_equal(canonical(out), canonical(img))
 
 
 @pytest.mark.parametrize("name", SCENES)
@@ -183,7 +163,7 @@ def hat_average_weights(n_in: int, factor: int) -> np.ndarray:
 def test_reducing_boundary_free_image_is_its_area_average(factor):
     rng = np.random.default_rng(factor)
     samples = rng.uniform(-1, 1, (6 * factor, 5 * factor, 2)).astype(np.float32)
-    img = bixels.BixelImage(samples, model="paper")
+    img = bixels.BixelImage(samples)
     out, report = bixels.resize(img, 1 / factor, return_report=True)
     wx = hat_average_weights(samples.shape[1], factor)
     wy = hat_average_weights(samples.shape[0], factor)
@@ -205,7 +185,7 @@ def test_region_aware_average_matches_brute_force(arrays, scale):
     # Scales without short fractions keep supersamples off the boundary segments (between
     # points on the 1/8 grid), where the region would be a tie of rounding.
     samples, codes = arrays
-    img = bixels.BixelImage(samples, codes, model="paper")
+    img = bixels.BixelImage(samples, codes)
     out = bixels.resize(img, scale)
     model = SpecModel(samples, codes)
     label = regions_bfs(img.codes)
@@ -242,7 +222,7 @@ def test_region_aware_average_does_not_mix_across_a_boundary():
     samples = np.zeros((32, 32), np.float32)
     samples[:, 15:] = 1
     codes = bixels.rasterize([np.array([[14.3, -1.0], [14.6, 33.0]])], 32, 32).codes
-    img = bixels.BixelImage(samples, codes, model="paper")
+    img = bixels.BixelImage(samples, codes)
     out, report = bixels.resize(img, 0.25, return_report=True)
     assert set(np.unique(out.samples)) == {0.0, 1.0}
     assert report.region_limited_samples > 0

@@ -26,14 +26,13 @@ SLOPE = 0.02  # the steepest plane in planar_regions
 
 
 def planar_regions() -> bixels.BixelImage:
-    """Two disks and the background, each region a plane of slope at most SLOPE, as samples
-    for the paper's model (whose warped samples are the source's values)."""
+    """Two disks and the background, each region a plane of slope at most SLOPE."""
     loops = [scenes.disk(30.3, 28.6, 12.2), scenes.disk(46.1, 45.4, 8.7)]
     ys, xs = np.mgrid[0:H, 0:W].astype(np.float64)
     in1 = (xs - 30.3) ** 2 + (ys - 28.6) ** 2 < 12.2**2
     in2 = (xs - 46.1) ** 2 + (ys - 45.4) ** 2 < 8.7**2
     samples = np.where(in1, 0.2 + 0.01 * xs, np.where(in2, 0.9 - SLOPE * ys, 0.5 + 0.005 * (xs + ys)))
-    return bixels.BixelImage(samples.astype(np.float32), bixels.rasterize(loops, W, H).codes, model="paper")
+    return bixels.BixelImage(samples.astype(np.float32), bixels.rasterize(loops, W, H).codes)
 
 
 def rotation_about_centre(angle: float, scale: float, size: int, source: tuple[int, int] = (W, H)) -> np.ndarray:
@@ -59,7 +58,7 @@ def affine_callable(m: np.ndarray):
 @given(bixel_arrays(min_size=2, max_size=6), st.floats(-math.pi, math.pi), st.floats(1.0, 2.5))
 def test_enlarging_warp_samples_are_the_source_at_the_inverse_positions(arrays, angle, scale):
     samples, codes = arrays
-    img = bixels.BixelImage(samples, codes, model="paper")
+    img = bixels.BixelImage(samples, codes)
     m = rotation_about_centre(angle, scale, 12, (samples.shape[1], samples.shape[0]))
     out = _core.warp_bixels(img, m, (12, 12))
     inv = inverse_of(m)
@@ -139,7 +138,6 @@ def test_callable_zooming_into_part_of_the_source_matches_the_matrix():
     # Most source boundary points lie outside the view: their forward positions are found
     # from the edge of the view onwards, and boundaries crossing its edge still cut it.
     img = scene_image("shapes")
-    img.model = "paper"  # compares samples: under "area" they are solved for the codes, which differ
     m = np.array([[8.0, 0, -8.0 * 20], [0, 8.0, -8.0 * 12]])  # 8x, looking at (20, 12) onwards
     by_matrix = _core.warp_bixels(img, m, (256, 256))
     by_callable, report = _core.warp_bixels(img, affine_callable(m), (256, 256), return_report=True)
@@ -191,21 +189,10 @@ def test_swirl_boundaries_follow_the_exact_forward_map():
 
 def test_warping_with_the_identity_keeps_the_image():
     img = scene_image("text")
-    identity = np.array([[1.0, 0, 0], [0, 1.0, 0]])
-    out = _core.warp_bixels(img, identity)
-    np.testing.assert_allclose(out.samples, img.samples, atol=1e-4)  # made again from its display
+    out = _core.warp_bixels(img, np.array([[1.0, 0, 0], [0, 1.0, 0]]))
+    assert out.model == img.model
+    np.testing.assert_array_equal(out.samples, img.samples)
     np.testing.assert_array_equal(canonical(out), canonical(img))
-    img.model = "paper"
-    np.testing.assert_array_equal(_core.warp_bixels(img, identity).samples, img.samples)
-
-
-def test_area_model_warped_bixels_display_the_warped_image():
-    img = scene_image("shapes")
-    m = rotation_about_centre(0.3, 1.5, 200)
-    out, report = _core.warp_bixels(img, m, (200, 200), return_report=True)
-    assert out.model == "area" and report.make_residual <= 1e-5
-    off = np.abs(bixels.render(out) - bixels.warp(img, m, size=(200, 200))).max(axis=2)
-    assert np.count_nonzero(off > 1e-4) == 0
 
 
 @pytest.mark.parametrize("transform, size, message", [

@@ -1,7 +1,5 @@
 #include "bixels/resample.hpp"
 
-#include "bixels/make.hpp"
-#include "bixels/warp.hpp"
 
 #include <algorithm>
 #include <atomic>
@@ -369,22 +367,6 @@ Image resample_image(const Image& src, const CoordinateMap& inverse, const Coord
     Image out(width, height, src.channels(), std::move(samples), std::move(codes.codes));
     out.set_channel_names(src.channel_names());
     out.set_model(src.model());
-    if (src.model() == DisplayModel::Area) {
-        // The new samples are made so that their display is the source's display over the
-        // new grid: the source filtered onto each new pixel's footprint, boundaries and all.
-        WarpOptions shown;
-        shown.width = width;
-        shown.height = height;
-        shown.display.threads = options.threads;
-        const std::vector<float> pixels = warp(src, inverse, shown);
-        std::copy(pixels.begin(), pixels.end(), out.samples());
-        MakeOptions solve;
-        solve.filter = shown.display.filter;
-        solve.supersample = shown.display.supersample;
-        solve.threads = options.threads;
-        const MakeReport made = make(out, out, solve);
-        rep.make_residual = made.final_residual;
-    }
     return out;
 }
 

@@ -238,9 +238,7 @@ class ResizeReport:
     footprint reached into another region, which was left out of the average.
     unmapped_points: boundary points the map could not take, left out. max_inverse_residual:
     with only an inverse transform, the largest |inverse(q) - p| of the boundary points placed
-    by Newton's method, in source samples. make_residual: under the model "area", the final
-    residual of making the new samples from the source's display (MakeReport.final_residual).
-    Under "area" the sample counts describe the first, region-aware estimate only.
+    by Newton's method, in source samples.
     """
     def __repr__(self) -> str:
         ...
@@ -256,9 +254,6 @@ class ResizeReport:
         ...
     @property
     def dropped_segments(self) -> int:
-        ...
-    @property
-    def make_residual(self) -> float:
         ...
     @property
     def max_inverse_residual(self) -> float:
@@ -429,10 +424,8 @@ def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None,
     (2, 3) affine matrix source -> destination, a callable f(x, y) -> (xs, ys) taking
     destination coordinates to source ones, or an (H, W, 2) displacement field at the
     destination samples (source = p + field(p)), as bixels.warp takes it. The new image keeps
-    the source's model. Samples, under the model "area": made (as bixels.make) so that the new
-    image's display is the source's warped display, bixels.warp(img, transform, size=size);
-    under "paper": the source evaluated at the inverse-mapped position where the map enlarges,
-    its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
+    the source's model. Samples: the source evaluated at the inverse-mapped position where the
+    map enlarges, its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
     given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
     and rasterised again. return_report=True returns (BixelImage, ResizeReport).
     """

@@ -102,9 +102,7 @@ averaged over their footprint (where the map shrinks); region_limited_samples: t
 footprint reached into another region, which was left out of the average.
 unmapped_points: boundary points the map could not take, left out. max_inverse_residual:
 with only an inverse transform, the largest |inverse(q) - p| of the boundary points placed
-by Newton's method, in source samples. make_residual: under the model "area", the final
-residual of making the new samples from the source's display (MakeReport.final_residual).
-Under "area" the sample counts describe the first, region-aware estimate only.
+by Newton's method, in source samples.
 )doc";
 
 }  // namespace
@@ -122,7 +120,6 @@ void bind_resize(py::module_& m) {
         .def_readonly("region_limited_samples", &ResizeReport::region_limited_samples)
         .def_readonly("unmapped_points", &ResizeReport::unmapped_points)
         .def_readonly("max_inverse_residual", &ResizeReport::max_inverse_residual)
-        .def_readonly("make_residual", &ResizeReport::make_residual)
         .def("as_dict",
              [](const ResizeReport& r) {
                  py::dict d;
@@ -137,7 +134,6 @@ void bind_resize(py::module_& m) {
                  d["region_limited_samples"] = r.region_limited_samples;
                  d["unmapped_points"] = r.unmapped_points;
                  d["max_inverse_residual"] = r.max_inverse_residual;
-                 d["make_residual"] = r.make_residual;
                  return d;
              },
              "The report's fields as a dict (raster as a dict too).")
@@ -167,10 +163,8 @@ height) samples (default: a displacement field's size, else the source's). trans
 (2, 3) affine matrix source -> destination, a callable f(x, y) -> (xs, ys) taking
 destination coordinates to source ones, or an (H, W, 2) displacement field at the
 destination samples (source = p + field(p)), as bixels.warp takes it. The new image keeps
-the source's model. Samples, under the model "area": made (as bixels.make) so that the new
-image's display is the source's warped display, bixels.warp(img, transform, size=size);
-under "paper": the source evaluated at the inverse-mapped position where the map enlarges,
-its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
+the source's model. Samples: the source evaluated at the inverse-mapped position where the
+map enlarges, its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
 given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
 and rasterised again. return_report=True returns (BixelImage, ResizeReport).
 )doc");

@@ -1,10 +1,11 @@
 // Resampling a bixel image into a new bixel image through a coordinate map (paper section
 // 4.2, Figure 9): warping, of which resizing (resize.hpp) is the affine special case.
 //
-// Samples. Under the model Area (the image's, Image::model) the new samples are made
-// (make.hpp) so that the new image's display at scale 1 is the source's display over the
-// new grid (warp.hpp with the same map): render(resize(img, s), 1) = render(img, s).
-// Under the model Paper: destination sample X shows the source at inverse(X). Where the map enlarges,
+// Samples. Destination sample X shows the source at inverse(X). (The new image keeps the
+// source's display model. Under the model Area, making the new samples from the source's
+// display over the new grid instead, as make does, was tried: 1.4-4 dB further from the
+// source's enlarged display on the benchmark scenes and 5x slower, as the rasterised
+// boundaries of the new grid leave that system less well posed.) Where the map enlarges,
 // that is the source evaluated there, region by region. Where it shrinks (a column of the
 // inverse map's local Jacobian longer than one source sample), the sample is the average
 // of the source over its footprint, the parallelogram J . [-1/2, 1/2]^2 around inverse(X),
@@ -57,7 +58,6 @@ struct ResizeReport {
     long long region_limited_samples = 0;  // of those, footprints reaching into another region
     long long unmapped_points = 0;      // boundary points the maps could not take (NaN), left out
     double max_inverse_residual = 0;    // numerical forward map: largest |inverse(q) - p|, source samples
-    double make_residual = 0;           // Area model: the solve's final residual (MakeReport)
 };
 
 // Write-into form: resamples src into dst, whose size (at least 2 x 2) is kept and whose
