@@ -34,8 +34,10 @@ target_compile_definitions(bixel_imageio PRIVATE BIXELS_VERSION="${PROJECT_VERSI
 target_compile_options(bixel_imageio PRIVATE $<$<CXX_COMPILER_ID:GNU,Clang>:-Wall -Wextra>)
 # OpenImageIO skips a plugin that fails to load without a word, so an unresolved symbol must
 # fail the build instead; the static bixels library stays private to the plugin.
+# The library's thread pool lives for the process, its threads waiting in the plugin's code:
+# the plugin must stay mapped when OpenImageIO closes it at exit (nodelete).
 if(CMAKE_SYSTEM_NAME STREQUAL "Linux")
-  target_link_options(bixel_imageio PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL)
+  target_link_options(bixel_imageio PRIVATE -Wl,--no-undefined -Wl,--exclude-libs,ALL -Wl,-z,nodelete)
 endif()
 
 if(SKBUILD)

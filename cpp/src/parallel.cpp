@@ -16,7 +16,13 @@ namespace bixels {
 
 namespace {
 
-thread_local bool in_parallel = false;  // inside a pool worker or a parallel_for's caller
+// Inside a pool worker or a parallel_for's caller. Static TLS (initial-exec): a library
+// dlopen'ed by OpenImageIO would otherwise give each pool thread dynamic TLS, which
+// LeakSanitizer misreads at exit.
+#if defined(__GNUC__)
+__attribute__((tls_model("initial-exec")))
+#endif
+thread_local bool in_parallel = false;
 
 // One parallel_for's tasks and what they left.
 struct Batch {
