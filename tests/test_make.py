@@ -130,6 +130,9 @@ def test_report_records_the_solve():
     assert report.operator_applications == report.iterations + 1  # one per step, one at S = P
     assert report.seconds > 0 and report.final_residual <= 2e-5
     assert "paper" in repr(report)
+    d = report.as_dict()
+    assert d["iterations"] == report.iterations and d["residuals"] == report.residuals
+    assert (d["method"], d["converged"], d["unseen_samples"]) == ("paper", report.converged, 0)
     _, cg = bixels.make(pixels, boundaries=lines, method="cg", tol=1e-5, return_report=True)
     assert cg.operator_applications == 2 * cg.iterations + 1  # A and A^T per step, A^T not after the last
 

@@ -123,6 +123,10 @@ class MakeReport:
     """
     def __repr__(self) -> str:
         ...
+    def as_dict(self) -> dict:
+        """
+        The report's fields as a dict.
+        """
     @property
     def converged(self) -> bool:
         """

@@ -165,6 +165,21 @@ put together equal render(img, ...) with the same options.
                       "rounding). Not always possible: under the model \"area\" a sample no "
                       "supersample sees (in a sliver of a region) leaves the display singular; "
                       "gmres then falls back to least squares (method \"cg\").")
+        .def("as_dict",
+             [](const MakeReport& r) {
+                 py::dict d;
+                 d["method"] = method_name(r.method);
+                 d["residuals"] = r.residuals;
+                 d["iterations"] = r.residuals.size() - 1;
+                 d["operator_applications"] = r.operator_applications;
+                 d["unknowns"] = r.unknowns;
+                 d["unseen_samples"] = r.unseen_samples;
+                 d["seconds"] = r.seconds;
+                 d["final_residual"] = r.final_residual;
+                 d["converged"] = r.converged;
+                 return d;
+             },
+             "The report's fields as a dict.")
         .def("__repr__", [](const MakeReport& r) {
             return "<MakeReport " + method_name(r.method) + " iterations=" +
                    std::to_string(r.residuals.size() - 1) + " operator_applications=" +
