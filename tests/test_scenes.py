@@ -9,6 +9,7 @@ from matplotlib.path import Path
 from scipy.integrate import quad
 from scipy.spatial import cKDTree
 
+import bixels
 from bixels import scenes
 
 
@@ -173,3 +174,13 @@ def test_the_svg_holds_the_boundaries_in_pixel_units(tmp_path):
 def test_unknown_scene_names_the_scenes():
     with pytest.raises(ValueError, match="shapes, text, wedges, spokes, demo"):
         scenes.scene("nope")
+
+
+def test_text_without_matplotlib_names_the_extra(monkeypatch):
+    import sys
+
+    for name in [m for m in sys.modules if m == "matplotlib" or m.startswith("matplotlib.")]:
+        monkeypatch.delitem(sys.modules, name)
+    monkeypatch.setitem(sys.modules, "matplotlib", None)  # import fails as if not installed
+    with pytest.raises(bixels.BixelsError, match=r"pip install 'bixels\[demo\]'"):
+        scenes.text("Hi", 1.0, 10.0, 20.0)

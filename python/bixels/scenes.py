@@ -100,10 +100,14 @@ def sector(cx: float, cy: float, r_in: float, r_out: float, a0: float, a1: float
 def text(word: str, x: float, y: float, width: float, bold: bool = False) -> tuple[np.ndarray, ...]:
     """The outlines of `word` in DejaVu Sans (shipped with matplotlib), scaled to `width`
     samples, its baseline's left end at (x, y)."""
-    import matplotlib
-    from matplotlib.font_manager import FontProperties
-    from matplotlib.textpath import TextPath
-    from matplotlib.transforms import Affine2D
+    try:
+        import matplotlib
+        from matplotlib.font_manager import FontProperties
+        from matplotlib.textpath import TextPath
+        from matplotlib.transforms import Affine2D
+    except ImportError:
+        from ._core import BixelsError
+        raise BixelsError("the text of bixels' demo scenes needs matplotlib: pip install 'bixels[demo]'") from None
 
     font = os.path.join(matplotlib.get_data_path(), "fonts", "ttf",
                         "DejaVuSans-Bold.ttf" if bold else "DejaVuSans.ttf")
