@@ -1,29 +1,11 @@
 #include "bixels/boundary_stats.hpp"
 
-#include <numeric>
 #include <vector>
 
 #include "bixels/tile.hpp"
+#include "union_find.hpp"
 
 namespace bixels {
-
-namespace {
-
-// Union-find over tiles, for the number of connected pieces of the graph.
-class Pieces {
-public:
-    explicit Pieces(std::size_t n) : parent_(n) { std::iota(parent_.begin(), parent_.end(), 0); }
-    std::size_t find(std::size_t a) {
-        while (parent_[a] != a) a = parent_[a] = parent_[parent_[a]];
-        return a;
-    }
-    void join(std::size_t a, std::size_t b) { parent_[find(a)] = find(b); }
-
-private:
-    std::vector<std::size_t> parent_;
-};
-
-}  // namespace
 
 BoundaryStats boundary_stats(const Image& img) {
     BoundaryStats s;
@@ -31,7 +13,7 @@ BoundaryStats boundary_stats(const Image& img) {
     if (tw < 1 || th < 1) return s;
     s.tiles = std::int64_t(tw) * th;
     auto tile = [tw](int tx, int ty) { return std::size_t(ty) * tw + tx; };
-    Pieces pieces(std::size_t(s.tiles));
+    UnionFind pieces(std::size_t(s.tiles));  // the connected pieces of the graph
     std::int64_t inner_segments = 0;
 
     // Each cut sample edge joins the two tiles that share it, or leaves the grid.

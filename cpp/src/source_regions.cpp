@@ -2,36 +2,26 @@
 
 #include <algorithm>
 #include <cmath>
-#include <numeric>
 
 #include "bixels/evaluate.hpp"
 #include "bixels/tile.hpp"
+#include "union_find.hpp"
 
 namespace bixels::resample {
 
 SourceRegions::SourceRegions(const Image& img) : width_(img.width()) {
     const std::size_t n = img.sample_count();
-    std::vector<std::size_t> parent(n);
-    std::iota(parent.begin(), parent.end(), std::size_t(0));
-    auto root = [&](std::size_t v) {
-        while (parent[v] != v) v = parent[v] = parent[parent[v]];  // path halving
-        return v;
-    };
-    auto join = [&](std::size_t a, std::size_t b) {
-        a = root(a);
-        b = root(b);
-        if (a != b) parent[std::max(a, b)] = std::min(a, b);
-    };
+    UnionFind regions(n);
     const int w = img.width(), h = img.height();
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const std::size_t v = std::size_t(y) * w + x;
-            if (x + 1 < w && img.h_intact(x, y)) join(v, v + 1);
-            if (y + 1 < h && img.v_intact(x, y)) join(v, v + std::size_t(w));
+            if (x + 1 < w && img.h_intact(x, y)) regions.join(v, v + 1);
+            if (y + 1 < h && img.v_intact(x, y)) regions.join(v, v + std::size_t(w));
         }
     // Roots are the smallest index of their component, so one ascending pass numbers them.
     label_.resize(n);
-    for (std::size_t v = 0; v < n; ++v) label_[v] = root(v) == v ? count_++ : label_[root(v)];
+    for (std::size_t v = 0; v < n; ++v) label_[v] = regions.find(v) == v ? count_++ : label_[regions.find(v)];
 }
 
 int SourceRegions::at(const Image& img, double px, double py) const {
