@@ -225,7 +225,12 @@ bool BixelInput::read_native_scanline(int subimage, int miplevel, int y, int /*z
     if (y < strip_y0_ || y >= strip_y1_) {
         const int rows = strip_rows();
         const int y0 = y - y % rows, y1 = std::min(m_spec.height, y0 + rows);
-        strip_.resize(row * std::size_t(y1 - y0));
+        try {
+            strip_.resize(row * std::size_t(y1 - y0));
+        } catch (const std::exception& e) {  // nothing may be thrown into OpenImageIO
+            errorfmt("cannot hold a strip of {} rows: {}", y1 - y0, e.what());
+            return false;
+        }
         strip_y0_ = strip_y1_ = 0;
         if (!produce(*img, y0, y1, strip_.data())) return false;
         strip_y0_ = y0;

@@ -2,7 +2,7 @@
 // openexr writer would drop the bixel:* attributes).
 //
 // A spec with a bixel.code channel is stored as bixels (with the model its "bixel:model"
-// attribute names, else the library's default). Without one the spec's pixels are made into
+// attribute names, else Paper, as a file without it reads). Without one the spec's pixels are made into
 // bixels on close() (bixels::make), so that reading the file back displays the pixels:
 // with no boundaries, or with those of an attribute "bixel:boundaries" naming an SVG file,
 // as `bixels make PIXELS [--boundaries SVG]` does. The SVG is read and rasterised in open()
@@ -112,10 +112,14 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
 
         make_options_ = MakeOptions();
         make_options_.threads = plugin_threads(threads());
-        const std::string model = spec.get_string_attribute(kModelAttribute, model_name(make_options_.model));
-        make_options_.model = parse_model(model, kModelAttribute);
-        make_options_.filter = parse_filter(
-            spec.get_string_attribute(kFilterAttribute, filter_name(make_options_.filter)), kFilterAttribute);
+        // Samples with codes and no bixel:model come from a version 1 source: Paper (spec
+        // section 8). Pixels are made under the library's default model.
+        const DisplayModel fallback = code_channel_ >= 0 ? DisplayModel::Paper : make_options_.model;
+        make_options_.model = parse_model(spec.get_string_attribute(kModelAttribute, model_name(fallback)),
+                                          kModelAttribute);
+        if (code_channel_ < 0)
+            make_options_.filter = parse_filter(
+                spec.get_string_attribute(kFilterAttribute, filter_name(make_options_.filter)), kFilterAttribute);
         boundary_codes_.reset();
         if (const std::string svg = spec.get_string_attribute(kBoundariesAttribute); !svg.empty()) {
             if (code_channel_ >= 0) {

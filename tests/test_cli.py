@@ -224,3 +224,10 @@ def test_strip_render_size_rounds_halves_up_as_the_library(scene: Path, monkeypa
             pa, pb = a.pages[0], b.pages[0]
             assert (pa.dtype, pa.compression, pa.extrasamples) == (pb.dtype, pb.compression, pb.extrasamples)
             assert pa.compression != 1 and pa.dtype == np.uint8 and len(pa.extrasamples) == 1
+
+
+def test_warp_to_bixels_refuses_display_options(scene: Path):
+    run("make", "pixels.png", "-b", "disk.svg", "-o", "disk.bxl", cwd=scene)
+    r = run("warp", "disk.bxl", "--rotate", "30", "--scale", "4", "-o", "w.bxl", cwd=scene, ok=False)
+    assert r.returncode == 1 and "--scale and --model apply to pixel outputs" in r.stderr, r.stderr
+    assert not (scene / "w.bxl").exists()

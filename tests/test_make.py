@@ -190,3 +190,11 @@ def test_bad_inputs_raise_clear_errors():
         bixels.make(np.zeros(5), codes)
     with pytest.raises(bixels.BixelsError, match="codes must have shape"):
         bixels.make(p, codes[:3])
+
+
+def test_a_diverging_paper_iteration_returns_its_best_iterate():
+    pixels, lines = disk_scene(seed=9)
+    img, report = bixels.make(pixels, boundaries=lines, model="paper", method="paper", step=1.99,
+                              max_iter=40, return_report=True)
+    assert not report.converged
+    assert report.final_residual <= min(report.residuals) * (1 + 1e-3) + 1e-6

@@ -183,3 +183,18 @@ def test_a_bad_model_attribute_on_write_fails_naming_it(env, tmp_path, pixels_pn
     message = r.stdout + r.stderr
     assert r.returncode != 0 and "bixel:model" in message and "gauss" in message, message
     assert not out.exists()
+
+
+def test_samples_with_codes_and_no_model_are_stored_as_the_paper_model(env, version_1, tmp_path):
+    """A bixel.code channel without bixel:model comes from a version-1 source (spec section
+    8): here a version-1 file named .exr, which OpenImageIO reads with its own openexr
+    reader, so that no bixel:model reaches the writer."""
+    img, path = version_1
+    exr, out = tmp_path / "v1.exr", tmp_path / "p.bxl"
+    shutil.copy(path, exr)
+    run(env, OIIOTOOL, exr, "-d", "float", "-d", "bixel.code=uint", "-o", out)
+    assert format_of(env, out) == "bixel" and stored_model(out) == "paper"
+    back, original = bixels.read(out), bixels.read(path)
+    original.canonicalize_codes()  # as every writer stores them
+    np.testing.assert_array_equal(back.samples, img.samples)
+    np.testing.assert_array_equal(back.codes, original.codes)

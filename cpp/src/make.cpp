@@ -1,8 +1,9 @@
 // Solving D(S) = P as a sparse system A x = b of the band of samples near boundaries
-// (band_system.hpp under the model Paper, area_system.hpp under Area), A not symmetric. GMRES (the default) takes one product per iteration; conjugate gradients
-// on the normal equations A^T A x = A^T b (CGLS) two; the paper's iteration
-// x <- x + step (b - A x) one. All start from S = P and stop on the same residual,
-// max |b - A x| over the range of P.
+// (band_system.hpp under the model Paper, area_system.hpp under Area), A not symmetric.
+// GMRES (the default) takes one product per iteration; conjugate gradients on the normal
+// equations A^T A x = A^T b (CGLS) two; the paper's iteration x <- x + step (b - A x) one.
+// All start from the system's start (S = P; under Area F S = P) and stop on the same
+// residual, max |b - A x| over the range of P.
 #include "bixels/make.hpp"
 
 #include <algorithm>
@@ -48,15 +49,16 @@ constexpr double kMaxRounding = 1e-4;
 
 class Solver {
 public:
-    Solver(const LinearSystem& sys, const MakeOptions& opt, double range, MakeReport& report)
-        : sys_(sys), opt_(opt), range_(range), report_(report),
-          max_iter_(opt.max_iterations > 0 ? opt.max_iterations : default_max_iterations(opt.method)) {}
+    // method: opt.method, or another (a fallback) without copying opt and its callback.
+    Solver(const LinearSystem& sys, const MakeOptions& opt, MakeMethod method, double range, MakeReport& report)
+        : sys_(sys), opt_(opt), method_(method), range_(range), report_(report),
+          max_iter_(opt.max_iterations > 0 ? opt.max_iterations : default_max_iterations(method)) {}
 
     std::vector<double> solve() {
         std::vector<double> x = sys_.start();
         std::vector<double> r = residual(x);
         if (record(0, r)) return x;
-        switch (opt_.method) {
+        switch (method_) {
             case MakeMethod::Paper: return paper(x, r);
             case MakeMethod::ConjugateGradient: return cgls(x, r);
             default: return gmres(x, r);
@@ -72,25 +74,30 @@ private:
         for (std::size_t i = 0; i < r.size(); ++i) r[i] -= ax[i];
         return r;
     }
-    // Records the residual after `iteration`; true when it is small enough.
-    // Records the residual after `iteration`; true when it is small enough, or when the
-    // solve has stalled: kStall iterations without halving the residual (a D the pixels
-    // do not fit, see MakeReport::converged).
+    // Records the residual after `iteration`; true when it is small enough, or when a
+    // Krylov solve left to its default iteration limit has stalled: kStall iterations
+    // without halving the residual (pixels D cannot show, see MakeReport::converged).
     bool record(int iteration, const std::vector<double>& r) {
         const double res = max_abs(r) / range_;
         report_.residuals.push_back(res);
         if (iteration > 0 && opt_.progress) opt_.progress(iteration, res);
         if (!(res >= best_ * 0.5)) best_ = res, best_at_ = iteration;
-        return res <= opt_.tolerance || iteration - best_at_ >= kStall;
+        const bool may_stall = method_ != MakeMethod::Paper && opt_.max_iterations == 0;
+        return res <= opt_.tolerance || (may_stall && iteration - best_at_ >= kStall);
     }
 
+    // A fixed step diverges where it is too long for D: the best iterate is returned.
     std::vector<double> paper(std::vector<double>& x, std::vector<double>& r) {
+        std::vector<double> best = x;
+        double best_residual = report_.residuals.back();
         for (int it = 1; it <= max_iter_; ++it) {
             for (std::size_t i = 0; i < x.size(); ++i) x[i] += opt_.step * r[i];
             r = residual(x);
-            if (record(it, r)) break;
+            const bool done = record(it, r);
+            if (report_.residuals.back() < best_residual) best_residual = report_.residuals.back(), best = x;
+            if (done) break;
         }
-        return x;
+        return best;
     }
 
     // GMRES(m), one Krylov process per channel sharing the products with A. Each step
@@ -206,6 +213,7 @@ private:
 
     const LinearSystem& sys_;
     const MakeOptions& opt_;
+    MakeMethod method_;
     double range_;
     MakeReport& report_;
     int max_iter_;
@@ -221,6 +229,7 @@ void check_options(const Image& pixels, const MakeOptions& opt) {
     if (opt.method != MakeMethod::Gmres && opt.method != MakeMethod::ConjugateGradient &&
         opt.method != MakeMethod::Paper)
         throw Error("make method must be Gmres, ConjugateGradient or Paper");
+    if (pixels.sample_count() == 0) throw Error("make needs pixels, got an empty image");
     if (!(opt.tolerance > 0.0) || !std::isfinite(opt.tolerance))
         throw Error("make tolerance must be positive and finite, got " + std::to_string(opt.tolerance));
     if (opt.max_iterations < 0)
@@ -315,21 +324,21 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
     if (sys) {
         report.unknowns = opt.model == DisplayModel::Area ? pixels.sample_count() - report.unseen_samples
                                                           : sys->size();
-        const std::vector<double> x = sys->size() > 0 ? Solver(*sys, opt, range, report).solve() : sys->start();
+        const std::vector<double> x =
+            sys->size() > 0 ? Solver(*sys, opt, opt.method, range, report).solve() : sys->start();
         sys->samples(x, out, opt.threads);
         report.final_residual = shown_residual(*sys, out, pixels, range, opt.threads);
         if (!std::isfinite(report.final_residual) && opt.method == MakeMethod::Gmres && sys->size() > 0) {
             // GMRES sent off by a D so near singular that the display overflowed: least
             // squares from the start (CGLS) leave the directions D hardly sees where they began.
-            MakeOptions least_squares = opt;
-            least_squares.method = MakeMethod::ConjugateGradient;
             MakeReport second;
-            second.method = least_squares.method;
-            sys->samples(Solver(*sys, least_squares, range, second).solve(), out, opt.threads);
+            second.method = MakeMethod::ConjugateGradient;
+            sys->samples(Solver(*sys, opt, second.method, range, second).solve(), out, opt.threads);
             report.final_residual = shown_residual(*sys, out, pixels, range, opt.threads);
             report.operator_applications += second.operator_applications;
             report.method = second.method;
-            report.residuals.insert(report.residuals.end(), second.residuals.begin(), second.residuals.end());
+            // Its iterations follow the first solve's (its residual at the start is the first's).
+            report.residuals.insert(report.residuals.end(), second.residuals.begin() + 1, second.residuals.end());
         }
         if (report.residuals.empty()) report.residuals.push_back(report.final_residual);
     } else {

@@ -51,7 +51,12 @@ public:
         std::lock_guard<std::mutex> lock(mutex_);
         queue_.push_back({batch, w});
         if (queue_.size() > idle_) {  // every queued task has a thread of its own
-            std::thread([this] { serve(); }).detach();
+            try {
+                std::thread([this] { serve(); }).detach();
+            } catch (...) {  // no thread to be had: the task is not handed out
+                queue_.pop_back();
+                throw;
+            }
             ++idle_;  // counted as waiting from now, so that the next task does not count on it
         } else {
             wake_.notify_one();
@@ -113,10 +118,15 @@ void run_on_pool(std::size_t workers, const std::function<void(std::size_t)>& ta
     batch.task = &task;
     batch.remaining = workers;
     Pool& p = pool();
-    for (std::size_t w = 1; w < workers; ++w) p.submit(&batch, w);
+    std::size_t handed = 1;  // tasks the pool took; the rest run here
+    try {
+        for (; handed < workers; ++handed) p.submit(&batch, handed);
+    } catch (...) {  // no more threads (a resource limit): fewer run at once
+    }
     const bool outer = !in_parallel;
     in_parallel = true;
     batch.run(0);
+    for (std::size_t w = handed; w < workers; ++w) batch.run(w);
     in_parallel = !outer;
     std::unique_lock<std::mutex> lock(batch.mutex);
     batch.finished.wait(lock, [&] { return batch.remaining == 0; });

@@ -1,6 +1,5 @@
 #include "bixels/resample.hpp"
 
-
 #include <algorithm>
 #include <atomic>
 #include <cmath>
@@ -10,9 +9,7 @@
 #include "bixels/boundary_graph.hpp"
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
-#include "bixels/make.hpp"
 #include "bixels/parallel.hpp"
-#include "bixels/warp.hpp"
 #include "map_inversion.hpp"
 #include "source_regions.hpp"
 

@@ -130,7 +130,7 @@ class MakeReport:
     @property
     def converged(self) -> bool:
         """
-        True when the returned samples show the pixels to tol (or to float32 rounding). Not always possible: under the model "area" a sample no supersample sees (in a sliver of a region) leaves the display singular; gmres then falls back to least squares (method "cg").
+        True when the returned samples show the pixels to tol (or to float32 rounding). Not always possible under the model "area": a sample no supersample sees (unseen_samples) leaves the display singular, regions small next to the supersample spacing leave it near singular; the solve then stops once 60 iterations have not halved the residual (with max_iter None).
         """
     @property
     def final_residual(self) -> float:
@@ -436,8 +436,8 @@ def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None,
 def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None) -> None:
     """
     Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
-    a UINT bixel.code channel with the canonicalized codes, bixel:version 1 and
-    bixel:pointBits 3. compression: none, rle, zips, zip (default), piz (lossless); pxr24,
+    a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
+    bixel:pointBits 3 and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
     b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
     extra header attributes (str, int or float). The file is written beside the destination
     and renamed into place, so a failed write keeps any old file. Raises BixelsFileError when

@@ -259,7 +259,10 @@ def cmd_warp(args: argparse.Namespace) -> None:
     img = bixels.read(args.input)
     transform = warp_transform(args, img)
     if Path(args.output).suffix.lower() == ".bxl":
-        # Display options do not apply to bixels: warp refuses a scale, the others are unused.
+        # Display options do not apply to bixels.
+        if args.scale != RENDER_DEFAULTS["scale"] or args.model is not None:
+            raise bixels.BixelsError(f"'{args.output}' is bixels: --scale and --model apply to pixel outputs; "
+                                     "compose a scale into the transform (--matrix) or render the result")
         out = bixels.warp_bixels(img, transform, size=args.size, threads=args.threads)
         bixels.write(args.output, out)
         say(args, f"wrote {args.output} ({out.width}x{out.height} bixels)")
@@ -387,7 +390,7 @@ def build_parser() -> argparse.ArgumentParser:
                 f"section 6). Outputs over {STRIP_THRESHOLD // 1_000_000} megapixels are written "
                 f"strip by strip (TIFF).")
     p.add_argument("input", metavar="IN.bxl")
-    p.add_argument("--scale", type=positive_float, default=1.0)
+    p.add_argument("--scale", type=positive_float, default=RENDER_DEFAULTS["scale"])
     p.add_argument("--no-antialias", action="store_true", help="point-sample: sharp and aliased")
     display_arguments(p, "q x q samples per pixel near boundaries")
     p.add_argument("--roi", type=roi_type, metavar="X0,Y0,X1,Y1",
@@ -425,7 +428,7 @@ def build_parser() -> argparse.ArgumentParser:
                      help="turn the centre by DEGREES, falling off to 0 at the inscribed circle")
     how.add_argument("--field", metavar="IMAGE", help="displacement field (EXR or TIFF): its first "
                      "two channels give, at each destination sample, the source offset dx, dy")
-    p.add_argument("--scale", type=positive_float, default=1.0)
+    p.add_argument("--scale", type=positive_float, default=RENDER_DEFAULTS["scale"])
     p.add_argument("--size", type=size_type, metavar="WxH",
                    help="destination size in samples (default: the input's, or the field's)")
     display_arguments(p, "q x q samples per pixel")

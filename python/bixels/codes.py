@@ -18,8 +18,9 @@ POINT_STEPS = 1 << POINT_BITS
 def encode_codes(
     v_intact: npt.ArrayLike, h_intact: npt.ArrayLike, i: npt.ArrayLike, j: npt.ArrayLike
 ) -> npt.NDArray[np.uint8]:
-    """Code bytes from their fields: the V and H path bits (true = intact) and the 3-bit
-    boundary point indices i, j (the point sits at ((i + 0.5) / 8, (j + 0.5) / 8))."""
+    """Code bytes from their fields: the V and H path bits (true = intact) and the
+    boundary point indices i, j of POINT_BITS bits (the point sits at
+    ((i + 0.5) / POINT_STEPS, (j + 0.5) / POINT_STEPS))."""
     i = np.asarray(i)
     j = np.asarray(j)
     if np.any((i < 0) | (i >= POINT_STEPS)) or np.any((j < 0) | (j >= POINT_STEPS)):

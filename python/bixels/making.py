@@ -18,27 +18,25 @@ def make(pixels: npt.ArrayLike, codes: Optional[npt.ArrayLike] = None, *,
          labels: Optional[npt.ArrayLike] = None, return_report: bool = False, **options: Any):
     """The bixel image whose display at scale 1 reproduces ``pixels``: D(S) = P, with D the
     display (bixels.render at scale 1) under the model and filter that formed the pixels,
-    for the given boundaries, so that ``bixels.render(make(P, ...))`` returns P to the
-    solver's tolerance.
+    for the given boundaries, so that ``bixels.render(make(P, ...))`` (with the same filter)
+    returns P to the solver's tolerance, where that is possible (see MakeReport.converged).
 
     pixels: (H, W) or (H, W, C) real numbers.
     Boundaries, at most one of (none: no boundaries): codes, uint8 (H, W) code bytes;
-    boundaries, an SVG file, a
-    list of (N, 2) polylines in sample coordinates (both through bixels.rasterize) or a
-    bixels.Rasterized; labels, an integer label map of shape (H * f, W * f) for an integer
-    factor f (through bixels.codes_from_labels).
+    boundaries, an SVG file, a list of (N, 2) polylines in sample coordinates (both through
+    bixels.rasterize) or a bixels.Rasterized; labels, an integer label map of shape
+    (H * f, W * f) for an integer factor f (through bixels.codes_from_labels).
 
     The solver's options go to ``bixels._core.make_bixels``, whose signature shows the C++
-    library's defaults:
-    model: "area" (default: the pixels are the filter's average of the bixel image, as a
-    renderer or camera forms them; every sample is an unknown) or "paper" (the paper's
-    display; only samples whose display reads a boundary are unknowns). The image carries it.
-    filter: the filter that formed the pixels, "box" (default, area sampling) or "tent".
-    method: "gmres" (restarted GMRES; default, fewest operator applications), "cg"
-    (conjugate gradients on the normal equations) or "paper" (the paper's
-    S <- S - step * (D(S) - P) from S = P, step in (0, 2)).
-    tol: stop once max |D(S) - P| <= tol * (max P - min P). max_iter: None for the method's
-    default. supersample, threads as in render.
+    library's defaults: model, "area" (the pixels are the filter's average of the bixel
+    image, as a renderer or camera forms them; every sample is an unknown) or "paper" (the
+    paper's display; only samples whose display reads a boundary are unknowns), which the
+    image carries; filter, the filter that formed the pixels, "box" (area sampling) or
+    "tent" (render the result with the same filter to get the pixels back); method,
+    "gmres" (restarted GMRES, fewest operator applications), "cg" (conjugate gradients on
+    the normal equations) or "paper" (the paper's S <- S - step * (D(S) - P), step in
+    (0, 2)); tol, stop once max |D(S) - P| <= tol * (max P - min P); max_iter, None for the
+    method's default; supersample, threads as in render.
     progress: called as progress(iteration, residual) after each iteration.
     Returns a BixelImage, or (BixelImage, MakeReport) with return_report=True.
     """

@@ -90,8 +90,8 @@ channels, a data window not starting at (0, 0), more than 2**28 samples.
         py::arg("path"), py::arg("img"), py::arg("half") = false, py::arg("compression") = "zip",
         py::arg("attributes") = py::none(), R"doc(
 Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
-a UINT bixel.code channel with the canonicalized codes, bixel:version 1 and
-bixel:pointBits 3. compression: none, rle, zips, zip (default), piz (lossless); pxr24,
+a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
+bixel:pointBits 3 and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
 b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
 extra header attributes (str, int or float). The file is written beside the destination
 and renamed into place, so a failed write keeps any old file. Raises BixelsFileError when

@@ -162,9 +162,10 @@ put together equal render(img, ...) with the same options.
                       "the values.")
         .def_readonly("converged", &MakeReport::converged,
                       "True when the returned samples show the pixels to tol (or to float32 "
-                      "rounding). Not always possible: under the model \"area\" a sample no "
-                      "supersample sees (in a sliver of a region) leaves the display singular; "
-                      "gmres then falls back to least squares (method \"cg\").")
+                      "rounding). Not always possible under the model \"area\": a sample no "
+                      "supersample sees (unseen_samples) leaves the display singular, regions small "
+                      "next to the supersample spacing leave it near singular; the solve then stops "
+                      "once 60 iterations have not halved the residual (with max_iter None).")
         .def("as_dict",
              [](const MakeReport& r) {
                  py::dict d;

@@ -42,7 +42,7 @@ struct MakeOptions {
 // What the solver did. Residuals are max |D(S) - P| relative to the value range.
 struct MakeReport {
     MakeMethod method = MakeMethod::Gmres;
-    std::vector<double> residuals;          // [0] at S = P, then after each iteration
+    std::vector<double> residuals;          // [0] at the start, then after each iteration
     std::size_t operator_applications = 0;  // products with D or its transpose, in the solve
     std::size_t unknowns = 0;               // samples solved for (per channel)
     // Model Area: samples no pixel's display weighs (their region a sliver no supersample
@@ -54,9 +54,12 @@ struct MakeReport {
     // value range is small next to the values.
     double final_residual = 0;
     // The returned samples show the pixels to the tolerance (or to the float rounding of
-    // values as large as the pixels'). Not always possible: under the model Area a sample
-    // that no supersample sees (in a sliver of a region) leaves D singular; GMRES then
-    // falls back to least squares (method becomes ConjugateGradient) and reports the rest.
+    // a display of such samples). Not always possible under the model Area: a sample no
+    // supersample sees (unseen_samples) leaves D singular, and regions small next to the
+    // supersample spacing leave it near singular; the Krylov solves then stop once 60
+    // iterations have not halved the residual (under the default max_iterations), and a
+    // GMRES result whose display overflowed is solved again by least squares (method
+    // becomes ConjugateGradient).
     bool converged = false;
 };
 

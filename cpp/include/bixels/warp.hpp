@@ -4,10 +4,13 @@
 // The destination is a grid of width x height samples, shown at `scale` as render shows an
 // image: output pixel (u, v) has its centre at destination sample coordinate
 // ((u + 0.5) / s - 0.5, (v + 0.5) / s - 0.5), and its q x q supersamples and filter are
-// render's. The inverse map takes destination points to the source points they show. An
-// output pixel is the boundary-free bilinear image at its inverse-mapped centre plus the
-// residue (bixel minus bilinear) at its inverse-mapped supersamples, filtered by render's
-// tent or box. With the identity map the warp is render, to float rounding.
+// render's. The inverse map takes destination points to the source points they show.
+// Under the model Area (render's model option, else the image's) an output pixel is the
+// bixel image at its inverse-mapped supersamples, filtered by render's box or tent; under
+// Paper it is the boundary-free bilinear image at its inverse-mapped centre plus the
+// residue (bixel minus bilinear) at those supersamples, filtered. With the identity map the
+// warp is render: to float rounding under Paper, to the supersamples' estimate of the
+// bilinear part (which render integrates exactly) under Area.
 //
 // Source points outside the samples clamp to the edge, as evaluation does, unless a
 // background is given: then the source image covers [-0.5, W - 0.5] x [-0.5, H - 0.5] (its
@@ -25,7 +28,7 @@
 namespace bixels {
 
 struct WarpOptions {
-    RenderOptions display;        // scale, supersample, filter, antialias, threads: as render
+    RenderOptions display;        // scale, supersample, filter, model, antialias, threads: as render
     int width = 0, height = 0;    // destination size in destination samples
     std::vector<float> background;  // empty: clamp to edge; else one value per channel
 };
