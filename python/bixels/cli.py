@@ -23,8 +23,8 @@ STREAMED_FORMATS = (".tif", ".tiff")
 # The library's defaults and names (spec section 6), from the C++ options structs.
 RENDER_DEFAULTS = bixels._core.DEFAULTS["render"]
 MAKE_DEFAULTS = bixels._core.DEFAULTS["make"]
-FILTERS = ["box", "tent"]
-MODELS = ["area", "paper"]
+FILTERS = list(bixels._core.FILTERS)
+MODELS = list(bixels._core.DISPLAY_MODELS)
 
 
 def display_arguments(p: argparse.ArgumentParser, supersample_help: str) -> None:
@@ -368,7 +368,7 @@ def build_parser() -> argparse.ArgumentParser:
     given.add_argument("--mask", metavar="IMAGE", help="a soft mask: boundaries at its 0.5 level "
                        "(the alpha channel if it has one)")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
-    p.add_argument("--solver", choices=["gmres", "cg", "paper"], default=MAKE_DEFAULTS["method"],
+    p.add_argument("--solver", choices=list(bixels._core.MAKE_METHODS), default=MAKE_DEFAULTS["method"],
                    help="gmres (fastest), cg (normal equations) or the paper's iteration "
                         f"(default: {MAKE_DEFAULTS['method']})")
     p.add_argument("--tol", type=positive_float, default=MAKE_DEFAULTS["tol"],
@@ -397,7 +397,7 @@ def build_parser() -> argparse.ArgumentParser:
                    help="render only these output pixels [X0, X1) x [Y0, Y1)")
     p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
                    help="stored pixel type (default: the format's usual one)")
-    p.add_argument("--threads", type=int, default=0, help="0: all cores")
+    p.add_argument("--threads", type=int, default=RENDER_DEFAULTS["threads"], help="0: all cores")
     p.add_argument("-o", "--output", required=True, metavar="OUT.png|.exr|.tif")
 
     p = command("resize", cmd_resize, "resize bixels into new bixels",
@@ -410,7 +410,7 @@ def build_parser() -> argparse.ArgumentParser:
     how.add_argument("--scale", type=positive_float)
     how.add_argument("--size", type=size_type, metavar="WxH")
     p.add_argument("--half", action="store_true", help="store samples as HALF")
-    p.add_argument("--threads", type=int, default=0, help="0: all cores")
+    p.add_argument("--threads", type=int, default=RENDER_DEFAULTS["threads"], help="0: all cores")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
 
     p = command("warp", cmd_warp, "warp bixels: rotate, swirl, any affine map or field",
@@ -434,7 +434,7 @@ def build_parser() -> argparse.ArgumentParser:
     display_arguments(p, "q x q samples per pixel")
     p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
                    help="stored pixel type (default: the format's usual one)")
-    p.add_argument("--threads", type=int, default=0, help="0: all cores")
+    p.add_argument("--threads", type=int, default=RENDER_DEFAULTS["threads"], help="0: all cores")
     p.add_argument("-o", "--output", required=True, metavar="OUT.png|.exr|.tif|.bxl")
 
     p = command("info", cmd_info, "describe a bixel file",

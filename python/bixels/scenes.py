@@ -204,9 +204,11 @@ def pixels_near(polylines: Sequence[np.ndarray], shape: tuple[int, int], scale: 
 
 
 def output_shape(width: int, height: int, scale: float) -> tuple[int, int]:
-    """(height, width) of an image of width x height samples enlarged by `scale`, rounded
-    half away from zero as bixels.render rounds."""
-    return math.floor(height * scale + 0.5), math.floor(width * scale + 0.5)
+    """(height, width) of an image of width x height samples enlarged by `scale`, by the
+    library's size rule (bixels.render's)."""
+    from . import _core
+
+    return _core.scaled_size(height, scale), _core.scaled_size(width, scale)
 
 
 def boundaries(scene: Scene) -> list[np.ndarray]:

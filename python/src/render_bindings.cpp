@@ -8,6 +8,7 @@
 #include "bindings.hpp"
 #include "bixels/error.hpp"
 #include "bixels/make.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/render.hpp"
 
 namespace bixels::python {
@@ -188,6 +189,9 @@ put together equal render(img, ...) with the same options.
                    std::to_string(r.final_residual) + " seconds=" + std::to_string(r.seconds) + ">";
         });
 
+    m.def("scaled_size", [](int size, double scale) { return scaled_size(size, scale, "scale"); },
+          py::arg("size"), py::arg("scale"),
+          "round(size * scale), halves up: the one size rule of render, warp and resize.");
     m.def(
         "render_size",
         [](const Image& img, double scale) {
@@ -206,16 +210,23 @@ put together equal render(img, ...) with the same options.
     render_defaults_dict["supersample"] = defaults.supersample;
     render_defaults_dict["filter"] = filter_name(defaults.filter);
     render_defaults_dict["threads"] = defaults.threads;
+    render_defaults_dict["antialias"] = defaults.antialias;
     make_defaults_dict["method"] = method_name(make_defaults.method);
     make_defaults_dict["tol"] = make_defaults.tolerance;
     make_defaults_dict["filter"] = filter_name(make_defaults.filter);
     make_defaults_dict["model"] = model_name(make_defaults.model);
     make_defaults_dict["supersample"] = make_defaults.supersample;
     make_defaults_dict["step"] = make_defaults.step;
+    make_defaults_dict["threads"] = make_defaults.threads;
     py::dict all_defaults;
     all_defaults["render"] = render_defaults_dict;
     all_defaults["make"] = make_defaults_dict;
     m.attr("DEFAULTS") = all_defaults;
+    // The names the options take, for the command line's choices.
+    m.attr("DISPLAY_MODELS") = py::make_tuple(model_name(DisplayModel::Area), model_name(DisplayModel::Paper));
+    m.attr("FILTERS") = py::make_tuple(filter_name(RenderFilter::Box), filter_name(RenderFilter::Tent));
+    m.attr("MAKE_METHODS") = py::make_tuple(method_name(MakeMethod::Gmres), method_name(MakeMethod::ConjugateGradient),
+                                            method_name(MakeMethod::Paper));
 
     m.def("make_bixels", &make_image, py::arg("pixels"), py::arg("method") = method_name(make_defaults.method),
           py::arg("tol") = make_defaults.tolerance, py::arg("max_iter") = py::none(),
