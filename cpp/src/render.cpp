@@ -1,8 +1,9 @@
 // Display (spec section 6). The output is the bilinear part (BilinearAxis: filtered exactly
 // under the Area model, at the pixel centre under Paper) plus the residue filtered from the
 // supersample grid. The bilinear part is separable: each sample row a worker meets is
-// filtered horizontally once (BaseRows), and each output row combines a few of them. The residue is zero outside boundary tiles,
-// so supersample rows are walked only across the boundary tiles of their tile row
+// filtered horizontally once (BaseRows), and each output row combines a few of them. The
+// residue is zero outside boundary tiles, so supersample rows are walked only across the
+// boundary tiles of their tile row
 // (BoundaryTiles), split there into runs of one region (TileLayout). Along a run the
 // residue is linear in x, so each output pixel takes the run through two of the filter's
 // running sums (FilterAxis::for_each_pixel) instead of supersample by supersample. Each
