@@ -289,6 +289,7 @@ private:
             r[C] = 1.0;
             return true;
         }
+        if (!area_ && !has_tiles_) return false;  // no residue anywhere
         const TilePoint t = locate(img_, p[0], p[1]);
         if (area_) bilinear_at(img_, t, r);
         const double* poly = has_tiles_ && tile_has_cut(img_, t.tx, t.ty)
