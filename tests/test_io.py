@@ -500,3 +500,21 @@ def test_pixel_errors_name_the_file(tmp_path):
     with pytest.raises(bixels.BixelsError, match="channels"):
         bixels.write_pixels(tmp_path / "a.jpg", np.zeros((2, 2, 2)))
     assert sorted(p.name for p in tmp_path.iterdir()) == ["b.exr", "bad.png"]
+
+
+def test_a_header_attribute_claiming_more_than_the_file_is_refused_before_allocating(tmp_path):
+    """An attribute's size field of 2 GB in a file of a few hundred bytes: OpenEXR would
+    allocate it before finding the end of the file; the reader refuses it first, within a
+    1 GB address space."""
+    path = tmp_path / "bomb.bxl"
+    bixels.write(path, bixels.BixelImage(np.zeros((3, 4, 1), np.float32)))
+    data = bytearray(path.read_bytes())
+    at = data.index(b"bixel:model\x00string\x00") + len(b"bixel:model\x00string\x00")
+    data[at:at + 4] = (2_000_000_000).to_bytes(4, "little")
+    path.write_bytes(bytes(data))
+    code = ("import bixels, sys\n"
+            "try:\n    bixels.read(sys.argv[1])\nexcept bixels.BixelsFileError as e:\n    print(e)\n")
+    done = subprocess.run(["prlimit", "--as=1000000000", sys.executable, "-c", code, str(path)],
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 0, done.stderr
+    assert "bixel:model (string) claims 2000000000 bytes, more than the file holds" in done.stdout, done.stdout

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cerrno>
+#include <cstdint>
 #include <cstring>
 #include <fstream>
 #include <memory>
@@ -64,6 +65,34 @@ struct Opened {
     FileInfo info;
 };
 
+// The header's attributes, walked before OpenEXR reads them: OpenEXR allocates what an
+// attribute's size field claims (a few hundred bytes can claim gigabytes), so a size
+// beyond the end of the file is refused first. `in` stands after the magic number.
+void check_attribute_sizes(const std::string& path, std::istream& in, std::uint64_t file_size) {
+    in.seekg(8);  // magic number and version field
+    auto text = [&](const char* what) {
+        std::string s;
+        for (char c; in.get(c) && c != '\0';)
+            if (s.size() < 256) s += c;  // OpenEXR's longest names are 255 bytes
+        if (!in) throw read_error(path, std::string("its header is truncated (in an attribute ") + what + ")");
+        return s;
+    };
+    for (;;) {
+        const std::string name = text("name");
+        if (name.empty()) return;  // the end of the header
+        const std::string type = text("type");
+        unsigned char b[4];
+        if (!in.read(reinterpret_cast<char*>(b), 4)) throw read_error(path, "its header is truncated (attribute " + name + ")");
+        const std::uint64_t size = std::uint64_t(b[0]) | std::uint64_t(b[1]) << 8 | std::uint64_t(b[2]) << 16 |
+                                   std::uint64_t(b[3]) << 24;  // little-endian int
+        const std::uint64_t at = std::uint64_t(in.tellg());
+        if (size > 0x7fffffffu || size > file_size - std::min(at, file_size))
+            throw read_error(path, "its header attribute " + name + " (" + type + ") claims " + std::to_string(size) +
+                                       " bytes, more than the file holds");
+        in.seekg(std::streamoff(size), std::ios::cur);
+    }
+}
+
 void check_openable(const std::string& path) {
     struct stat st;
     if (::stat(path.c_str(), &st) != 0) throw read_error(path, std::strerror(errno));
@@ -75,6 +104,7 @@ void check_openable(const std::string& path) {
     if (probe.gcount() < 4)
         throw read_error(path, "not an OpenEXR file (" + std::to_string(probe.gcount()) + " bytes long)");
     if (!Imf::isImfMagic(magic)) throw read_error(path, "not an OpenEXR file");
+    check_attribute_sizes(path, probe, std::uint64_t(st.st_size));
 }
 
 Metadata read_metadata(const Imf::Header& header) {
