@@ -1,5 +1,9 @@
-# The bixels C++ library: one concept per file under src/, its API under include/bixels/.
-file(GLOB bixels_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
+# The bixels C++ library: its API under include/bixels/, one concept per file under src/,
+# grouped by what each serves: model/ (image, tile, patch, evaluate), display/ (render and
+# the display operator), make/ (inverting the display), boundaries/ (rasterize, graph, labels,
+# SVG), resample/ (resize, warp, maps), io/ (EXR files), detail/ (helpers several share).
+# Private headers are included by their path below src/.
+file(GLOB_RECURSE bixels_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/*.cpp)
 # The SVG boundary reader (svg_reader.hpp) needs SVG++ (header-only, with Boost) and libxml2:
 # optional for C++-only builds, required with the Python module.
 find_package(LibXml2 QUIET)
@@ -26,7 +30,7 @@ elseif(BIXELS_PYTHON)
     "apt-get install libsvgpp-dev libboost-dev libxml2-dev")
 else()
   set(BIXELS_SVG_READER OFF)
-  list(FILTER bixels_sources EXCLUDE REGEX "/svg_reader\\.cpp$")
+  list(FILTER bixels_sources EXCLUDE REGEX "/svg_[a-z_]*\\.cpp$")
   message(WARNING "bixels: SVG++, Boost or libxml2 not found (Debian: apt-get install libsvgpp-dev "
     "libboost-dev libxml2-dev); the C++ SVG reader is not built, and the OpenImageIO plugin cannot "
     "take bixel:boundaries.")
@@ -37,6 +41,7 @@ add_library(Bixels::bixels ALIAS bixels)
 target_include_directories(bixels PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_include_directories(bixels PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(bixels PUBLIC Threads::Threads)
 # Bixel files are OpenEXR files (exr_io.hpp); no OpenEXR type appears in the public headers.
 find_package(OpenEXR CONFIG REQUIRED)

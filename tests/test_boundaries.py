@@ -7,8 +7,8 @@ import pytest
 from hypothesis import given, settings
 
 import bixels
-from boundary_oracle import boundary_points, cut_edges, tile_cut_counts
-from strategies import bixel_arrays
+from support.boundary_oracle import boundary_points, cut_edges, tile_cut_counts
+from support.strategies import bixel_arrays
 
 
 def image_with_cuts(w, h, v_cuts=(), h_cuts=(), points=None):

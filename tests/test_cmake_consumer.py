@@ -11,7 +11,7 @@ import numpy as np
 import pytest
 
 import bixels
-from readme_blocks import blocks
+from support.readme_blocks import blocks
 
 ROOT = Path(__file__).resolve().parents[1]
 pytestmark = pytest.mark.skipif(shutil.which("cmake") is None, reason="cmake is not installed")

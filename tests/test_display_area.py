@@ -14,8 +14,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bixels
-import spec_model
-from strategies import bixel_arrays
+from support import spec_model
+from support.strategies import bixel_arrays
 
 FILTERS = ["box", "tent"]
 MODELS = ["area", "paper"]

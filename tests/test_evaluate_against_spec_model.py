@@ -5,8 +5,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import bixels
-from spec_model import SpecModel
-from strategies import bixel_arrays, points_in
+from support.spec_model import SpecModel
+from support.strategies import bixel_arrays, points_in
 
 
 @given(bixel_arrays(), st.data())

@@ -17,7 +17,7 @@ import numpy as np
 import pytest
 
 import bixels
-from bixel_files import (canonical_codes, patch_channel_sampling, patch_data_window,
+from support.bixel_files import (canonical_codes, patch_channel_sampling, patch_data_window,
                          random_image)
 
 OpenEXR = pytest.importorskip("OpenEXR")

@@ -11,7 +11,7 @@ from hypothesis import strategies as st
 from hypothesis.extra import numpy as hnp
 
 import bixels
-from boundary_oracle import boundary_points, canonical, cut_edges, tile_cut_counts
+from support.boundary_oracle import boundary_points, canonical, cut_edges, tile_cut_counts
 
 
 def label_edges(labels):

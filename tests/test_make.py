@@ -8,8 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bixels
-import display_model
-from strategies import bixel_arrays
+from support import display_model
+from support.strategies import bixel_arrays
 
 methods = ["gmres", "cg", "paper"]
 

@@ -16,8 +16,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bixels
-from display_model import footprint, output_size, pixel_centres
-from strategies import bixel_arrays, points_in
+from support.display_model import footprint, output_size, pixel_centres
+from support.strategies import bixel_arrays, points_in
 
 BAD = st.sampled_from([math.nan, math.inf, -math.inf])
 

@@ -9,8 +9,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import bixels
-from spec_model import SpecModel
-from strategies import bilinear, bixel_arrays, points_in
+from support.spec_model import SpecModel
+from support.strategies import bilinear, bixel_arrays, points_in
 
 CORNER_OFFSETS = [(0, 0), (1, 0), (1, 1), (0, 1)]  # A, B, C, D
 NUDGE = 1e-9

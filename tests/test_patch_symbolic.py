@@ -8,7 +8,7 @@ import numpy as np
 import sympy as sp
 
 import bixels
-from spec_model import CORNERS, OFFSET, OPPOSITE, X_PARTNER, Y_PARTNER, SpecModel
+from support.spec_model import CORNERS, OFFSET, OPPOSITE, X_PARTNER, Y_PARTNER, SpecModel
 
 dx, dy = sp.symbols("dx dy")
 BASIS = [sp.Integer(1), dx, dy, dx * dy]

@@ -15,7 +15,7 @@ import numpy as np
 import pytest
 
 import bixels
-from bixel_files import canonical_codes, edge_image, patch_channel_sampling, random_image
+from support.bixel_files import canonical_codes, edge_image, patch_channel_sampling, random_image
 
 OIIOTOOL, IINFO, IDIFF = (shutil.which(t) for t in ("oiiotool", "iinfo", "idiff"))
 pytestmark = pytest.mark.skipif(None in (OIIOTOOL, IINFO, IDIFF),

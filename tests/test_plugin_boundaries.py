@@ -1,6 +1,6 @@
 """Writing bixels through the OpenImageIO plugin with `--attrib bixel:boundaries SVG` against
 `bixels make`: the same codes, the same samples. Both read the SVG with the one C++ reader
-(cpp/src/svg_reader.cpp), which test_svg.py checks against the SVG specification; here the
+(cpp/src/boundaries/svg_*.cpp), which test_svg.py checks against the SVG specification; here the
 plugin's use of it: fitting the drawing to the image, the filter, the errors.
 """
 

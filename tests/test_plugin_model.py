@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import bixels
-from bixel_files import edge_image
+from support.bixel_files import edge_image
 from test_plugin import IINFO, OIIOTOOL, env, format_of, pytestmark, run  # noqa: F401 (the fixture, the skip mark)
 
 OpenEXR = pytest.importorskip("OpenEXR")

@@ -11,7 +11,7 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import bixels
-from boundary_oracle import (boundary_points, canonical, cut_edges, separated_edges,
+from support.boundary_oracle import (boundary_points, canonical, cut_edges, separated_edges,
                              tile_cut_counts)
 
 

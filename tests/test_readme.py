@@ -13,7 +13,7 @@ import numpy as np
 import pytest
 
 import bixels
-from readme_blocks import README, blocks, commands
+from support.readme_blocks import README, blocks, commands
 
 ROOT = README.parent
 

@@ -8,8 +8,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bixels
-import display_model
-from strategies import bilinear, bixel_arrays
+from support import display_model
+from support.strategies import bilinear, bixel_arrays
 
 scales = st.sampled_from([1.0, 2.0, 8.0, 0.5, 0.37, 1.5, 2.7, 3.3])
 filters = st.sampled_from(["tent", "box"])

@@ -15,8 +15,8 @@ from hypothesis import strategies as st
 
 import bixels
 from bixels import quality, scenes
-from spec_model import SpecModel
-from strategies import bixel_arrays
+from support.spec_model import SpecModel
+from support.strategies import bixel_arrays
 
 SCENES = ("shapes", "text", "wedges", "spokes")
 

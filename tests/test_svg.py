@@ -1,4 +1,4 @@
-"""Reading SVG boundaries (bixels.svg.read_svg, the C++ reader cpp/src/svg_reader.cpp) against
+"""Reading SVG boundaries (bixels.svg.read_svg, the C++ reader cpp/src/boundaries/svg_*.cpp) against
 expectations worked out by hand from the SVG specification: straight shapes exactly, through
 transforms, viewBox fitting, nested viewports, <use> and units; curves by their analytic
 forms, every vertex on the curve and the curve within CHORD_TOLERANCE of the chords. Then

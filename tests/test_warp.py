@@ -13,9 +13,9 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 import bixels
-import display_model
+from support import display_model
 from bixels import _core, transforms
-from strategies import bilinear, bixel_arrays
+from support.strategies import bilinear, bixel_arrays
 from test_render import vertical_boundary
 
 IDENTITY = np.array([[1.0, 0, 0], [0, 1, 0]])

@@ -17,8 +17,8 @@ from hypothesis import strategies as st
 
 import bixels
 from bixels import _core, scenes
-from spec_model import SpecModel
-from strategies import bixel_arrays
+from support.spec_model import SpecModel
+from support.strategies import bixel_arrays
 from test_resize import canonical, cut_sides, scene_image
 
 W = H = 64

@@ -1,6 +1,6 @@
 """Coverage-guided fuzzing (atheris) of the SVG-to-codes path through Python: bixels.rasterize
 on arbitrary SVG bytes must give codes or raise BixelsError, never another exception, a crash
-or a hang. The reader itself is C++ (cpp/src/svg_reader.cpp), which atheris does not see
+or a hang. The reader itself is C++ (cpp/src/boundaries/svg_*.cpp), which atheris does not see
 into: fuzz_svg_read.cpp fuzzes it with coverage; this harness keeps the bindings' side, how
 errors and results cross into Python, under the same inputs.
 Run by scripts/fuzz.sh: python tests/fuzz/fuzz_svg.py CORPUS -max_total_time=30."""

@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-from strategies import bilinear
+from support.strategies import bilinear
 
 
 def output_size(width: int, height: int, scale: float) -> tuple[int, int]:

@@ -1,4 +1,4 @@
-#include "band_system.hpp"
+#include "make/band_system.hpp"
 
 #include <algorithm>
 

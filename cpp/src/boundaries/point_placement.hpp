@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "bixels/rasterize.hpp"
-#include "raster_pieces.hpp"
+#include "boundaries/raster_pieces.hpp"
 
 namespace bixels::raster {
 

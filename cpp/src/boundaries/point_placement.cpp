@@ -1,4 +1,4 @@
-#include "point_placement.hpp"
+#include "boundaries/point_placement.hpp"
 
 #include <algorithm>
 #include <atomic>

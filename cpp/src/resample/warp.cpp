@@ -24,9 +24,9 @@
 #include "bixels/output_size.hpp"
 #include "bixels/parallel.hpp"
 #include "bixels/tile.hpp"
-#include "filter_axis.hpp"
-#include "output_forms.hpp"
-#include "residue.hpp"
+#include "display/filter_axis.hpp"
+#include "detail/output_forms.hpp"
+#include "display/residue.hpp"
 
 namespace bixels {
 

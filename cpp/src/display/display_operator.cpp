@@ -14,9 +14,9 @@
 
 #include "bixels/error.hpp"
 #include "bixels/parallel.hpp"
-#include "bilinear_axis.hpp"
-#include "filter_axis.hpp"
-#include "residue.hpp"
+#include "display/bilinear_axis.hpp"
+#include "display/filter_axis.hpp"
+#include "display/residue.hpp"
 
 namespace bixels {
 

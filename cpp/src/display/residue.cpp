@@ -1,4 +1,4 @@
-#include "residue.hpp"
+#include "display/residue.hpp"
 
 #include <algorithm>
 #include <utility>

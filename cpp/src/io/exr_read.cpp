@@ -25,7 +25,7 @@
 #include <OpenEXR/ImfVersion.h>
 
 #include "bixels/exr_io.hpp"
-#include "exr_layout.hpp"
+#include "io/exr_layout.hpp"
 
 namespace bixels {
 

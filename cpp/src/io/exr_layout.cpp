@@ -1,4 +1,4 @@
-#include "exr_layout.hpp"
+#include "io/exr_layout.hpp"
 
 #include <algorithm>
 #include <array>

@@ -27,7 +27,7 @@
 #include <Imath/half.h>
 
 #include "bixels/exr_io.hpp"
-#include "exr_layout.hpp"
+#include "io/exr_layout.hpp"
 
 namespace bixels {
 

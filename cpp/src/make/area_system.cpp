@@ -1,11 +1,11 @@
-#include "area_system.hpp"
+#include "make/area_system.hpp"
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <stdexcept>
 
-#include "bilinear_axis.hpp"
+#include "display/bilinear_axis.hpp"
 #include "bixels/parallel.hpp"
 
 namespace bixels {

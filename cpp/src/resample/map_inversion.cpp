@@ -1,4 +1,4 @@
-#include "map_inversion.hpp"
+#include "resample/map_inversion.hpp"
 
 #include <algorithm>
 #include <cmath>

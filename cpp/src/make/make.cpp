@@ -13,8 +13,8 @@
 #include <memory>
 #include <string>
 
-#include "area_system.hpp"
-#include "band_system.hpp"
+#include "make/area_system.hpp"
+#include "make/band_system.hpp"
 #include "bixels/display_operator.hpp"
 #include "bixels/error.hpp"
 

@@ -3,7 +3,7 @@
 #include <vector>
 
 #include "bixels/tile.hpp"
-#include "union_find.hpp"
+#include "detail/union_find.hpp"
 
 namespace bixels {
 

@@ -370,7 +370,7 @@ def separable_filter(values_at, xs: np.ndarray, wx: np.ndarray, ys: np.ndarray, 
 
 
 def output_grid(width: int, height: int, scale: float) -> tuple[int, int]:
-    from display_model import output_size
+    from support.display_model import output_size
 
     return output_size(width, height, scale)
 
@@ -378,7 +378,7 @@ def output_grid(width: int, height: int, scale: float) -> tuple[int, int]:
 def filtered_bilinear(samples: np.ndarray, scale: float, filt: str) -> np.ndarray:
     """The filter's exact integral of L (clamped to the edge) over every output pixel,
     float64 (H', W', C)."""
-    from strategies import bilinear
+    from support.strategies import bilinear
 
     s = np.asarray(samples, np.float64)
     s = s[:, :, None] if s.ndim == 2 else s
@@ -393,8 +393,8 @@ def filtered_residue(model: SpecModel, scale: float, filt: str, q: int):
     along each axis (box: the pixel's own q, equal weights; tent: those within one output
     pixel of its centre, weighted by the tent): (filtered R, spread), float64 (H', W', C),
     spread bounding what supersamples exactly on a boundary segment can change."""
-    from display_model import footprint
-    from strategies import bilinear
+    from support.display_model import footprint
+    from support.strategies import bilinear
 
     wo, ho = output_grid(model.W, model.H, scale)
     xs, wx = footprint(wo, scale, q, filt)
@@ -413,8 +413,8 @@ def display(samples: np.ndarray, codes: np.ndarray, scale: float, model: str = "
     """The display as section 6 computes it, float64 (H', W', C): under "area" the exact
     filtered L, under "paper" L at the pixel centre; plus R filtered from q x q supersamples.
     with_spread: (display, spread), see filtered_residue."""
-    from display_model import pixel_centres
-    from strategies import bilinear
+    from support.display_model import pixel_centres
+    from support.strategies import bilinear
 
     m = SpecModel(samples, codes)
     wo, ho = output_grid(m.W, m.H, scale)
@@ -433,7 +433,7 @@ def dense_display(samples: np.ndarray, codes: np.ndarray, scale: float, filt: st
     per_pixel x per_pixel points per output pixel (the centres of equal slices, as for the
     supersamples, so the box takes exactly its own), float64 (H', W', C), or only output
     pixels [x0, x1) x [y0, y1) of roi."""
-    from display_model import footprint
+    from support.display_model import footprint
 
     m = SpecModel(samples, codes)
     wo, ho = output_grid(m.W, m.H, scale)

@@ -10,8 +10,8 @@
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
 #include "bixels/parallel.hpp"
-#include "map_inversion.hpp"
-#include "source_regions.hpp"
+#include "resample/map_inversion.hpp"
+#include "resample/source_regions.hpp"
 
 namespace bixels {
 

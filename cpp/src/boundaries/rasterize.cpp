@@ -9,7 +9,7 @@
 #include "bixels/code.hpp"
 #include "bixels/error.hpp"
 #include "bixels/parallel.hpp"
-#include "point_placement.hpp"
+#include "boundaries/point_placement.hpp"
 
 namespace bixels {
 

@@ -11,7 +11,7 @@
 
 #include "bixels/display_operator.hpp"
 #include "bixels/image.hpp"
-#include "linear_system.hpp"
+#include "make/linear_system.hpp"
 
 namespace bixels {
 

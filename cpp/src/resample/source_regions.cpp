@@ -1,11 +1,11 @@
-#include "source_regions.hpp"
+#include "resample/source_regions.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "bixels/evaluate.hpp"
 #include "bixels/tile.hpp"
-#include "union_find.hpp"
+#include "detail/union_find.hpp"
 
 namespace bixels::resample {
 

@@ -21,10 +21,10 @@
 #include "bixels/evaluate.hpp"
 #include "bixels/output_size.hpp"
 #include "bixels/parallel.hpp"
-#include "bilinear_axis.hpp"
-#include "filter_axis.hpp"
-#include "output_forms.hpp"
-#include "residue.hpp"
+#include "display/bilinear_axis.hpp"
+#include "display/filter_axis.hpp"
+#include "detail/output_forms.hpp"
+#include "display/residue.hpp"
 
 namespace bixels {
 
