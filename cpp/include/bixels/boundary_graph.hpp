@@ -5,6 +5,7 @@
 #include <utility>
 #include <vector>
 
+#include "bixels/code_grid.hpp"
 #include "bixels/image.hpp"
 #include "bixels/polyline.hpp"
 
@@ -25,7 +26,10 @@ std::vector<Polyline> chain_polylines(const PointGraph& graph);
 // A cut side on the edge of the tile grid leaves its point perpendicular to the side (spec
 // section 3); that exit is drawn on to the image's outer edge, half a sample beyond the
 // outermost samples, so that rasterising the polylines cuts the same side again.
-PointGraph boundary_graph(const Image& img);
+// The one stored boundary graph: the rasteriser's report, the resizer and BoundaryStats
+// all read it. Tiles' points come first, in row-major tile order, then the exits.
+PointGraph boundary_graph(const CodeGrid& codes);
+inline PointGraph boundary_graph(const Image& img) { return boundary_graph(img.code_grid()); }
 std::vector<Polyline> boundary_polylines(const Image& img);
 
 }  // namespace bixels

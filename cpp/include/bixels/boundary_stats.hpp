@@ -1,8 +1,12 @@
-// Counts that describe the boundary graph of a code image: what `bixels info` prints.
+// Counts that describe the boundary graph of a code image: what `bixels info` prints, and
+// the counts the rasteriser's and the resizer's reports give of the codes they read or
+// write, so that the three cannot disagree.
 #pragma once
 
 #include <cstdint>
 
+#include "bixels/boundary_graph.hpp"
+#include "bixels/code_grid.hpp"
 #include "bixels/image.hpp"
 
 namespace bixels {
@@ -18,6 +22,9 @@ struct BoundaryStats {
     double tile_share() const { return tiles ? double(points) / double(tiles) : 0.0; }
 };
 
-BoundaryStats boundary_stats(const Image& img);
+// The counts of `graph`, which is boundary_graph(codes).
+BoundaryStats boundary_stats(const PointGraph& graph, const CodeGrid& codes);
+BoundaryStats boundary_stats(const CodeGrid& codes);
+inline BoundaryStats boundary_stats(const Image& img) { return boundary_stats(img.code_grid()); }
 
 }  // namespace bixels

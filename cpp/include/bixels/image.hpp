@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "bixels/code.hpp"
+#include "bixels/code_grid.hpp"
 #include "bixels/display_model.hpp"
 
 namespace bixels {
@@ -42,11 +43,11 @@ public:
 
     bool contains(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
 
-    // Is the sample edge (x,y)-(x+1,y) intact? Edges leaving the image count as intact,
-    // so that a reader treats H of the last column as 1 (spec section 2).
-    bool h_intact(int x, int y) const { return x + 1 >= width_ || code(x, y).h_intact(); }
-    // Is the sample edge (x,y)-(x,y+1) intact? As above for V of the last row.
-    bool v_intact(int x, int y) const { return y + 1 >= height_ || code(x, y).v_intact(); }
+    // The codes alone, for the boundary topology (code_grid.hpp).
+    CodeGrid code_grid() const { return CodeGrid(codes_.data(), width_, height_); }
+    // Is the sample edge (x,y)-(x+1,y), or (x,y)-(x,y+1), intact? As CodeGrid says.
+    bool h_intact(int x, int y) const { return code_grid().h_intact(x, y); }
+    bool v_intact(int x, int y) const { return code_grid().v_intact(x, y); }
 
     // The display model the samples were made for (spec sections 6 and 8): render and
     // warp show the image with it unless told otherwise. New images: Area.

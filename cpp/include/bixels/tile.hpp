@@ -20,6 +20,22 @@ constexpr int kCornerDY[4] = {0, 0, 1, 1};
 
 constexpr unsigned kAllCorners = 0xF;
 
+// The sides of tile (tx, ty) that are cut, bit s for side s: the one rule for "this tile
+// holds a boundary point" (spec section 3), which the renderer, the rasteriser, the
+// boundary graph and every report read.
+inline unsigned tile_cut_sides(const CodeGrid& codes, int tx, int ty) {
+    return unsigned(!codes.h_intact(tx, ty)) << kAB | unsigned(!codes.v_intact(tx + 1, ty)) << kBC |
+           unsigned(!codes.h_intact(tx, ty + 1)) << kCD | unsigned(!codes.v_intact(tx, ty)) << kDA;
+}
+inline bool tile_has_cut(const CodeGrid& codes, int tx, int ty) { return tile_cut_sides(codes, tx, ty) != 0; }
+inline int cut_side_count(unsigned cut_sides) {
+    return int(cut_sides & 1u) + int(cut_sides >> 1 & 1u) + int(cut_sides >> 2 & 1u) + int(cut_sides >> 3 & 1u);
+}
+// A boundary point with three or four segments is a junction; with one, a dangling end
+// (spec section 4).
+constexpr bool is_junction(int cut_count) { return cut_count >= 3; }
+constexpr bool is_dangling_end(int cut_count) { return cut_count == 1; }
+
 struct TileGeometry {
     unsigned cut_sides = 0;     // bit s set when side s is cut
     int cut_count = 0;
@@ -28,7 +44,8 @@ struct TileGeometry {
 };
 
 // The image must have at least 2 x 2 samples and (tx, ty) must be a tile.
-TileGeometry tile_geometry(const Image& img, int tx, int ty);
+TileGeometry tile_geometry(const CodeGrid& codes, int tx, int ty);
+inline TileGeometry tile_geometry(const Image& img, int tx, int ty) { return tile_geometry(img.code_grid(), tx, ty); }
 
 // Tile-local position of a perimeter parameter.
 void perimeter_point(double s, double& dx, double& dy);

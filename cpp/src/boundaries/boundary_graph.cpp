@@ -54,20 +54,18 @@ std::vector<Polyline> chain_polylines(const PointGraph& graph) {
     return out;
 }
 
-PointGraph boundary_graph(const Image& img) {
+PointGraph boundary_graph(const CodeGrid& img) {
     PointGraph g;
     const int w = img.width(), h = img.height();
     if (w < 2 || h < 2) return g;
     const int tiles_x = w - 1, tiles_y = h - 1;
     std::vector<int> node(std::size_t(tiles_x) * tiles_y, -1);
-    std::vector<TileGeometry> geo(node.size());
     for (int ty = 0; ty < tiles_y; ++ty)
         for (int tx = 0; tx < tiles_x; ++tx) {
-            const std::size_t t = std::size_t(ty) * tiles_x + tx;
-            geo[t] = tile_geometry(img, tx, ty);
-            if (!geo[t].cut_sides) continue;
-            node[t] = int(g.nodes.size());
-            g.nodes.push_back({tx + geo[t].bpx, ty + geo[t].bpy});
+            if (!tile_has_cut(img, tx, ty)) continue;
+            node[std::size_t(ty) * tiles_x + tx] = int(g.nodes.size());
+            const Code c = img.code(tx, ty);
+            g.nodes.push_back({tx + c.xp(), ty + c.yp()});
         }
     auto exit = [&](int from, Point to) {
         g.edges.emplace_back(from, int(g.nodes.size()));
@@ -78,7 +76,7 @@ PointGraph boundary_graph(const Image& img) {
             const std::size_t t = std::size_t(ty) * tiles_x + tx;
             const int v = node[t];
             if (v < 0) continue;
-            const unsigned cut = geo[t].cut_sides;
+            const unsigned cut = tile_cut_sides(img, tx, ty);
             const Point p = g.nodes[std::size_t(v)];
             if (cut & (1u << kAB) && ty == 0) exit(v, {p.x, -0.5});
             if (cut & (1u << kDA) && tx == 0) exit(v, {-0.5, p.y});

@@ -7,43 +7,44 @@
 
 namespace bixels {
 
-BoundaryStats boundary_stats(const Image& img) {
+BoundaryStats boundary_stats(const PointGraph& graph, const CodeGrid& codes) {
     BoundaryStats s;
-    const int tw = img.width() - 1, th = img.height() - 1;
+    const int tw = codes.width() - 1, th = codes.height() - 1;
     if (tw < 1 || th < 1) return s;
     s.tiles = std::int64_t(tw) * th;
-    auto tile = [tw](int tx, int ty) { return std::size_t(ty) * tw + tx; };
-    UnionFind pieces(std::size_t(s.tiles));  // the connected pieces of the graph
+    // Tiles' points lie inside the tile grid; exits on the image's outer edge, beyond it.
+    std::vector<char> exit(graph.nodes.size());
+    for (std::size_t v = 0; v < graph.nodes.size(); ++v) {
+        const Point p = graph.nodes[v];
+        exit[v] = p.x < 0 || p.y < 0 || p.x > tw || p.y > th;
+    }
+    std::vector<int> degree(graph.nodes.size(), 0);
+    UnionFind pieces(graph.nodes.size());  // the connected pieces of the points and inner segments
     std::int64_t inner_segments = 0;
-
-    // Each cut sample edge joins the two tiles that share it, or leaves the grid.
-    for (int y = 0; y < img.height(); ++y)
-        for (int x = 0; x < img.width(); ++x) {
-            if (x + 1 < img.width() && !img.h_intact(x, y)) {  // between tiles (x, y-1), (x, y)
-                ++s.segments;
-                if (y == 0 || y == th) ++s.edge_exits;
-                else { pieces.join(tile(x, y - 1), tile(x, y)); ++inner_segments; }
-            }
-            if (y + 1 < img.height() && !img.v_intact(x, y)) {  // between tiles (x-1, y), (x, y)
-                ++s.segments;
-                if (x == 0 || x == tw) ++s.edge_exits;
-                else { pieces.join(tile(x - 1, y), tile(x, y)); ++inner_segments; }
-            }
+    for (const auto& [a, b] : graph.edges) {
+        ++degree[std::size_t(a)];
+        ++degree[std::size_t(b)];
+        if (exit[std::size_t(a)] || exit[std::size_t(b)]) {
+            ++s.edge_exits;
+        } else {
+            pieces.join(std::size_t(a), std::size_t(b));
+            ++inner_segments;
         }
-
+    }
+    s.segments = std::int64_t(graph.edges.size());
     std::int64_t roots = 0;
-    for (int ty = 0; ty < th; ++ty)
-        for (int tx = 0; tx < tw; ++tx) {
-            const int cuts = tile_geometry(img, tx, ty).cut_count;
-            if (!cuts) continue;
-            ++s.points;
-            if (cuts == 1) ++s.dangling_ends;
-            if (cuts >= 3) ++s.junctions;
-            if (pieces.find(tile(tx, ty)) == tile(tx, ty)) ++roots;
-        }
+    for (std::size_t v = 0; v < graph.nodes.size(); ++v) {
+        if (exit[v]) continue;
+        ++s.points;
+        s.junctions += is_junction(degree[v]);
+        s.dangling_ends += is_dangling_end(degree[v]);
+        roots += pieces.find(v) == v;
+    }
     // Cycle rank of the graph of points and inner segments: E - V + pieces.
     s.closed_loops = inner_segments - s.points + roots;
     return s;
 }
+
+BoundaryStats boundary_stats(const CodeGrid& codes) { return boundary_stats(boundary_graph(codes), codes); }
 
 }  // namespace bixels

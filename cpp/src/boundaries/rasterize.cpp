@@ -6,9 +6,12 @@
 #include <mutex>
 #include <string>
 
+#include "bixels/boundary_graph.hpp"
+#include "bixels/boundary_stats.hpp"
 #include "bixels/code.hpp"
 #include "bixels/error.hpp"
 #include "bixels/parallel.hpp"
+#include "bixels/tile.hpp"
 #include "boundaries/point_placement.hpp"
 
 namespace bixels {
@@ -380,46 +383,38 @@ private:
     std::vector<std::size_t> start_, items_;
 };
 
-// The report's tile counts, and its distance between the stored segments and the input.
+// The report's counts of the codes (those BoundaryStats gives), and its distance between
+// the stored segments and the input.
 void measure(const std::vector<std::uint8_t>& codes, int width, int height, const std::vector<Piece>& pieces,
              const std::vector<PiecePoint>& points, const std::vector<std::size_t>& order, int threads,
              RasterReport& report) {
     const int tiles_x = width - 1, tiles_y = height - 1;
-    auto at = [&](int x, int y) { return codes[std::size_t(y) * width + x]; };
-    auto h_cut = [&](int x, int y) { return !(at(x, y) & Code::kHIntact); };
-    auto v_cut = [&](int x, int y) { return !(at(x, y) & Code::kVIntact); };
+    const CodeGrid grid(codes.data(), width, height);
+    const PointGraph graph = boundary_graph(grid);
+    const BoundaryStats stats = boundary_stats(graph, grid);
+    report.tiles_used = stats.points;
+    report.junctions = stats.junctions;
+    report.cut_edges = stats.segments;
+
+    // The stored segments inside the tile grid (exits end at its edge), each indexed by the
+    // tiles of its two ends.
     std::vector<std::pair<Point, Point>> stored;
     std::vector<long long> stored_a, stored_b;
-    auto bp = [&](int tx, int ty) {
-        const Code c(at(tx, ty));
-        return Point{tx + c.xp(), ty + c.yp()};
+    auto inside = [&](Point p) {
+        return Point{std::min(std::max(p.x, 0.0), double(tiles_x)), std::min(std::max(p.y, 0.0), double(tiles_y))};
     };
-    auto add_stored = [&](Point a, long long ta, Point b, long long tb) {
-        stored.emplace_back(a, b);
+    auto tile_of = [&](Point p) {
+        const int tx = std::min(int(p.x), tiles_x - 1), ty = std::min(int(p.y), tiles_y - 1);
+        return static_cast<long long>(ty) * tiles_x + tx;
+    };
+    for (const auto& [a, b] : graph.edges) {
+        const Point pa = inside(graph.nodes[std::size_t(a)]), pb = inside(graph.nodes[std::size_t(b)]);
+        const long long ta = tile_of(pa);
+        stored.emplace_back(pa, pb);
         stored_a.push_back(ta);
-        stored_b.push_back(tb);
-    };
-    for (int ty = 0; ty < tiles_y; ++ty)
-        for (int tx = 0; tx < tiles_x; ++tx) {
-            const bool ab = h_cut(tx, ty), bc = v_cut(tx + 1, ty), cd = h_cut(tx, ty + 1), da = v_cut(tx, ty);
-            const int n = ab + bc + cd + da;
-            if (!n) continue;
-            ++report.tiles_used;
-            if (n >= 3) ++report.junctions;
-            const Point p = bp(tx, ty);
-            const long long t = static_cast<long long>(ty) * tiles_x + tx;
-            // Segments to the right and below, and the exits at the grid edge.
-            if (bc) {
-                if (tx + 1 < tiles_x) add_stored(p, t, bp(tx + 1, ty), t + 1);
-                else add_stored(p, t, {double(tx + 1), p.y}, t);
-            }
-            if (cd) {
-                if (ty + 1 < tiles_y) add_stored(p, t, bp(tx, ty + 1), t + tiles_x);
-                else add_stored(p, t, {p.x, double(ty + 1)}, t);
-            }
-            if (ab && ty == 0) add_stored(p, t, {p.x, 0.0}, t);
-            if (da && tx == 0) add_stored(p, t, {0.0, p.y}, t);
-        }
+        // An exit's end lies on the grid's edge, in no tile of its own: index it by its point's.
+        stored_b.push_back(pb.x == 0 || pb.y == 0 || pb.x == tiles_x || pb.y == tiles_y ? ta : tile_of(pb));
+    }
 
     std::vector<std::pair<Point, Point>> input;
     std::vector<long long> input_tile;
@@ -487,12 +482,9 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
             ++report.merged_pieces;
             continue;
         }
-        ++report.cut_edges;
         codes[key / 2] &= static_cast<std::uint8_t>(key % 2 ? ~Code::kHIntact : ~Code::kVIntact);
     }
     auto at = [&](int x, int y) -> std::uint8_t& { return codes[std::size_t(y) * width + x]; };
-    auto h_cut = [&](int x, int y) { return !(at(x, y) & Code::kHIntact); };
-    auto v_cut = [&](int x, int y) { return !(at(x, y) & Code::kVIntact); };
 
     join_bulges(walker.pieces, codes);
 
@@ -511,7 +503,7 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
         group.clear();
         while (k < order.size() && walker.pieces[order[k]].tile == tile) group.push_back(order[k++]);
         const int tx = int(tile % tiles_x), ty = int(tile / tiles_x);
-        if (!(h_cut(tx, ty) || v_cut(tx + 1, ty) || h_cut(tx, ty + 1) || v_cut(tx, ty))) continue;
+        if (!tile_has_cut(CodeGrid(codes.data(), width, height), tx, ty)) continue;
         int i, j;
         const bool free = choose_point(tx, ty, tiles_x, tiles_y, group, walker.pieces, walker.points, options, i, j);
         at(tx, ty) = static_cast<std::uint8_t>((at(tx, ty) & 0xC0) | (i << 3) | j);

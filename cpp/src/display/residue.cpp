@@ -10,10 +10,11 @@ namespace bixels {
 
 BoundaryTiles::BoundaryTiles(const Image& img, int tx0, int tx1, int ty0, int ty1) : ty0_(ty0) {
     offsets_.assign(std::size_t(std::max(ty1 - ty0, 0)) + 1, 0);
+    const CodeGrid codes = img.code_grid();
     for (int ty = ty0; ty < ty1; ++ty) {
         const std::size_t before = columns_.size();
         for (int tx = tx0; tx < tx1; ++tx)
-            if (tile_has_cut(img, tx, ty)) columns_.push_back(tx);
+            if (tile_has_cut(codes, tx, ty)) columns_.push_back(tx);
         offsets_[ty - ty0 + 1] = columns_.size();
         longest_ = std::max(longest_, int(columns_.size() - before));
     }
@@ -73,7 +74,7 @@ TileLayout::TileLayout(const TileGeometry& g) : g_(g) {
         ++lines;
         if (side == kBC || side == kDA) bounds[n_bounds++] = cy;
     }
-    if (g.cut_count == 1 && (g.cut_sides & ((1u << kBC) | (1u << kDA)))) {
+    if (is_dangling_end(g.cut_count) && (g.cut_sides & ((1u << kBC) | (1u << kDA)))) {
         la[lines] = g.bpx;
         lb[lines] = 0.0;
         ly0[lines] = 0.0;

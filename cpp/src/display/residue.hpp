@@ -14,11 +14,6 @@
 
 namespace bixels {
 
-inline bool tile_has_cut(const Image& img, int tx, int ty) {
-    return !img.h_intact(tx, ty) || !img.v_intact(tx + 1, ty) || !img.h_intact(tx, ty + 1) ||
-           !img.v_intact(tx, ty);
-}
-
 // The tiles with a cut side in the window [tx0, tx1) x [ty0, ty1) of the tile grid, row by
 // row: one scan of the codes, so that a render skips every other tile at no cost.
 class BoundaryTiles {

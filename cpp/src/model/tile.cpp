@@ -16,20 +16,13 @@ double cross_at(double b_along, double b_across, double n_along, double n_across
 
 }  // namespace
 
-TileGeometry tile_geometry(const Image& img, int tx, int ty) {
+TileGeometry tile_geometry(const CodeGrid& img, int tx, int ty) {
     TileGeometry g;
-    const bool cut[4] = {
-        !img.h_intact(tx, ty),      // AB
-        !img.v_intact(tx + 1, ty),  // BC
-        !img.h_intact(tx, ty + 1),  // CD
-        !img.v_intact(tx, ty),      // DA
-    };
-    for (int s = 0; s < 4; ++s)
-        if (cut[s]) {
-            g.cut_sides |= 1u << s;
-            ++g.cut_count;
-        }
+    g.cut_sides = tile_cut_sides(img, tx, ty);
     if (!g.cut_sides) return g;
+    g.cut_count = cut_side_count(g.cut_sides);
+    bool cut[4];
+    for (int s = 0; s < 4; ++s) cut[s] = g.cut_sides & (1u << s);
 
     const Code own = img.code(tx, ty);
     g.bpx = own.xp();
@@ -114,7 +107,7 @@ Region region_at(const TileGeometry& g, double dx, double dy) {
     if (g.cut_count == 0) return r;
     const double s = exit_parameter(g, dx, dy);
 
-    if (g.cut_count == 1) {
+    if (is_dangling_end(g.cut_count)) {
         // A dangling end: the joint line through the point, parallel to the cut side,
         // leaves the far half whole; the near half splits at the segment.
         int side = 0;

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bixels/boundary_graph.hpp"
+#include "bixels/boundary_stats.hpp"
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
 #include "bixels/parallel.hpp"
@@ -155,23 +156,16 @@ PointGraph kept_boundary_graph(const Image& src, const SourceRegions& regions, c
         if (r >= 0) ++shown[std::size_t(r)];
     for (long long s : shown) report.vanished_regions += s == 0;
 
-    std::vector<int> degree(g.nodes.size(), 0);
     std::vector<std::pair<int, int>> sides(g.edges.size());  // the regions each edge separates
     for (std::size_t e = 0; e < g.edges.size(); ++e) {
         const auto [a, b] = g.edges[e];
         int x0, y0, x1, y1;
         separated_samples(g.nodes[std::size_t(a)], g.nodes[std::size_t(b)], x0, y0, x1, y1);
         sides[e] = {regions.of_sample(x0, y0), regions.of_sample(x1, y1)};
-        ++degree[std::size_t(a)];
-        ++degree[std::size_t(b)];
     }
-    const int w = src.width(), h = src.height();
-    for (std::size_t v = 0; v < g.nodes.size(); ++v) {
-        const Point p = g.nodes[v];
-        if (p.x < 0 || p.y < 0 || p.x > w - 1 || p.y > h - 1) continue;  // an exit, not a tile's point
-        ++report.source_points;
-        report.source_junctions += degree[v] >= 3;
-    }
+    const BoundaryStats source = boundary_stats(g, src.code_grid());
+    report.source_points = source.points;
+    report.source_junctions = source.junctions;
 
     std::vector<int> merged_into(static_cast<std::size_t>(R));
     for (int r = 0; r < R; ++r) merged_into[std::size_t(r)] = r;
