@@ -180,8 +180,8 @@ bool BixelInput::produce(const Image& img, int y0, int y1, void* data) {
         if (!raw_) {
             // A strip at a time, so that the renderer's working memory stays bounded.
             for (int y = y0; y < y1; y += strip_rows())
-                render(img, render_, RenderRoi{0, y, W, std::min(y1, y + strip_rows())},
-                       static_cast<float*>(data) + std::size_t(y - y0) * std::size_t(W) * std::size_t(C));
+                render(static_cast<float*>(data) + std::size_t(y - y0) * std::size_t(W) * std::size_t(C), img,
+                       render_, RenderRoi{0, y, W, std::min(y1, y + strip_rows())});
             return true;
         }
         // Raw: C floats and one uint32 code per pixel, as the spec's channel formats say.

@@ -51,7 +51,7 @@ py::array_t<float> render_image(const Image& img, double scale, int supersample,
     float* o = out.mutable_data();
     {
         py::gil_scoped_release release;
-        render(img, opt, roi, o);
+        render(o, img, opt, roi);
     }
     return out;
 }
@@ -104,7 +104,7 @@ py::tuple make_image(const Image& pixels, const std::string& method, double tol,
     MakeReport report;
     {
         py::gil_scoped_release release;
-        report = make(out, pixels, opt);
+        make(out, pixels, opt, &report);
     }
     return py::make_tuple(std::move(out), std::move(report));
 }

@@ -60,7 +60,7 @@ py::array_t<float> warp_pixels(const Image& img, const py::object& transform, do
     {
         // A callable map takes the GIL back for each batch, on this thread.
         py::gil_scoped_release release;
-        warp(img, *t.inverse, opt, RenderRoi{0, 0, width, height}, o);
+        warp(o, img, *t.inverse, opt, RenderRoi{0, 0, width, height});
     }
     return out;
 }

@@ -50,7 +50,7 @@ TEST(Render, RoiWritesTheCropOfTheWholeRender) {
     const std::vector<float> whole = render(img, opt);
     const RenderRoi roi{3, 2, 17, 11};
     std::vector<float> part(std::size_t(roi.width()) * roi.height() * 2);
-    render(img, opt, roi, part.data());
+    render(part.data(), img, opt, roi);
     for (int y = roi.y0; y < roi.y1; ++y)
         for (int x = roi.x0; x < roi.x1; ++x)
             for (int c = 0; c < 2; ++c)
@@ -68,7 +68,7 @@ TEST(Render, RejectsBadOptions) {
     EXPECT_THROW(render(img, opt), Error);
     opt.supersample = 4;
     std::vector<float> out(4);
-    EXPECT_THROW(render(img, opt, RenderRoi{0, 0, 9, 1}, out.data()), Error);
+    EXPECT_THROW(render(out.data(), img, opt, RenderRoi{0, 0, 9, 1}), Error);
     EXPECT_THROW(render_strips(img, opt, 0, [](int, int, const float*) {}), Error);
 }
 

@@ -84,5 +84,5 @@ TEST(Warp, NonFiniteSourcePointsAndBadOptionsThrow) {
     opt.background = {1.0f, 2.0f};
     EXPECT_THROW(warp(img, AffineMap::identity(), opt), Error);
     opt = options_for(img, 1.0);
-    EXPECT_THROW(warp(img, AffineMap::identity(), opt, RenderRoi{0, 0, 7, 6}, nullptr), Error);
+    EXPECT_THROW(warp(nullptr, img, AffineMap::identity(), opt, RenderRoi{0, 0, 7, 6}), Error);
 }

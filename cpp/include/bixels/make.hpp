@@ -68,7 +68,7 @@ std::string method_name(MakeMethod method);
 
 // Write-into form: dst becomes the bixel image (pixels' codes and channel names, solved
 // samples). `pixels` holds P as samples and the boundaries as codes.
-MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt = {});
+void make(Image& dst, const Image& pixels, const MakeOptions& opt = {}, MakeReport* report = nullptr);
 
 // Result-returning form.
 Image make(const Image& pixels, const MakeOptions& opt = {}, MakeReport* report = nullptr);

@@ -56,7 +56,7 @@ void check_render_roi(const Image& img, double scale, const RenderRoi& roi);
 
 // Write-into form: renders `roi` (inside the output size) into out, row-major
 // (roi.height, roi.width, channels).
-void render(const Image& img, const RenderOptions& opt, const RenderRoi& roi, float* out);
+void render(float* out, const Image& img, const RenderOptions& opt, const RenderRoi& roi);
 
 // Result-returning form: the whole output, (height, width, channels).
 std::vector<float> render(const Image& img, const RenderOptions& opt);

@@ -65,7 +65,7 @@ struct ResizeReport {
 // coordinates to source ones; `forward` (may be null) the other way. Maps that are not
 // thread_safe() are called from this thread only, in large batches. Throws bixels::Error
 // for a source under 2 x 2 or bad options.
-void warp_bixels(const Image& src, const CoordinateMap& inverse, const CoordinateMap* forward, Image& dst,
+void warp_bixels(Image& dst, const Image& src, const CoordinateMap& inverse, const CoordinateMap* forward,
                  const ResampleOptions& options = {}, ResizeReport* report = nullptr);
 
 // Result-returning form: a width x height image.

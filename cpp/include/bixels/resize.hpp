@@ -17,7 +17,7 @@ void resize_size(const Image& src, double scale_x, double scale_y, int& width, i
 
 // Write-into form: resizes src to dst's size (at least 2 x 2); the scale on each axis is
 // dst size / src size.
-void resize(const Image& src, Image& dst, const ResampleOptions& options = {}, ResizeReport* report = nullptr);
+void resize(Image& dst, const Image& src, const ResampleOptions& options = {}, ResizeReport* report = nullptr);
 
 // Result-returning forms: by scale factors, or to a width x height grid.
 Image resize(const Image& src, double scale_x, double scale_y, const ResampleOptions& options = {},

@@ -42,8 +42,8 @@ void warp_size(const WarpOptions& opt, int& width, int& height);
 // thread only, in batches of many rows of supersamples; others inside the worker threads.
 // Throws bixels::Error when the map gives a non-finite source point; whatever the map
 // throws passes through.
-void warp(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt,
-          const RenderRoi& roi, float* out);
+void warp(float* out, const Image& img, const CoordinateMap& inverse, const WarpOptions& opt,
+          const RenderRoi& roi);
 
 // Result-returning form: the whole output, (height, width, channels).
 std::vector<float> warp(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt);

@@ -322,7 +322,7 @@ void check_render_roi(const Image& img, double scale, const RenderRoi& roi) {
     check_roi_inside(roi, width, height, "render");
 }
 
-void render(const Image& img, const RenderOptions& opt, const RenderRoi& roi, float* out) {
+void render(float* out, const Image& img, const RenderOptions& opt, const RenderRoi& roi) {
     check_render_options(opt);
     check_render_roi(img, opt.scale, roi);
     const Renderer r(img, opt, roi);
@@ -337,7 +337,7 @@ std::vector<float> render(const Image& img, const RenderOptions& opt) {
     int width, height;
     render_size(img, opt.scale, width, height);
     return whole_output(width, height, img.channels(), "render",
-                        [&](const RenderRoi& roi, float* data) { render(img, opt, roi, data); });
+                        [&](const RenderRoi& roi, float* data) { render(data, img, opt, roi); });
 }
 
 void render_strips(const Image& img, const RenderOptions& opt, int strip_rows,
@@ -346,7 +346,7 @@ void render_strips(const Image& img, const RenderOptions& opt, int strip_rows,
     int width, height;
     render_size(img, opt.scale, width, height);
     output_in_strips(width, height, img.channels(), strip_rows, "render",
-                     [&](const RenderRoi& roi, float* data) { render(img, opt, roi, data); }, sink);
+                     [&](const RenderRoi& roi, float* data) { render(data, img, opt, roi); }, sink);
 }
 
 }  // namespace bixels

@@ -292,7 +292,7 @@ std::string method_name(MakeMethod method) {
     }
 }
 
-MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
+void make(Image& dst, const Image& pixels, const MakeOptions& opt, MakeReport* report_out) {
     check_options(pixels, opt);
     const auto t0 = std::chrono::steady_clock::now();
     MakeReport report;
@@ -351,13 +351,12 @@ MakeReport make(Image& dst, const Image& pixels, const MakeOptions& opt) {
     report.converged = report.final_residual <= opt.tolerance + rounding;
     report.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     dst = std::move(out);
-    return report;
+    if (report_out) *report_out = std::move(report);
 }
 
 Image make(const Image& pixels, const MakeOptions& opt, MakeReport* report) {
     Image out;
-    const MakeReport r = make(out, pixels, opt);
-    if (report) *report = r;
+    make(out, pixels, opt, report);
     return out;
 }
 

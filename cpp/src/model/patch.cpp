@@ -108,25 +108,21 @@ void three_corners(PatchBuilder& b, int missing) {
     b.add(k, k, 1.0);
     b.add(l1, l1, 1.0);
     b.add(l2, l2, 1.0);
-    int ox, oy;
-    // E1 = L2 + (p(L2, L2x_out) ? L2 - L2x_out : L1 - K)
-    b.add(missing, l2, 0.5);
-    if (b.out_path(l2, true, ox, oy)) {
-        b.add(missing, l2, 0.5);
-        b.add_poly(ox, oy, -0.5, kCornerBasis[missing]);
-    } else {
-        b.add(missing, l1, 0.5);
-        b.add(missing, k, -0.5);
-    }
-    // E2 = L1 + (p(L1, L1y_out) ? L1 - L1y_out : L2 - K)
-    b.add(missing, l1, 0.5);
-    if (b.out_path(l1, false, ox, oy)) {
-        b.add(missing, l1, 0.5);
-        b.add_poly(ox, oy, -0.5, kCornerBasis[missing]);
-    } else {
-        b.add(missing, l2, 0.5);
-        b.add(missing, k, -0.5);
-    }
+    // Half of one estimate of the missing corner, through the neighbour l:
+    // l + (p(l, l_out) ? l - l_out : other - K).
+    const auto half_estimate = [&](int l, int other, bool x_axis) {
+        int ox, oy;
+        b.add(missing, l, 0.5);
+        if (b.out_path(l, x_axis, ox, oy)) {
+            b.add(missing, l, 0.5);
+            b.add_poly(ox, oy, -0.5, kCornerBasis[missing]);
+        } else {
+            b.add(missing, other, 0.5);
+            b.add(missing, k, -0.5);
+        }
+    };
+    half_estimate(l2, l1, true);   // E1 = L2 + (p(L2, L2x_out) ? L2 - L2x_out : L1 - K)
+    half_estimate(l1, l2, false);  // E2 = L1 + (p(L1, L1y_out) ? L1 - L1y_out : L2 - K)
 }
 
 // Eq. 8-9: near half of a dangling end, the part holding corner k of the cut side:

@@ -363,7 +363,7 @@ Image resample_image(const Image& src, const CoordinateMap& inverse, const Coord
 
 }  // namespace
 
-void warp_bixels(const Image& src, const CoordinateMap& inverse, const CoordinateMap* forward, Image& dst,
+void warp_bixels(Image& dst, const Image& src, const CoordinateMap& inverse, const CoordinateMap* forward,
                  const ResampleOptions& options, ResizeReport* report) {
     dst = resample_image(src, inverse, forward, dst.width(), dst.height(), options, report);
 }

@@ -32,7 +32,7 @@ void resize_size(const Image& src, double scale_x, double scale_y, int& width, i
     height = h;
 }
 
-void resize(const Image& src, Image& dst, const ResampleOptions& options, ResizeReport* report) {
+void resize(Image& dst, const Image& src, const ResampleOptions& options, ResizeReport* report) {
     dst = resize_to(src, dst.width(), dst.height(), options, report);
 }
 

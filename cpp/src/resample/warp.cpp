@@ -364,8 +364,8 @@ void warp_size(const WarpOptions& opt, int& width, int& height) {
     height = scaled_size(opt.height, opt.display.scale, "warp");
 }
 
-void warp(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt,
-          const RenderRoi& roi, float* out) {
+void warp(float* out, const Image& img, const CoordinateMap& inverse, const WarpOptions& opt,
+          const RenderRoi& roi) {
     check_options(img, opt);
     int width, height;
     warp_size(opt, width, height);
@@ -404,7 +404,7 @@ std::vector<float> warp(const Image& img, const CoordinateMap& inverse, const Wa
     int width, height;
     warp_size(opt, width, height);
     return whole_output(width, height, img.channels(), "warp",
-                        [&](const RenderRoi& roi, float* data) { warp(img, inverse, opt, roi, data); });
+                        [&](const RenderRoi& roi, float* data) { warp(data, img, inverse, opt, roi); });
 }
 
 void warp_strips(const Image& img, const CoordinateMap& inverse, const WarpOptions& opt,
@@ -414,7 +414,7 @@ void warp_strips(const Image& img, const CoordinateMap& inverse, const WarpOptio
     int width, height;
     warp_size(opt, width, height);
     output_in_strips(width, height, img.channels(), strip_rows, "warp",
-                     [&](const RenderRoi& roi, float* data) { warp(img, inverse, opt, roi, data); }, sink);
+                     [&](const RenderRoi& roi, float* data) { warp(data, img, inverse, opt, roi); }, sink);
 }
 
 }  // namespace bixels
