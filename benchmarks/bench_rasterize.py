@@ -24,7 +24,7 @@ def resized_boundaries(img: bixels.BixelImage, scale: float) -> list[np.ndarray]
 
 
 def rasterize_polylines(lines, width: int, height: int, threads: int):
-    return bixels._core.rasterize_polylines(lines, width, height, threads=threads)
+    return bixels.rasterize(lines, width, height, threads=threads)
 
 
 def row(name: str, count: int, fn, repeats: int) -> None:

@@ -106,13 +106,13 @@ def stub_defaults() -> dict[str, dict]:
             bodies = [(f"{node.name}.{f.name}", f) for f in node.body if isinstance(f, ast.FunctionDef)]
         for name, f in bodies:
             positional = f.args.args[len(f.args.args) - len(f.args.defaults):]
-            out[name] = {a.arg: ast.literal_eval(d) for a, d in zip(positional, f.args.defaults)
-                         if isinstance(d, ast.Constant)}
+            pairs = [*zip(positional, f.args.defaults), *zip(f.args.kwonlyargs, f.args.kw_defaults)]
+            out[name] = {a.arg: ast.literal_eval(d) for a, d in pairs if isinstance(d, ast.Constant)}
     return out
 
 
 CHECKED = {  # callable: the DEFAULTS table its display or make options come from
-    "render": "render", "render_strips": "render", "warp": "render", "make_bixels": "make",
+    "render": "render", "render_strips": "render", "warp": "render", "make": "make",
 }
 
 

@@ -180,7 +180,7 @@ def test_bad_arguments_raise_clear_errors(kwargs, message):
 def test_bad_inputs_raise_clear_errors():
     p = np.zeros((4, 5), np.float32)
     codes = np.full((4, 5), 0xC0, np.uint8)
-    with pytest.raises(bixels.BixelsError, match="at most one of codes, boundaries or labels, got codes, labels"):
+    with pytest.raises(bixels.BixelsError, match="at most one of codes, boundaries, labels or mask, got codes, labels"):
         bixels.make(p, codes, labels=np.zeros((4, 5), int))
     with pytest.raises(bixels.BixelsError, match=r"labels must have shape \(H \* f, W \* f\)"):
         bixels.make(p, labels=np.zeros((5, 5), int))
@@ -198,3 +198,27 @@ def test_a_diverging_paper_iteration_returns_its_best_iterate():
                               max_iter=40, return_report=True)
     assert not report.converged
     assert report.final_residual <= min(report.residuals) * (1 + 1e-3) + 1e-6
+
+
+def test_boundaries_labels_and_mask_are_rasterised_as_their_own_functions_do():
+    rng = np.random.default_rng(5)
+    pixels = rng.uniform(0, 1, (12, 14, 2))
+    yy, xx = np.mgrid[0:24, 0:28]
+    mask = ((xx - 13.3) ** 2 + (yy - 11.6) ** 2 < 60).astype(float)
+    labels = (xx > 9).astype(np.int32) + 2 * (yy > 15)
+    line = [np.array([[-1.0, 2.3], [15.0, 9.1]])]
+    for given, raster in ((dict(mask=mask), bixels.codes_from_mask(mask, 2)),
+                          (dict(labels=labels), bixels.codes_from_labels(labels, 2)),
+                          (dict(boundaries=line), bixels.rasterize(line, 14, 12))):
+        img, report = bixels.make(pixels, **given, return_report=True)
+        np.testing.assert_array_equal(img.codes, raster.codes)
+        assert report.raster.as_dict() == raster.report.as_dict()
+        np.testing.assert_array_equal(img.samples, bixels.make(pixels, raster.codes).samples)
+    _, report = bixels.make(pixels, return_report=True)
+    assert report.raster is None and report.as_dict()["raster"] is None
+
+
+def test_a_map_of_the_wrong_size_is_refused_with_both_shapes():
+    with pytest.raises(bixels.BixelsError, match=r"mask must have shape \(H \* f, W \* f\) for the pixels' "
+                                                 r"\(12, 14\) and an integer f >= 1, got \(25, 28\)"):
+        bixels.make(np.zeros((12, 14)), mask=np.zeros((25, 28)))

@@ -135,7 +135,10 @@ def test_small_closed_loops(loop, seed):
     img_other = bixels.BixelImage(other, codes)
     v = {p: float(samples[p[1], p[0], 0]) for p in loop}
     checked = 0
-    for x, y in rng.uniform(1.0, 6.0, (600, 2)):
+    # Random points, and the loop's own samples (a loop's region may be too thin for any
+    # random point to fall in, but always holds its samples).
+    points = np.vstack([rng.uniform(1.0, 6.0, (600, 2)), np.array(sorted(loop), float)])
+    for x, y in points:
         if not region_samples(img, x, y) <= loop:
             continue
         checked += 1

@@ -36,10 +36,10 @@ def assert_same(a, b):
 @pytest.mark.parametrize("seed", [1, 2, 3])
 def test_threads_do_not_change_polylines_rasterised(seed):
     lines = many_shapes(160, seed)
-    one = _core.rasterize_polylines(lines, 160, 150, threads=1)
+    one = _core.rasterize(lines, 160, 150, threads=1)
     assert one.report.tiles_used > 1000
     for threads in (2, 3, 0):
-        assert_same(_core.rasterize_polylines(lines, 160, 150, threads=threads), one)
+        assert_same(_core.rasterize(lines, 160, 150, threads=threads), one)
 
 
 @pytest.mark.parametrize("scale", [2.0, 0.5])
@@ -47,7 +47,7 @@ def test_threads_do_not_change_resized_scene_boundaries(scale):
     scene = scenes.scene("shapes")
     lines = [(b + 0.5) * scale - 0.5 for b in scenes.boundaries(scene)]
     w, h = round(scene.width * scale), round(scene.height * scale)
-    assert_same(_core.rasterize_polylines(lines, w, h, threads=2), _core.rasterize_polylines(lines, w, h, threads=1))
+    assert_same(_core.rasterize(lines, w, h, threads=2), _core.rasterize(lines, w, h, threads=1))
 
 
 def test_threads_do_not_change_label_codes():
@@ -58,4 +58,4 @@ def test_threads_do_not_change_label_codes():
 
 def test_negative_threads_are_refused():
     with pytest.raises(bixels.BixelsError, match="threads"):
-        _core.rasterize_polylines([np.array([[0.0, 0.5], [3.0, 0.5]])], 4, 4, threads=-1)
+        _core.rasterize([np.array([[0.0, 0.5], [3.0, 0.5]])], 4, 4, threads=-1)

@@ -10,12 +10,11 @@ from .codes import decode_codes, encode_codes
 from ._core import COMPRESSIONS, read, read_info, write
 from .pixels import read_pixels, write_pixels
 from .plugin import plugin_path
-from ._core import MakeReport, render, render_strips
-from ._core import RasterReport, Rasterized, boundaries, codes_from_labels, codes_from_mask
+from ._core import MakeReport, make, render, render_strips
+from ._core import RasterReport, Rasterized, boundaries, codes_from_labels, codes_from_mask, rasterize
 from ._core import ResizeReport, resize
-from .boundary_io import boundaries_to_svg, rasterize
+from .boundary_io import boundaries_to_svg
 from .overlay import overlay
-from .making import make
 from . import transforms
 from ._core import warp, warp_bixels
 

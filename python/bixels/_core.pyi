@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make_bixels', 'mask_contours', 'rasterize_polylines', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -117,59 +117,6 @@ class BixelImage:
         """
         Number of sample columns W.
         """
-class MakeReport:
-    """
-    What bixels.make's solver did.
-    """
-    def __repr__(self) -> str:
-        ...
-    def as_dict(self) -> dict:
-        """
-        The report's fields as a dict.
-        """
-    @property
-    def converged(self) -> bool:
-        """
-        True when the returned samples show the pixels to tol (or to float32 rounding). Not always possible under the model "area": a sample no supersample sees (unseen_samples) leaves the display singular, regions small next to the supersample spacing leave it near singular; the solve then stops once 60 iterations have not halved the residual (with max_iter None).
-        """
-    @property
-    def final_residual(self) -> float:
-        """
-        The residual of the returned float32 samples, relative to the value range; float32 rounding can leave it above tol when the range is small next to the values.
-        """
-    @property
-    def iterations(self) -> int:
-        ...
-    @property
-    def method(self) -> str:
-        """
-        "gmres", "cg" or "paper".
-        """
-    @property
-    def operator_applications(self) -> int:
-        """
-        Products with the display operator or its transpose in the solve.
-        """
-    @property
-    def residuals(self) -> list[float]:
-        """
-        max |render(S, 1) - P| over the value range of P: at S = P, then after each iteration.
-        """
-    @property
-    def seconds(self) -> float:
-        """
-        Time to assemble the operator and solve.
-        """
-    @property
-    def unknowns(self) -> int:
-        """
-        Samples solved for, per channel: every sample under the model "area", those whose display reads a boundary under "paper".
-        """
-    @property
-    def unseen_samples(self) -> int:
-        """
-        Under the model "area": samples no pixel's display weighs (their region a sliver no supersample falls in), kept at their pixel values.
-        """
 class RasterReport:
     """
     What rasterising boundaries did: tiles_used (tiles holding a boundary point), junctions
@@ -228,6 +175,64 @@ class Rasterized:
     @property
     def width(self) -> int:
         ...
+class MakeReport:
+    """
+    What bixels.make's solver did.
+    """
+    def __repr__(self) -> str:
+        ...
+    def as_dict(self) -> dict:
+        """
+        The report's fields as a dict.
+        """
+    @property
+    def converged(self) -> bool:
+        """
+        True when the returned samples show the pixels to tol (or to float32 rounding). Not always possible under the model "area": a sample no supersample sees (unseen_samples) leaves the display singular, regions small next to the supersample spacing leave it near singular; the solve then stops once 60 iterations have not halved the residual (with max_iter None).
+        """
+    @property
+    def final_residual(self) -> float:
+        """
+        The residual of the returned float32 samples, relative to the value range; float32 rounding can leave it above tol when the range is small next to the values.
+        """
+    @property
+    def iterations(self) -> int:
+        ...
+    @property
+    def method(self) -> str:
+        """
+        "gmres", "cg" or "paper".
+        """
+    @property
+    def operator_applications(self) -> int:
+        """
+        Products with the display operator or its transpose in the solve.
+        """
+    @property
+    def raster(self) -> RasterReport | None:
+        """
+        The RasterReport of the boundaries, labels or mask make rasterised; None when given codes.
+        """
+    @property
+    def residuals(self) -> list[float]:
+        """
+        max |render(S, 1) - P| over the value range of P: at S = P, then after each iteration.
+        """
+    @property
+    def seconds(self) -> float:
+        """
+        Time to assemble the operator and solve.
+        """
+    @property
+    def unknowns(self) -> int:
+        """
+        Samples solved for, per channel: every sample under the model "area", those whose display reads a boundary under "paper".
+        """
+    @property
+    def unseen_samples(self) -> int:
+        """
+        Under the model "area": samples no pixel's display weighs (their region a sliver no supersample falls in), kept at their pixel values.
+        """
 class ResizeReport:
     """
     What resizing or warping a bixel image did. raster: the RasterReport of rasterising the
@@ -248,7 +253,7 @@ class ResizeReport:
         ...
     def as_dict(self) -> dict:
         """
-        The report's fields as a dict (raster as a dict too).
+        The report's fields as a dict.
         """
     @property
     def averaged_samples(self) -> int:
@@ -303,21 +308,50 @@ def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.Suppo
     found by marching squares with linear interpolation, rasterised as vector boundaries.
     Returns Rasterized for the W x H samples.
     """
-def make_bixels(pixels: BixelImage, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'area', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> tuple:
+def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any = None, labels: typing.Any = None, mask: typing.Any = None, return_report: bool = False, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'area', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> typing.Any:
     """
-    The solver behind bixels.make: pixels is a BixelImage holding the pixels P as samples and
-    the boundaries as codes. Returns (BixelImage, MakeReport); the image carries the model.
+    The bixel image whose display at scale 1 reproduces pixels: D(S) = P, with D the display
+    (render at scale 1) under the model and filter that formed the pixels, for the given
+    boundaries, so that render(make(P, ...)) (with the same filter) returns P to the solver's
+    tolerance, where that is possible (see MakeReport.converged).
+    
+    pixels: (H, W) or (H, W, C) real numbers. Boundaries, at most one of (none: no boundaries):
+    codes, uint8 (H, W) code bytes; boundaries, an SVG file, a list of (N, 2) polylines in
+    sample coordinates (both through rasterize) or a Rasterized; labels, an integer label map of
+    shape (H * f, W * f) for an integer factor f (through codes_from_labels); mask, a soft mask
+    of that shape, with boundaries at its 0.5 level (through codes_from_mask).
+    
+    model: "area" (the pixels are the filter's average of the bixel image, as a renderer or
+    camera forms them; every sample is an unknown) or "paper" (the paper's display; only samples
+    whose display reads a boundary are unknowns), which the image carries. filter: the filter
+    that formed the pixels, "box" (area sampling) or "tent". method: "gmres" (restarted GMRES,
+    fewest operator applications), "cg" (conjugate gradients on the normal equations) or "paper"
+    (the paper's S <- S - step * (D(S) - P), step in (0, 2)). tol: stop once
+    max |D(S) - P| <= tol * (max P - min P). max_iter: None for the method's default.
+    supersample, threads: as in render. progress: called as progress(iteration, residual)
+    after each iteration.
+    
+    Returns a BixelImage, or (BixelImage, MakeReport) with return_report=True.
     """
 def mask_contours(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5) -> list:
     """
     The mask's level iso-contours as (N, 2) arrays in sample coordinates (what codes_from_mask rasterises).
     """
-def rasterize_polylines(boundaries: collections.abc.Iterable, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> Rasterized:
+def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, *, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> Rasterized:
     """
-    Codes for a width x height image from polylines: a list of (N, 2) arrays of (x, y) sample
-    coordinates; a polyline whose last point repeats its first is a closed loop. Vertices turning
-    by more than corner_angle (radians) are corners, kept as boundary points. threads: 0 for all
-    cores; the result is the same for any number. Returns Rasterized.
+    Codes for a width x height image from vector boundaries, following the spec's rules: one
+    boundary point per tile, segments between 4-adjacent tiles, and every sample edge the
+    boundaries separate cut and no other. An open polyline separates every edge it crosses; a
+    closed loop the edges whose two samples lie on different sides of it, so a loop enclosing
+    no sample is dropped. Crossings sharing one edge merge into its segment.
+    (cpp/include/bixels/rasterize.hpp has the full rules, with how points are placed.)
+    
+    boundaries: an SVG file (read as read_svg reads it; scale overrides fitting its canvas to
+    the image) or a list of (N, 2) arrays of (x, y) sample coordinates, closed where the last
+    point repeats the first. corner_angle: vertices turning by more than this (radians) are
+    kept as boundary points. threads: 0 for all cores; the result is the same for any number.
+    
+    Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
     """
 def read(path: os.PathLike | str | bytes) -> BixelImage:
     """

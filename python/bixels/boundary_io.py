@@ -1,4 +1,4 @@
-"""Boundaries in and out: vector drawings and polylines to codes, codes back to polylines."""
+"""Boundaries out: an image's boundary graph (or polylines) as SVG. (In: bixels.rasterize.)"""
 
 from __future__ import annotations
 
@@ -8,35 +8,9 @@ from typing import Sequence, Union
 import numpy as np
 
 from . import _core
-from .svg import read_svg, write_svg
+from .svg import write_svg
 
 Polylines = Sequence[np.ndarray]
-
-
-def rasterize(boundaries: Union[str, os.PathLike, Polylines], width: int, height: int, *,
-              scale: float | None = None, corner_angle: float | None = None) -> _core.Rasterized:
-    """Codes for a width x height image from vector boundaries, following the spec's rules:
-    one boundary point per tile, segments between 4-adjacent tiles, and every sample edge
-    the boundaries separate cut and no other. An open polyline separates every edge it
-    crosses; a closed loop the edges whose two samples lie on different sides of it, so a
-    loop enclosing no sample is dropped. Crossings sharing one edge merge into its segment.
-    (cpp/include/bixels/rasterize.hpp has the full rules, with how points are placed.)
-
-    boundaries: an SVG file (see bixels.svg for its coordinate convention; scale overrides
-    fitting its canvas to the image) or a list of (N, 2) arrays of (x, y) sample coordinates,
-    closed where the last point repeats the first.
-    corner_angle: vertices turning by more than this (radians, default 30 degrees) are kept
-    as boundary points.
-
-    Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport)."""
-    if isinstance(boundaries, (str, os.PathLike)):
-        polylines = read_svg(boundaries, width, height, scale)
-    elif scale is not None:
-        raise _core.BixelsError("scale applies to SVG files only; scale polylines yourself")
-    else:
-        polylines = boundaries
-    extra = {} if corner_angle is None else {"corner_angle": corner_angle}
-    return _core.rasterize_polylines(polylines, width, height, **extra)
 
 
 def boundaries_to_svg(img_or_polylines: Union[_core.BixelImage, Polylines], path: Union[str, os.PathLike],

@@ -8,6 +8,7 @@ problem and exit with status 1; ``--debug`` shows the traceback instead.
 from __future__ import annotations
 
 import argparse
+import inspect
 import sys
 from pathlib import Path
 from typing import Callable, Optional, Sequence
@@ -36,6 +37,15 @@ def display_arguments(p: argparse.ArgumentParser, supersample_help: str) -> None
     p.add_argument("--model", choices=MODELS, default=None,
                    help="area (the bixel image averaged over each pixel) or paper (the paper's "
                         "display) (default: the file's bixel:model)")
+
+
+def work_and_output_arguments(p: argparse.ArgumentParser, outputs: str, pixels: bool) -> None:
+    """--depth (for pixel outputs), --threads and -o of render, resize and warp."""
+    if pixels:
+        p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
+                       help="stored pixel type (default: the format's usual one)")
+    p.add_argument("--threads", type=int, default=RENDER_DEFAULTS["threads"], help="0: all cores")
+    p.add_argument("-o", "--output", required=True, metavar=outputs)
 
 
 class Progress:
@@ -106,37 +116,28 @@ def print_raster_report(args: argparse.Namespace, report) -> None:
 
 
 def cmd_make(args: argparse.Namespace) -> None:
+    """Make bixels from pixels and boundaries.
+
+    Makes bixels whose display reproduces the pixels, with the given boundaries
+    (spec section 7; none given: no boundaries), and prints the rasteriser's
+    report and the final residual.
+    """
     pixels = bixels.read_pixels(args.pixels)
     height, width = pixels.shape[:2]
-    if args.boundaries:
-        raster = bixels.rasterize(args.boundaries, width, height)
-        print_raster_report(args, raster.report)
-        codes = raster.codes
-    elif args.labels:
-        labels = labels_from_image(args.labels)
-        factor = labels.shape[1] // width
-        if factor < 1 or labels.shape != (height * factor, width * factor):
-            raise bixels.BixelsError(
-                f"label image '{args.labels}' is {labels.shape[1]}x{labels.shape[0]}; it must be "
-                f"the pixels' {width}x{height} times a whole number")
-        raster = bixels.codes_from_labels(labels, factor)
-        print_raster_report(args, raster.report)
-        codes = raster.codes
-    elif args.mask:
-        raster = bixels.codes_from_mask(mask_from_image(args.mask))
-        print_raster_report(args, raster.report)
-        codes = raster.codes
-    else:  # no boundaries: bixels whose display is the pixels
-        codes = None
+    given = dict(boundaries=args.boundaries,
+                 labels=labels_from_image(args.labels) if args.labels else None,
+                 mask=mask_from_image(args.mask) if args.mask else None)
     bar = Progress(args.quiet, args.max_iter, "make", "iter")
     try:
         img, report = bixels.make(
-            pixels, codes, method=args.solver, tol=args.tol, max_iter=args.max_iter,
+            pixels, **given, method=args.solver, tol=args.tol, max_iter=args.max_iter,
             filter=args.filter, model=args.model, supersample=args.supersample,
             progress=lambda i, r: bar.update(residual=f"{r:.2e}"),
             return_report=True)
     finally:
         bar.close()
+    if report.raster is not None:
+        print_raster_report(args, report.raster)
     bixels.write(args.output, img, half=args.half)
     say(args, f"solver {report.method}: final residual {report.final_residual:.3g} after "
               f"{report.iterations} iterations, {report.operator_applications} operator "
@@ -152,6 +153,11 @@ def render_options(args: argparse.Namespace) -> dict:
 
 
 def cmd_render(args: argparse.Namespace) -> None:
+    """Display bixels as anti-aliased pixels at any scale.
+
+    Renders the bixel image enlarged (or reduced) by --scale, anti-aliased (spec
+    section 6). Outputs over {strip_megapixels} megapixels are written strip by strip (TIFF).
+    """
     img = bixels.read(args.input)
     out_w, out_h = bixels._core.render_size(img, args.scale)
     suffix = Path(args.output).suffix.lower()
@@ -217,6 +223,13 @@ def size_type(text: str) -> tuple[int, int]:
 
 
 def cmd_resize(args: argparse.Namespace) -> None:
+    """Resize bixels into new bixels.
+
+    Resamples the bixel image onto a grid --scale times finer (or coarser), or of
+    --size samples: boundaries are carried over and rasterised again, samples
+    evaluated (enlarging) or averaged within their own region (reducing). Prints
+    what the new grid could not hold.
+    """
     img = bixels.read(args.input)
     out, report = bixels.resize(img, args.scale, size=args.size, threads=args.threads,
                                 return_report=True)
@@ -256,6 +269,13 @@ def matrix_type(text: str) -> list[float]:
 
 
 def cmd_warp(args: argparse.Namespace) -> None:
+    """Warp bixels: rotate, swirl, any affine map or field.
+
+    Moves the image by the transform and renders it enlarged by --scale,
+    anti-aliased; to a .bxl output it writes the warped bixels instead, with the
+    boundaries carried through the warp. Rotations and swirls turn about the
+    image's centre.
+    """
     img = bixels.read(args.input)
     transform = warp_transform(args, img)
     if Path(args.output).suffix.lower() == ".bxl":
@@ -276,6 +296,12 @@ def cmd_warp(args: argparse.Namespace) -> None:
 # --- info, boundaries, overlay, plugin-path --------------------------------------------
 
 def cmd_info(args: argparse.Namespace) -> None:
+    """Describe a bixel file.
+
+    Prints size, channels and sample types, and the boundary graph: points,
+    segments, junctions, dangling ends, closed loops and the share of tiles with
+    boundaries.
+    """
     header = bixels.read_info(args.input)
     img = bixels.read(args.input)
     s = img.boundary_stats()
@@ -296,22 +322,44 @@ def cmd_info(args: argparse.Namespace) -> None:
 
 
 def cmd_boundaries(args: argparse.Namespace) -> None:
+    """Export the boundary graph as SVG.
+
+    Writes the boundaries as SVG polylines in pixel units (pixel (i, j) covers
+    [i, i+1] x [j, j+1]); `bixels make -b` reads them back to the same codes.
+    """
     img = bixels.read(args.input)
     bixels.boundaries_to_svg(img, args.output)
     say(args, f"wrote {args.output} ({len(bixels.boundaries(img))} polylines)")
 
 
 def cmd_overlay(args: argparse.Namespace) -> None:
+    """The image with its boundaries drawn over it.
+
+    Writes the image enlarged by --scale with the boundary segments and points
+    drawn on it, as a PNG.
+    """
     img = bixels.read(args.input)
     bixels.overlay(img, args.output, scale=args.scale)
     say(args, f"wrote {args.output}")
 
 
 def cmd_plugin_path(args: argparse.Namespace) -> None:
+    """The folder holding the OpenImageIO plugin.
+
+    Prints the folder holding bixel.imageio.so, for OIIO_LIBRARY_PATH (OpenImageIO
+    2.x) or OPENIMAGEIO_PLUGIN_PATH (3.x).
+    """
     print(bixels.plugin_path())
 
 
 def cmd_demo(args: argparse.Namespace) -> None:
+    """The main job on the bundled example.
+
+    Builds the bundled example scene, makes bixels from its pixels and exact
+    boundaries, and writes the .bxl, an 8x comparison against bilinear and bicubic
+    enlargement and the truth, the overlay and the boundaries SVG; prints the
+    edge-band PSNR of each method.
+    """
     from .demo import run_demo
 
     run_demo(Path(args.output), quiet=args.quiet)
@@ -349,17 +397,21 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"bixels {bixels.__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    def command(name: str, run: Callable, help: str, description: str) -> argparse.ArgumentParser:
+    def command(name: str, run: Callable, reads_bixels: bool = True) -> argparse.ArgumentParser:
+        """A subcommand, described by its function's docstring (a summary line, then the
+        description); one that reads bixels takes the file first."""
+        summary, _, body = inspect.cleandoc(run.__doc__).partition("\n\n")
+        help = summary[0].lower() + summary[1:].rstrip(".")
+        description = body.format(strip_megapixels=STRIP_THRESHOLD // 1_000_000)
         p = sub.add_parser(name, parents=[common], help=help,
                            description=f"{description}\n\nexample:\n  {EXAMPLES[name]}",
                            formatter_class=argparse.RawDescriptionHelpFormatter)
         p.set_defaults(run=run)
+        if reads_bixels:
+            p.add_argument("input", metavar="IN.bxl")
         return p
 
-    p = command("make", cmd_make, "make bixels from pixels and boundaries",
-                "Makes bixels whose display reproduces the pixels, with the given boundaries\n"
-                "(spec section 7; none given: no boundaries), and prints the rasteriser's\n"
-                "report and the final residual.")
+    p = command("make", cmd_make, reads_bixels=False)
     p.add_argument("pixels", help="PNG, JPEG, TIFF or EXR pixels")
     given = p.add_mutually_exclusive_group()
     given.add_argument("-b", "--boundaries", metavar="SVG", help="boundaries as SVG, in pixel units")
@@ -385,40 +437,22 @@ def build_parser() -> argparse.ArgumentParser:
                    help="q x q samples per pixel near boundaries, as in render")
     p.add_argument("--half", action="store_true", help="store samples as HALF")
 
-    p = command("render", cmd_render, "display bixels as anti-aliased pixels at any scale",
-                f"Renders the bixel image enlarged (or reduced) by --scale, anti-aliased (spec\n"
-                f"section 6). Outputs over {STRIP_THRESHOLD // 1_000_000} megapixels are written "
-                f"strip by strip (TIFF).")
-    p.add_argument("input", metavar="IN.bxl")
+    p = command("render", cmd_render)
     p.add_argument("--scale", type=positive_float, default=RENDER_DEFAULTS["scale"])
     p.add_argument("--no-antialias", action="store_true", help="point-sample: sharp and aliased")
     display_arguments(p, "q x q samples per pixel near boundaries")
     p.add_argument("--roi", type=roi_type, metavar="X0,Y0,X1,Y1",
                    help="render only these output pixels [X0, X1) x [Y0, Y1)")
-    p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
-                   help="stored pixel type (default: the format's usual one)")
-    p.add_argument("--threads", type=int, default=RENDER_DEFAULTS["threads"], help="0: all cores")
-    p.add_argument("-o", "--output", required=True, metavar="OUT.png|.exr|.tif")
+    work_and_output_arguments(p, "OUT.png|.exr|.tif", pixels=True)
 
-    p = command("resize", cmd_resize, "resize bixels into new bixels",
-                "Resamples the bixel image onto a grid --scale times finer (or coarser), or of\n"
-                "--size samples: boundaries are carried over and rasterised again, samples\n"
-                "evaluated (enlarging) or averaged within their own region (reducing). Prints\n"
-                "what the new grid could not hold.")
-    p.add_argument("input", metavar="IN.bxl")
+    p = command("resize", cmd_resize)
     how = p.add_mutually_exclusive_group(required=True)
     how.add_argument("--scale", type=positive_float)
     how.add_argument("--size", type=size_type, metavar="WxH")
     p.add_argument("--half", action="store_true", help="store samples as HALF")
-    p.add_argument("--threads", type=int, default=RENDER_DEFAULTS["threads"], help="0: all cores")
-    p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
+    work_and_output_arguments(p, "OUT.bxl", pixels=False)
 
-    p = command("warp", cmd_warp, "warp bixels: rotate, swirl, any affine map or field",
-                "Moves the image by the transform and renders it enlarged by --scale,\n"
-                "anti-aliased; to a .bxl output it writes the warped bixels instead, with the\n"
-                "boundaries carried through the warp. Rotations and swirls turn about the\n"
-                "image's centre.")
-    p.add_argument("input", metavar="IN.bxl")
+    p = command("warp", cmd_warp)
     how = p.add_mutually_exclusive_group(required=True)
     how.add_argument("--matrix", type=matrix_type, metavar="A,B,C,D,E,F",
                      help="affine map of source to destination sample coordinates: "
@@ -432,39 +466,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", type=size_type, metavar="WxH",
                    help="destination size in samples (default: the input's, or the field's)")
     display_arguments(p, "q x q samples per pixel")
-    p.add_argument("--depth", choices=["uint8", "uint16", "float", "half"], default=None,
-                   help="stored pixel type (default: the format's usual one)")
-    p.add_argument("--threads", type=int, default=RENDER_DEFAULTS["threads"], help="0: all cores")
-    p.add_argument("-o", "--output", required=True, metavar="OUT.png|.exr|.tif|.bxl")
+    work_and_output_arguments(p, "OUT.png|.exr|.tif|.bxl", pixels=True)
 
-    p = command("info", cmd_info, "describe a bixel file",
-                "Prints size, channels and sample types, and the boundary graph: points,\n"
-                "segments, junctions, dangling ends, closed loops and the share of tiles with\n"
-                "boundaries.")
-    p.add_argument("input", metavar="IN.bxl")
+    p = command("info", cmd_info)
 
-    p = command("boundaries", cmd_boundaries, "export the boundary graph as SVG",
-                "Writes the boundaries as SVG polylines in pixel units (pixel (i, j) covers\n"
-                "[i, i+1] x [j, j+1]); `bixels make -b` reads them back to the same codes.")
-    p.add_argument("input", metavar="IN.bxl")
+    p = command("boundaries", cmd_boundaries)
     p.add_argument("-o", "--output", required=True, metavar="OUT.svg")
 
-    p = command("overlay", cmd_overlay, "the image with its boundaries drawn over it",
-                "Writes the image enlarged by --scale with the boundary segments and points\n"
-                "drawn on it, as a PNG.")
-    p.add_argument("input", metavar="IN.bxl")
+    p = command("overlay", cmd_overlay)
     p.add_argument("--scale", type=int, default=8)
     p.add_argument("-o", "--output", required=True, metavar="OUT.png")
 
-    command("plugin-path", cmd_plugin_path, "the folder holding the OpenImageIO plugin",
-            "Prints the folder holding bixel.imageio.so, for OIIO_LIBRARY_PATH (OpenImageIO\n"
-            "2.x) or OPENIMAGEIO_PLUGIN_PATH (3.x).")
+    command("plugin-path", cmd_plugin_path, reads_bixels=False)
 
-    p = command("demo", cmd_demo, "the main job on the bundled example",
-                "Builds the bundled example scene, makes bixels from its pixels and exact\n"
-                "boundaries, and writes the .bxl, an 8x comparison against bilinear and bicubic\n"
-                "enlargement and the truth, the overlay and the boundaries SVG; prints the\n"
-                "edge-band PSNR of each method.")
+    p = command("demo", cmd_demo, reads_bixels=False)
     p.add_argument("-o", "--output", default="bixels-demo", metavar="DIR",
                    help="output folder (default bixels-demo)")
     return parser

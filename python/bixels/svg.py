@@ -15,18 +15,11 @@ from typing import Sequence
 import numpy as np
 
 from . import _core
-from ._core import BixelsError
+from ._core import BixelsError, read_svg  # noqa: F401  (bixels.svg.read_svg: the C++ reader)
 from .atomic import atomic_write
 
 # Largest distance between a curve and the chords that replace it, in image pixels.
 CHORD_TOLERANCE = _core.SVG_CHORD_TOLERANCE
-
-
-def read_svg(path: str | os.PathLike, width: int, height: int,
-             scale: float | None = None) -> list[np.ndarray]:
-    """The boundaries drawn in an SVG file as (N, 2) float64 arrays of sample coordinates,
-    for a width x height image (bixels._core.read_svg has the details: shapes, limits, errors)."""
-    return _core.read_svg(path, width, height, scale)
 
 
 def _number(v: float) -> str:

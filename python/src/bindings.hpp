@@ -3,6 +3,7 @@
 #pragma once
 
 #include <memory>
+#include <optional>
 #include <string>
 
 #include <pybind11/numpy.h>
@@ -11,6 +12,7 @@
 #include "bixels/coordinate_map.hpp"
 #include "bixels/image.hpp"
 #include "bixels/polyline.hpp"
+#include "bixels/rasterize.hpp"
 #include "bixels/render.hpp"
 
 namespace bixels::python {
@@ -20,6 +22,7 @@ namespace py = pybind11;
 void bind_image(py::module_& m);
 void bind_io(py::module_& m);
 void bind_render(py::module_& m);
+void bind_make(py::module_& m);
 void bind_boundaries(py::module_& m);
 void bind_svg(py::module_& m);
 void bind_resize(py::module_& m);
@@ -34,6 +37,14 @@ void require_kind(const py::array& a, const char* kinds, const std::string& what
 // image's); checked where used.
 RenderOptions render_options(double scale, int supersample, bool antialias, int threads,
                              const std::string& filter, const py::object& model);
+// bixels.rasterize, codes_from_labels and codes_from_mask (boundary_bindings.cpp), for make.
+Rasterized rasterize_boundaries(const py::object& boundaries, int width, int height, std::optional<double> scale,
+                                double corner_angle, int threads);
+Rasterized labels_to_codes(const py::object& labels, int factor, double corner_angle, int threads);
+Rasterized mask_to_codes(const py::object& alpha, int factor, double level, double corner_angle, int threads);
+// A BixelImage from Python's arguments (image_bindings.cpp): BixelImage(samples, codes, ...).
+Image image_from_arrays(const py::object& samples, const py::object& codes, const py::object& channel_names,
+                        const std::string& model);
 // Polylines as a list of float64 (N, 2) numpy arrays of (x, y).
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);
 // size=(width, height): two whole numbers from 1 to INT_MAX, else an Error naming `what`.

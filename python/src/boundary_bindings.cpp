@@ -1,15 +1,20 @@
 // Boundaries in and out: polylines and label maps to codes, and an image's boundary graph
 // back to polylines.
+#include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
+#include "report_binding.hpp"
 #include "bixels/boundary_graph.hpp"
 #include "bixels/error.hpp"
 #include "bixels/labels.hpp"
 #include "bixels/rasterize.hpp"
+#include "bixels/svg_reader.hpp"
 
 namespace bixels::python {
 
@@ -63,6 +68,44 @@ pixels between the input boundaries inside the tile grid and the stored segments
 
 }  // namespace
 
+Rasterized rasterize_boundaries(const py::object& boundaries, int width, int height, std::optional<double> scale,
+                                double corner_angle, int threads) {
+    std::vector<Polyline> lines;
+    if (py::isinstance<py::str>(boundaries) || py::hasattr(boundaries, "__fspath__")) {
+        const std::string path = boundaries.cast<std::filesystem::path>().string();
+        py::gil_scoped_release release;
+        lines = read_svg(path, width, height, scale);
+    } else {
+        if (scale) throw Error("scale applies to SVG files only; scale polylines yourself");
+        lines = polylines_from(boundaries.cast<py::iterable>());
+    }
+    const RasterizeOptions o = options_from(corner_angle, threads);
+    py::gil_scoped_release release;
+    return rasterize(lines, width, height, o);
+}
+
+Rasterized labels_to_codes(const py::object& labels_in, int factor, double corner_angle, int threads) {
+    py::array raw = map_array(labels_in, "label map");
+    require_kind(raw, "iub", "label map", "integers");
+    auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
+    const RasterizeOptions o = options_from(corner_angle, threads);
+    const int w = int(a.shape(1)), h = int(a.shape(0));
+    const std::int64_t* d = a.data();
+    py::gil_scoped_release release;
+    return codes_from_labels(d, w, h, factor, o);
+}
+
+Rasterized mask_to_codes(const py::object& alpha_in, int factor, double level, double corner_angle, int threads) {
+    py::array raw = map_array(alpha_in, "mask");
+    require_kind(raw, "fiub", "mask", "real numbers");
+    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
+    const RasterizeOptions o = options_from(corner_angle, threads);
+    const int w = int(a.shape(1)), h = int(a.shape(0));
+    const double* d = a.data();
+    py::gil_scoped_release release;
+    return codes_from_mask(d, w, h, factor, level, o);
+}
+
 py::list polylines_to_arrays(const std::vector<Polyline>& lines) {
     py::list out;
     for (const Polyline& line : lines) {
@@ -78,35 +121,15 @@ py::list polylines_to_arrays(const std::vector<Polyline>& lines) {
 }
 
 void bind_boundaries(py::module_& m) {
-    py::class_<RasterReport>(m, "RasterReport", kReportDoc)
-        .def_readonly("tiles_used", &RasterReport::tiles_used)
-        .def_readonly("junctions", &RasterReport::junctions)
-        .def_readonly("cut_edges", &RasterReport::cut_edges)
-        .def_readonly("merged_pieces", &RasterReport::merged_pieces)
-        .def_readonly("dropped_loops", &RasterReport::dropped_loops)
-        .def_readonly("uncut_polylines", &RasterReport::uncut_polylines)
-        .def_readonly("max_distance", &RasterReport::max_distance)
-        .def("as_dict",
-             [](const RasterReport& r) {
-                 py::dict d;
-                 d["tiles_used"] = r.tiles_used;
-                 d["junctions"] = r.junctions;
-                 d["cut_edges"] = r.cut_edges;
-                 d["merged_pieces"] = r.merged_pieces;
-                 d["dropped_loops"] = r.dropped_loops;
-                 d["uncut_polylines"] = r.uncut_polylines;
-                 d["max_distance"] = r.max_distance;
-                 return d;
-             },
-             "The report's fields as a dict.")
-        .def("__repr__", [](const RasterReport& r) {
-            return "<RasterReport tiles_used=" + std::to_string(r.tiles_used) +
-                   " junctions=" + std::to_string(r.junctions) + " cut_edges=" + std::to_string(r.cut_edges) +
-                   " merged_pieces=" + std::to_string(r.merged_pieces) +
-                   " dropped_loops=" + std::to_string(r.dropped_loops) +
-                   " uncut_polylines=" + std::to_string(r.uncut_polylines) +
-                   " max_distance=" + std::to_string(r.max_distance) + ">";
-        });
+    ReportBinding<RasterReport>(m, "RasterReport", kReportDoc)
+        .field("tiles_used", &RasterReport::tiles_used)
+        .field("junctions", &RasterReport::junctions)
+        .field("cut_edges", &RasterReport::cut_edges)
+        .field("merged_pieces", &RasterReport::merged_pieces)
+        .field("dropped_loops", &RasterReport::dropped_loops)
+        .field("uncut_polylines", &RasterReport::uncut_polylines)
+        .field("max_distance", &RasterReport::max_distance)
+        .finish();
 
     py::class_<Rasterized>(m, "Rasterized", "Codes made from boundaries, and the report of how.")
         .def_readonly("width", &Rasterized::width)
@@ -125,19 +148,23 @@ void bind_boundaries(py::module_& m) {
                    std::to_string(r.report.tiles_used) + " max_distance=" + std::to_string(r.report.max_distance) + ">";
         });
 
-    m.def("rasterize_polylines",
-          [](const py::iterable& boundaries, int width, int height, double corner_angle, int threads) {
-              const std::vector<Polyline> lines = polylines_from(boundaries);
-              const RasterizeOptions o = options_from(corner_angle, threads);
-              py::gil_scoped_release release;
-              return rasterize(lines, width, height, o);
-          },
-          py::arg("boundaries"), py::arg("width"), py::arg("height"),
-          py::arg("corner_angle") = RasterizeOptions{}.corner_angle, py::arg("threads") = 0, R"doc(
-Codes for a width x height image from polylines: a list of (N, 2) arrays of (x, y) sample
-coordinates; a polyline whose last point repeats its first is a closed loop. Vertices turning
-by more than corner_angle (radians) are corners, kept as boundary points. threads: 0 for all
-cores; the result is the same for any number. Returns Rasterized.
+    const RasterizeOptions defaults;
+    m.def("rasterize", &rasterize_boundaries, py::arg("boundaries"), py::arg("width"), py::arg("height"),
+          py::kw_only(), py::arg("scale") = py::none(), py::arg("corner_angle") = defaults.corner_angle,
+          py::arg("threads") = defaults.threads, R"doc(
+Codes for a width x height image from vector boundaries, following the spec's rules: one
+boundary point per tile, segments between 4-adjacent tiles, and every sample edge the
+boundaries separate cut and no other. An open polyline separates every edge it crosses; a
+closed loop the edges whose two samples lie on different sides of it, so a loop enclosing
+no sample is dropped. Crossings sharing one edge merge into its segment.
+(cpp/include/bixels/rasterize.hpp has the full rules, with how points are placed.)
+
+boundaries: an SVG file (read as read_svg reads it; scale overrides fitting its canvas to
+the image) or a list of (N, 2) arrays of (x, y) sample coordinates, closed where the last
+point repeats the first. corner_angle: vertices turning by more than this (radians) are
+kept as boundary points. threads: 0 for all cores; the result is the same for any number.
+
+Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
 )doc");
 
     m.def("boundaries",
@@ -149,19 +176,9 @@ side cut on the edge of the tile grid runs on perpendicular to the image's outer
 a sample beyond the outermost samples.
 )doc");
 
-    m.def("codes_from_labels",
-          [](const py::object& labels_in, int factor, double corner_angle, int threads) {
-              py::array raw = map_array(labels_in, "label map");
-              require_kind(raw, "iub", "label map", "integers");
-              auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
-              const RasterizeOptions o = options_from(corner_angle, threads);
-              const int w = int(a.shape(1)), h = int(a.shape(0));
-              const std::int64_t* d = a.data();
-              py::gil_scoped_release release;
-              return codes_from_labels(d, w, h, factor, o);
-          },
-          py::arg("labels"), py::arg("factor") = 1, py::arg("corner_angle") = RasterizeOptions{}.corner_angle,
-          py::arg("threads") = 0,
+    m.def("codes_from_labels", &labels_to_codes,
+          py::arg("labels"), py::arg("factor") = 1, py::arg("corner_angle") = defaults.corner_angle,
+          py::arg("threads") = defaults.threads,
           R"doc(
 Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
 samples of different labels is cut, and the boundary points follow the labels' boundaries
@@ -169,19 +186,9 @@ samples of different labels is cut, and the boundary points follow the labels' b
 Returns Rasterized for the W x H samples.
 )doc");
 
-    m.def("codes_from_mask",
-          [](const py::object& alpha_in, int factor, double level, double corner_angle, int threads) {
-              py::array raw = map_array(alpha_in, "mask");
-              require_kind(raw, "fiub", "mask", "real numbers");
-              auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
-              const RasterizeOptions o = options_from(corner_angle, threads);
-              const int w = int(a.shape(1)), h = int(a.shape(0));
-              const double* d = a.data();
-              py::gil_scoped_release release;
-              return codes_from_mask(d, w, h, factor, level, o);
-          },
+    m.def("codes_from_mask", &mask_to_codes,
           py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = 0.5,
-          py::arg("corner_angle") = RasterizeOptions{}.corner_angle, py::arg("threads") = 0, R"doc(
+          py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads, R"doc(
 Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
 found by marching squares with linear interpolation, rasterised as vector boundaries.
 Returns Rasterized for the W x H samples.

@@ -41,7 +41,9 @@ py::array_t<std::uint8_t, py::array::c_style> codes_array(const py::array& raw, 
     return py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(raw);
 }
 
-Image make_image(const py::object& samples_in, const py::object& codes_in,
+}  // namespace
+
+Image image_from_arrays(const py::object& samples_in, const py::object& codes_in,
                  const py::object& channel_names, const std::string& model) {
     auto samples = samples_array(as_array(samples_in, "samples"));
     const py::ssize_t h = samples.shape(0), w = samples.shape(1);
@@ -58,6 +60,8 @@ Image make_image(const py::object& samples_in, const py::object& codes_in,
     img.set_model(parse_model(model));
     return img;
 }
+
+namespace {
 
 // Points: (..., 2) float64; the leading shape carries over to the result.
 py::array_t<float> evaluate_points(const Image& img, const py::object& points_in, int threads,
@@ -113,7 +117,7 @@ channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1,
 model: the display model the samples are for (spec section 6), "area" or "paper"; render
 and warp show the image with it, files store it as bixel:model.
 )doc")
-        .def(py::init(&make_image), py::arg("samples"), py::arg("codes") = py::none(),
+        .def(py::init(&image_from_arrays), py::arg("samples"), py::arg("codes") = py::none(),
              py::arg("channel_names") = py::none(), py::arg("model") = model_name(Image().model()))
         .def_property_readonly("width", &Image::width, "Number of sample columns W.")
         .def_property_readonly("height", &Image::height, "Number of sample rows H.")

@@ -51,6 +51,7 @@ PYBIND11_MODULE(_core, m) {
     bind_io(m);
     bind_render(m);
     bind_boundaries(m);
+    bind_make(m);  // after RasterReport, which its report holds
     bind_svg(m);
     bind_resize(m);
     bind_warp(m);

@@ -1,4 +1,4 @@
-// Display and making: bixels.render, bixels.render_strips, bixels.make.
+// Display: bixels.render, bixels.render_strips, and the size rule they share.
 #include <cmath>
 #include <string>
 
@@ -7,7 +7,6 @@
 
 #include "bindings.hpp"
 #include "bixels/error.hpp"
-#include "bixels/make.hpp"
 #include "bixels/output_size.hpp"
 #include "bixels/render.hpp"
 
@@ -72,43 +71,6 @@ void render_image_strips(const Image& img, const py::function& sink, int strip_r
     });
 }
 
-MakeMethod parse_method(const std::string& name) {
-    if (name == "gmres") return MakeMethod::Gmres;
-    if (name == "cg") return MakeMethod::ConjugateGradient;
-    if (name == "paper") return MakeMethod::Paper;
-    throw Error("method must be \"gmres\", \"cg\" or \"paper\", got \"" + name + "\"");
-}
-
-py::tuple make_image(const Image& pixels, const std::string& method, double tol,
-                     const py::object& max_iter, const std::string& filter, int supersample,
-                     const std::string& model, double step, int threads, const py::object& progress) {
-    MakeOptions opt;
-    opt.model = parse_model(model);
-    opt.method = parse_method(method);
-    opt.tolerance = tol;
-    opt.max_iterations = max_iter.is_none() ? 0 : max_iter.cast<int>();
-    if (!max_iter.is_none() && opt.max_iterations < 1)
-        throw Error("max_iter must be at least 1, got " + std::to_string(opt.max_iterations));
-    opt.filter = parse_filter(filter);
-    opt.supersample = supersample;
-    opt.step = step;
-    opt.threads = threads;
-    if (!progress.is_none()) {
-        if (!PyCallable_Check(progress.ptr())) throw Error("progress must be callable or None");
-        opt.progress = [progress](int iteration, double residual) {
-            py::gil_scoped_acquire acquire;
-            progress(iteration, residual);
-        };
-    }
-    Image out;
-    MakeReport report;
-    {
-        py::gil_scoped_release release;
-        make(out, pixels, opt, &report);
-    }
-    return py::make_tuple(std::move(out), std::move(report));
-}
-
 }  // namespace
 
 void bind_render(py::module_& m) {
@@ -141,54 +103,6 @@ float32 strips (rows, W', C) of at most strip_rows output rows, top to bottom. T
 put together equal render(img, ...) with the same options.
 )doc");
 
-    py::class_<MakeReport>(m, "MakeReport", "What bixels.make's solver did.")
-        .def_property_readonly("method", [](const MakeReport& r) { return method_name(r.method); },
-                               "\"gmres\", \"cg\" or \"paper\".")
-        .def_readonly("residuals", &MakeReport::residuals,
-                      "max |render(S, 1) - P| over the value range of P: at S = P, then after "
-                      "each iteration.")
-        .def_property_readonly("iterations", [](const MakeReport& r) { return r.residuals.size() - 1; })
-        .def_readonly("operator_applications", &MakeReport::operator_applications,
-                      "Products with the display operator or its transpose in the solve.")
-        .def_readonly("unknowns", &MakeReport::unknowns,
-                      "Samples solved for, per channel: every sample under the model \"area\", "
-                      "those whose display reads a boundary under \"paper\".")
-        .def_readonly("unseen_samples", &MakeReport::unseen_samples,
-                      "Under the model \"area\": samples no pixel's display weighs (their region a sliver "
-                      "no supersample falls in), kept at their pixel values.")
-        .def_readonly("seconds", &MakeReport::seconds, "Time to assemble the operator and solve.")
-        .def_readonly("final_residual", &MakeReport::final_residual,
-                      "The residual of the returned float32 samples, relative to the value range; "
-                      "float32 rounding can leave it above tol when the range is small next to "
-                      "the values.")
-        .def_readonly("converged", &MakeReport::converged,
-                      "True when the returned samples show the pixels to tol (or to float32 "
-                      "rounding). Not always possible under the model \"area\": a sample no "
-                      "supersample sees (unseen_samples) leaves the display singular, regions small "
-                      "next to the supersample spacing leave it near singular; the solve then stops "
-                      "once 60 iterations have not halved the residual (with max_iter None).")
-        .def("as_dict",
-             [](const MakeReport& r) {
-                 py::dict d;
-                 d["method"] = method_name(r.method);
-                 d["residuals"] = r.residuals;
-                 d["iterations"] = r.residuals.size() - 1;
-                 d["operator_applications"] = r.operator_applications;
-                 d["unknowns"] = r.unknowns;
-                 d["unseen_samples"] = r.unseen_samples;
-                 d["seconds"] = r.seconds;
-                 d["final_residual"] = r.final_residual;
-                 d["converged"] = r.converged;
-                 return d;
-             },
-             "The report's fields as a dict.")
-        .def("__repr__", [](const MakeReport& r) {
-            return "<MakeReport " + method_name(r.method) + " iterations=" +
-                   std::to_string(r.residuals.size() - 1) + " operator_applications=" +
-                   std::to_string(r.operator_applications) + " final_residual=" +
-                   std::to_string(r.final_residual) + " seconds=" + std::to_string(r.seconds) + ">";
-        });
-
     m.def("scaled_size", [](int size, double scale) { return scaled_size(size, scale, "scale"); },
           py::arg("size"), py::arg("scale"),
           "round(size * scale), halves up: the one size rule of render, warp and resize.");
@@ -202,40 +116,20 @@ put together equal render(img, ...) with the same options.
         py::arg("img"), py::arg("scale"),
         "(width, height) of render(img, scale): round(W * scale) x round(H * scale), halves up.");
 
-    const MakeOptions make_defaults;
     // The library's defaults, for the command line's options and help (one place: the
-    // C++ options structs).
-    py::dict render_defaults_dict, make_defaults_dict;
+    // C++ options structs); make adds its own.
+    py::dict render_defaults_dict;
     render_defaults_dict["scale"] = defaults.scale;
     render_defaults_dict["supersample"] = defaults.supersample;
     render_defaults_dict["filter"] = filter_name(defaults.filter);
     render_defaults_dict["threads"] = defaults.threads;
     render_defaults_dict["antialias"] = defaults.antialias;
-    make_defaults_dict["method"] = method_name(make_defaults.method);
-    make_defaults_dict["tol"] = make_defaults.tolerance;
-    make_defaults_dict["filter"] = filter_name(make_defaults.filter);
-    make_defaults_dict["model"] = model_name(make_defaults.model);
-    make_defaults_dict["supersample"] = make_defaults.supersample;
-    make_defaults_dict["step"] = make_defaults.step;
-    make_defaults_dict["threads"] = make_defaults.threads;
     py::dict all_defaults;
     all_defaults["render"] = render_defaults_dict;
-    all_defaults["make"] = make_defaults_dict;
     m.attr("DEFAULTS") = all_defaults;
     // The names the options take, for the command line's choices.
     m.attr("DISPLAY_MODELS") = py::make_tuple(model_name(DisplayModel::Area), model_name(DisplayModel::Paper));
     m.attr("FILTERS") = py::make_tuple(filter_name(RenderFilter::Box), filter_name(RenderFilter::Tent));
-    m.attr("MAKE_METHODS") = py::make_tuple(method_name(MakeMethod::Gmres), method_name(MakeMethod::ConjugateGradient),
-                                            method_name(MakeMethod::Paper));
-
-    m.def("make_bixels", &make_image, py::arg("pixels"), py::arg("method") = method_name(make_defaults.method),
-          py::arg("tol") = make_defaults.tolerance, py::arg("max_iter") = py::none(),
-          py::arg("filter") = filter_name(make_defaults.filter), py::arg("supersample") = make_defaults.supersample,
-          py::arg("model") = model_name(make_defaults.model), py::arg("step") = make_defaults.step,
-          py::arg("threads") = make_defaults.threads, py::arg("progress") = py::none(), R"doc(
-The solver behind bixels.make: pixels is a BixelImage holding the pixels P as samples and
-the boundaries as codes. Returns (BixelImage, MakeReport); the image carries the model.
-)doc");
 }
 
 }  // namespace bixels::python

@@ -5,6 +5,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "report_binding.hpp"
 #include "bixels/error.hpp"
 #include "bixels/resample.hpp"
 #include "bixels/resize.hpp"
@@ -108,42 +109,19 @@ by Newton's method, in source samples.
 }  // namespace
 
 void bind_resize(py::module_& m) {
-    py::class_<ResizeReport>(m, "ResizeReport", kReportDoc)
-        .def_readonly("raster", &ResizeReport::raster)
-        .def_readonly("source_points", &ResizeReport::source_points)
-        .def_readonly("source_junctions", &ResizeReport::source_junctions)
-        .def_readonly("merged_points", &ResizeReport::merged_points)
-        .def_readonly("vanished_regions", &ResizeReport::vanished_regions)
-        .def_readonly("dropped_regions", &ResizeReport::dropped_regions)
-        .def_readonly("dropped_segments", &ResizeReport::dropped_segments)
-        .def_readonly("averaged_samples", &ResizeReport::averaged_samples)
-        .def_readonly("region_limited_samples", &ResizeReport::region_limited_samples)
-        .def_readonly("unmapped_points", &ResizeReport::unmapped_points)
-        .def_readonly("max_inverse_residual", &ResizeReport::max_inverse_residual)
-        .def("as_dict",
-             [](const ResizeReport& r) {
-                 py::dict d;
-                 d["raster"] = py::cast(r.raster).attr("as_dict")();
-                 d["source_points"] = r.source_points;
-                 d["source_junctions"] = r.source_junctions;
-                 d["merged_points"] = r.merged_points;
-                 d["vanished_regions"] = r.vanished_regions;
-                 d["dropped_regions"] = r.dropped_regions;
-                 d["dropped_segments"] = r.dropped_segments;
-                 d["averaged_samples"] = r.averaged_samples;
-                 d["region_limited_samples"] = r.region_limited_samples;
-                 d["unmapped_points"] = r.unmapped_points;
-                 d["max_inverse_residual"] = r.max_inverse_residual;
-                 return d;
-             },
-             "The report's fields as a dict (raster as a dict too).")
-        .def("__repr__", [](const ResizeReport& r) {
-            return "<ResizeReport tiles_used=" + std::to_string(r.raster.tiles_used) +
-                   " merged_points=" + std::to_string(r.merged_points) +
-                   " dropped_regions=" + std::to_string(r.dropped_regions) +
-                   " averaged_samples=" + std::to_string(r.averaged_samples) +
-                   " max_distance=" + std::to_string(r.raster.max_distance) + ">";
-        });
+    ReportBinding<ResizeReport>(m, "ResizeReport", kReportDoc)
+        .field("raster", &ResizeReport::raster)
+        .field("source_points", &ResizeReport::source_points)
+        .field("source_junctions", &ResizeReport::source_junctions)
+        .field("merged_points", &ResizeReport::merged_points)
+        .field("vanished_regions", &ResizeReport::vanished_regions)
+        .field("dropped_regions", &ResizeReport::dropped_regions)
+        .field("dropped_segments", &ResizeReport::dropped_segments)
+        .field("averaged_samples", &ResizeReport::averaged_samples)
+        .field("region_limited_samples", &ResizeReport::region_limited_samples)
+        .field("unmapped_points", &ResizeReport::unmapped_points)
+        .field("max_inverse_residual", &ResizeReport::max_inverse_residual)
+        .finish();
 
     m.def("resize", &resize_image, py::arg("img"), py::arg("scale") = py::none(), py::kw_only(),
           py::arg("size") = py::none(), py::arg("threads") = 0, py::arg("return_report") = false, R"doc(

@@ -10,11 +10,13 @@
 
 #include <cstddef>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "bixels/display_operator.hpp"
 #include "bixels/image.hpp"
+#include "bixels/rasterize.hpp"
 #include "bixels/render.hpp"
 
 namespace bixels {
@@ -61,10 +63,15 @@ struct MakeReport {
     // GMRES result whose display overflowed is solved again by least squares (method
     // becomes ConjugateGradient).
     bool converged = false;
+    // The rasteriser's report, where the caller made the codes from boundaries first (the
+    // Python make, the OpenImageIO plugin's bixel:boundaries); make itself leaves it empty.
+    std::optional<RasterReport> raster;
 };
 
 int default_max_iterations(MakeMethod method);
 std::string method_name(MakeMethod method);
+// The method named "gmres", "cg" or "paper"; throws bixels::Error naming the others.
+MakeMethod parse_method(const std::string& name);
 
 // Write-into form: dst becomes the bixel image (pixels' codes and channel names, solved
 // samples). `pixels` holds P as samples and the boundaries as codes.

@@ -292,6 +292,12 @@ std::string method_name(MakeMethod method) {
     }
 }
 
+MakeMethod parse_method(const std::string& name) {
+    for (MakeMethod m : {MakeMethod::Gmres, MakeMethod::ConjugateGradient, MakeMethod::Paper})
+        if (name == method_name(m)) return m;
+    throw Error("method must be \"gmres\", \"cg\" or \"paper\", got \"" + name + "\"");
+}
+
 void make(Image& dst, const Image& pixels, const MakeOptions& opt, MakeReport* report_out) {
     check_options(pixels, opt);
     const auto t0 = std::chrono::steady_clock::now();
