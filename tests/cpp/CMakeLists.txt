@@ -10,7 +10,9 @@ include(GoogleTest)
 file(GLOB test_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test_*.cpp)
 list(FILTER test_sources EXCLUDE REGEX "/test_plugin_[^/]*\\.cpp$")
 add_executable(bixels_tests ${test_sources})
-target_link_libraries(bixels_tests PRIVATE bixels GTest::gtest_main)
+# OpenEXR directly too: test_exr_io.cpp writes files the bixel writer never would.
+find_package(OpenEXR CONFIG REQUIRED)
+target_link_libraries(bixels_tests PRIVATE bixels OpenEXR::OpenEXR GTest::gtest_main)
 gtest_discover_tests(bixels_tests DISCOVERY_TIMEOUT 60)
 
 # The OpenImageIO plugin through OpenImageIO itself (test_plugin_*.cpp), when it is built:
