@@ -1,10 +1,18 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <functional>
+#include <string>
+#include <vector>
 
 #include "bixels/coordinate_map.hpp"
 #include "bixels/error.hpp"
+#include "bixels/evaluate.hpp"
+#include "bixels/rasterize.hpp"
 #include "bixels/resample.hpp"
+#include "bixels/resize.hpp"
+#include "boundary_oracle.hpp"
 #include "random_bixels.hpp"
 
 using namespace bixels;
@@ -41,4 +49,174 @@ TEST(Resample, SegmentsOutsideTheDestinationAreNotSubdivided) {
     const Image out = warp_bixels(img, inverse, &far_away, 32, 32, {}, &report);
     EXPECT_EQ(report.raster.tiles_used, 0);
     EXPECT_FALSE(out.has_boundaries());
+}
+
+namespace {
+
+// The 1-D weights of the area average of the linear interpolant (samples clamped beyond the
+// ends, spec section 1) over [a, b], per sample: the integrals of the hat functions.
+std::vector<double> area_weights(double a, double b, int n) {
+    auto hat_integral = [](double u) {  // of max(0, 1 - |t|) from -infinity to u
+        if (u <= -1) return 0.0;
+        if (u <= 0) return (u + 1) * (u + 1) / 2;
+        if (u <= 1) return 1 - (1 - u) * (1 - u) / 2;
+        return 1.0;
+    };
+    std::vector<double> w(std::size_t(n), 0.0);
+    w[0] += std::max(0.0, std::min(b, 0.0) - a);                         // clamped below
+    w[std::size_t(n - 1)] += std::max(0.0, b - std::max(a, double(n - 1)));  // and above
+    const double lo = std::max(a, 0.0), hi = std::min(b, double(n - 1));
+    if (lo < hi) {
+        // The end samples' hats are cut off at the ends: what lies beyond is counted above.
+        for (int k = 0; k < n; ++k) w[std::size_t(k)] += hat_integral(hi - k) - hat_integral(lo - k);
+    }
+    for (double& x : w) x /= b - a;
+    return w;
+}
+
+double bilinear(const Image& img, double x, double y, int c) {
+    x = std::clamp(x, 0.0, double(img.width() - 1));
+    y = std::clamp(y, 0.0, double(img.height() - 1));
+    const int x0 = std::min(int(x), img.width() - 2), y0 = std::min(int(y), img.height() - 2);
+    const double fx = x - x0, fy = y - y0;
+    return (1 - fx) * (1 - fy) * img.sample(x0, y0)[c] + fx * (1 - fy) * img.sample(x0 + 1, y0)[c] +
+           fx * fy * img.sample(x0 + 1, y0 + 1)[c] + (1 - fx) * fy * img.sample(x0, y0 + 1)[c];
+}
+
+Image boundary_free(int w, int h, int c, unsigned seed) {
+    Image img = random_bixels(w, h, c, seed);
+    std::fill(img.codes(), img.codes() + img.sample_count(), Code::kNoBoundary);
+    return img;
+}
+
+std::string error_of(const std::function<void()>& f) {
+    try {
+        f();
+    } catch (const Error& e) {
+        return e.what();
+    }
+    return "no error";
+}
+
+}  // namespace
+
+TEST(Resize, SizesRoundHalvesUpAndRefuseImagesUnderTwoByTwo) {
+    int w, h;
+    resize_size(Image(33, 47, 1), 2.5, 1.5, w, h);  // 82.5 and 70.5
+    EXPECT_EQ(w, 83);
+    EXPECT_EQ(h, 71);
+    resize_size(Image(3, 5, 1), 0.5, 0.5, w, h);  // 1.5 and 2.5
+    EXPECT_EQ(w, 2);
+    EXPECT_EQ(h, 3);
+    const Image small(3, 5, 1);
+    EXPECT_NE(error_of([&] { resize_size(small, 0.3, 1, w, h); }).find("2 x 2"), std::string::npos);
+    EXPECT_NE(error_of([&] { resize_size(small, -1, 1, w, h); }), "no error");
+    EXPECT_NE(error_of([&] { resize_size(small, 1, std::nan(""), w, h); }), "no error");
+    EXPECT_NE(error_of([&] { resize_to(small, 1, 4); }).find("2 x 2"), std::string::npos);
+    EXPECT_NE(error_of([&] { resize_to(Image(1, 5, 1), 4, 4); }).find("2 x 2"), std::string::npos);
+}
+
+// New sample X sits at source (X + 0.5) / s - 0.5 (resize.hpp): where the image grows,
+// without boundaries, it is the bilinear interpolant there.
+TEST(Resize, EnlargingWithoutBoundariesIsTheBilinearInterpolantAtTheNewPositions) {
+    const Image src = boundary_free(7, 5, 2, 3);
+    const Image out = resize(src, 2.5, 1.6);
+    ASSERT_EQ(out.width(), 18);  // 17.5, halves up
+    ASSERT_EQ(out.height(), 8);
+    EXPECT_FALSE(out.has_boundaries());
+    EXPECT_EQ(out.model(), src.model());
+    for (int y = 0; y < out.height(); ++y)
+        for (int x = 0; x < out.width(); ++x)
+            for (int c = 0; c < 2; ++c)
+                EXPECT_NEAR(out.sample(x, y)[c], bilinear(src, (x + 0.5) / 2.5 - 0.5, (y + 0.5) / 1.6 - 0.5, c), 1e-5)
+                    << x << ", " << y;
+}
+
+// Reducing by a whole factor averages each new sample's footprint, a square of the factor's
+// side around its source position; without boundaries that is the exact area average of
+// the bilinear surface (footprint_density's even default).
+TEST(Resize, ReducingWithoutBoundariesByWholeFactorsIsTheAreaAverage) {
+    for (int factor : {2, 3}) {
+        SCOPED_TRACE(factor);
+        const Image src = boundary_free(12, 6, 1, 4);
+        ResizeReport report;
+        const Image out = resize(src, 1.0 / factor, 1.0 / factor, {}, &report);
+        ASSERT_EQ(out.width(), 12 / factor);
+        ASSERT_EQ(out.height(), 6 / factor);
+        EXPECT_EQ(report.averaged_samples, (long long)out.sample_count());
+        EXPECT_EQ(report.region_limited_samples, 0);
+        for (int y = 0; y < out.height(); ++y)
+            for (int x = 0; x < out.width(); ++x) {
+                const double cx = (x + 0.5) * factor - 0.5, cy = (y + 0.5) * factor - 0.5;
+                const std::vector<double> wx = area_weights(cx - factor / 2.0, cx + factor / 2.0, 12);
+                const std::vector<double> wy = area_weights(cy - factor / 2.0, cy + factor / 2.0, 6);
+                double expected = 0;
+                for (int j = 0; j < 6; ++j)
+                    for (int i = 0; i < 12; ++i) expected += wx[std::size_t(i)] * wy[std::size_t(j)] * src.sample(i, j)[0];
+                EXPECT_NEAR(out.sample(x, y)[0], expected, 1e-5) << x << ", " << y;
+            }
+    }
+}
+
+// A straight boundary x = 4.7 between two constant regions: resized, every new sample keeps
+// the value of its own side, and the new codes cut exactly where the mapped line
+// x' = s (4.7 + 0.5) - 0.5 crosses the new grid.
+TEST(Resize, NoValueMixesAcrossABoundaryAndTheBoundaryMovesWithTheMap) {
+    const int w = 12, h = 10;
+    const double line_x = 4.7;
+    const Rasterized r = rasterize({{{line_x, -1}, {line_x, h + 1.0}}}, w, h);
+    std::vector<float> samples(std::size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) samples[std::size_t(y) * w + x] = x < line_x ? 0.2f : 0.9f;
+    const Image src(w, h, 1, samples, r.codes);
+    for (double s : {2.0, 1.5, 0.5}) {
+        SCOPED_TRACE(s);
+        ResizeReport report;
+        const Image out = resize(src, s, 0.7, {}, &report);
+        const double mapped = s * (line_x + 0.5) - 0.5;
+        const oracle::Cuts cuts =
+            oracle::cuts_of(std::vector<std::uint8_t>(out.codes(), out.codes() + out.sample_count()), out.width(),
+                            out.height());
+        for (int y = 0; y < out.height(); ++y)
+            for (int x = 0; x < out.width(); ++x) {
+                EXPECT_FLOAT_EQ(out.sample(x, y)[0], x < mapped ? 0.2f : 0.9f) << x << ", " << y;
+                EXPECT_FALSE(cuts.v_cut(x, y)) << x << ", " << y;
+                EXPECT_EQ(cuts.h_cut(x, y), x + 1 < out.width() && x < mapped && mapped < x + 1) << x << ", " << y;
+            }
+        for (int ty = 0; ty + 1 < out.height(); ++ty)
+            EXPECT_LE(std::abs(oracle::boundary_point(std::vector<std::uint8_t>(out.codes(), out.codes() + out.sample_count()),
+                                                      out.width(), int(mapped), ty).x - mapped),
+                      1.0 / 16 + s / 16);  // the source's own rounding, scaled, and the new one
+        if (s < 1) EXPECT_GT(report.region_limited_samples, 0);
+        EXPECT_EQ(report.raster.junctions, 0);
+    }
+}
+
+// At scale 1 every new sample sits on its source sample and the boundary graph rasterises
+// back to the same codes.
+TEST(Resize, ScaleOneKeepsTheImage) {
+    Image src = random_bixels(9, 7, 2, 12);
+    src.canonicalize_codes();
+    const Image out = resize(src, 1, 1);
+    ASSERT_EQ(out.width(), 9);
+    ASSERT_EQ(out.height(), 7);
+    EXPECT_TRUE(std::equal(out.codes(), out.codes() + out.sample_count(), src.codes()));
+    for (std::size_t i = 0; i < src.sample_count() * 2; ++i) EXPECT_NEAR(out.samples()[i], src.samples()[i], 1e-6);
+}
+
+// Enlarging with boundaries: each new sample is the source evaluated, region by region, at
+// its position; the write-into form gives the same.
+TEST(Resize, EnlargedSamplesAreTheSourceEvaluatedAtTheNewPositions) {
+    const Image src = random_bixels(8, 6, 2, 13);
+    const Image out = resize_to(src, 20, 15);
+    for (int y = 0; y < 15; ++y)
+        for (int x = 0; x < 20; ++x) {
+            float v[2];
+            evaluate(src, (x + 0.5) / 2.5 - 0.5, (y + 0.5) / 2.5 - 0.5, v);
+            for (int c = 0; c < 2; ++c) EXPECT_NEAR(out.sample(x, y)[c], v[c], 1e-6) << x << ", " << y;
+        }
+    Image dst(20, 15, 1);
+    resize(src, dst);
+    EXPECT_TRUE(std::equal(dst.samples(), dst.samples() + 20 * 15 * 2, out.samples()));
+    EXPECT_TRUE(std::equal(dst.codes(), dst.codes() + 20 * 15, out.codes()));
 }
