@@ -186,3 +186,21 @@ TEST(Labels, BadMapsAreRefusedNamingTheProblem) {
     m = error_of([&] { codes_from_mask(alpha.data(), 8, 6, 1, std::nan("")); });
     EXPECT_NE(m.find("level"), std::string::npos) << m;
 }
+
+// Random block maps at factor 2 and 3: smoothing the staircase of the finer map's contours
+// never moves a boundary across a sample, so every sample stays with its block's label.
+TEST(Labels, RandomBlockMapsCutLikeTheirSampleMaps) {
+    const int w = 9, h = 8;
+    std::mt19937 rng(23);
+    std::uniform_int_distribution<int> pick(0, 2);
+    for (int round = 0; round < 4; ++round) {
+        std::vector<std::int64_t> labels(std::size_t(w) * h);
+        for (auto& l : labels) l = pick(rng);
+        const oracle::Cuts expected = cuts_between(labels, w, h, [](auto a, auto b) { return a != b; });
+        for (int factor : {2, 3}) {
+            const std::vector<std::int64_t> map = upsample(labels, w, h, factor);
+            const Rasterized r = codes_from_labels(map.data(), w * factor, h * factor, factor);
+            expect_cuts(r, expected, "round " + std::to_string(round) + ", factor " + std::to_string(factor));
+        }
+    }
+}

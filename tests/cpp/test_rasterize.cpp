@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <random>
 #include <string>
 #include <vector>
 
@@ -290,4 +291,27 @@ TEST(Rasterize, BadInputThrowsNamingTheProblem) {
     opt.threads = -1;
     const std::string threads = message([&] { rasterize({}, 4, 4, opt); });
     EXPECT_NE(threads.find("threads"), std::string::npos) << threads;
+}
+
+// Random open polylines and (possibly self-crossing) loops, some reaching outside the
+// image: the cuts are the oracle's, the counts the codes'.
+TEST(Rasterize, RandomPolylinesCutWhatTheySeparate) {
+    const int w = 11, h = 9;
+    std::mt19937 rng(17);
+    std::uniform_real_distribution<double> px(-2.0, w + 1.0), py(-2.0, h + 1.0);
+    std::uniform_int_distribution<int> count(2, 6);
+    for (int round = 0; round < 30; ++round) {
+        std::vector<Polyline> lines;
+        for (int k = 0; k < 1 + round % 3; ++k) {
+            Polyline line;
+            const int n = count(rng);
+            for (int i = 0; i < n; ++i) line.push_back({px(rng), py(rng)});
+            if ((round + k) % 2 && n >= 3) line.push_back(line.front());
+            lines.push_back(line);
+        }
+        const Rasterized r = rasterize(lines, w, h);
+        SCOPED_TRACE("round " + std::to_string(round));
+        expect_cuts(r, oracle::separated(lines, w, h));
+        expect_report_matches_codes(r);
+    }
 }
