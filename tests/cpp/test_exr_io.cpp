@@ -23,6 +23,7 @@
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
+#include <OpenEXR/ImfTiledOutputFile.h>
 
 #include "bixels/error.hpp"
 #include "bixels/exr_io.hpp"
@@ -463,4 +464,47 @@ TEST_F(ExrIo, FailedWritesLeaveNoFileAndKeepTheOldOne) {
     EXPECT_EQ(bytes_of(old), before);
     EXPECT_EQ(listing(), (std::vector<std::string>{"folder.bxl", "old.bxl"}));
     EXPECT_EQ(read(old).width(), 4);
+}
+
+// Reading and writing go by strips of 2^20 / width rows: a file of two strips comes back
+// whole, the second strip in its place.
+TEST_F(ExrIo, FilesOfSeveralStripsRoundTrip) {
+    const int w = 1024, h = 1027;  // strips of 1024 rows
+    Image img(w, h, 1);
+    for (std::size_t k = 0; k < img.sample_count(); ++k) {
+        img.samples()[k] = float(k);  // exact below 2^24
+        img.codes()[k] = std::uint8_t(k * 37 % 256);
+    }
+    const std::string p = path("tall.bxl");
+    WriteOptions opt;
+    opt.compression = "none";
+    write(p, img, opt);
+    const Image back = read(p);
+    ASSERT_EQ(back.height(), h);
+    EXPECT_EQ(bits_of(back), bits_of(img));
+    EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img), w, h));
+}
+
+TEST_F(ExrIo, TiledPlainExrReads) {
+    const std::string p = path("tiled.exr");
+    const int w = 10, h = 7;
+    Imf::Header header(w, h);
+    header.channels().insert("Y", Imf::Channel(Imf::HALF));
+    header.setTileDescription(Imf::TileDescription(4, 4));
+    std::vector<Imath::half> data(std::size_t(w) * h);
+    for (std::size_t k = 0; k < data.size(); ++k) data[k] = Imath::half(float(k) / 4);
+    {
+        Imf::TiledOutputFile file(p.c_str(), header);
+        Imf::FrameBuffer fb;
+        fb.insert("Y", Imf::Slice(Imf::HALF, reinterpret_cast<char*>(data.data()), sizeof(Imath::half),
+                                  sizeof(Imath::half) * w));
+        file.setFrameBuffer(fb);
+        file.writeTiles(0, file.numXTiles() - 1, 0, file.numYTiles() - 1);
+    }
+    FileInfo info;
+    const Image img = read(p, &info);
+    EXPECT_FALSE(info.has_codes);
+    EXPECT_EQ(info.channel_types, std::vector<SampleType>{SampleType::Half});
+    for (std::size_t k = 0; k < data.size(); ++k) EXPECT_EQ(img.samples()[k], float(k) / 4);
+    EXPECT_FALSE(img.has_boundaries());
 }
