@@ -266,7 +266,8 @@ TEST(Make, IterationLimitIsReportedNotHidden) {
 TEST(Make, WriteIntoFormReplacesTheDestination) {
     const Image pixels = pixels_with_circle(9, 8, 3, 6);
     Image dst(2, 2, 1);
-    const MakeReport report = make(dst, pixels);
+    MakeReport report;
+    make(dst, pixels, {}, &report);
     MakeReport other;
     const Image made = make(pixels, {}, &other);
     EXPECT_EQ(dst.width(), 9);

@@ -216,7 +216,7 @@ TEST(Resize, EnlargedSamplesAreTheSourceEvaluatedAtTheNewPositions) {
             for (int c = 0; c < 2; ++c) EXPECT_NEAR(out.sample(x, y)[c], v[c], 1e-6) << x << ", " << y;
         }
     Image dst(20, 15, 1);
-    resize(src, dst);
+    resize(dst, src);
     EXPECT_TRUE(std::equal(dst.samples(), dst.samples() + 20 * 15 * 2, out.samples()));
     EXPECT_TRUE(std::equal(dst.codes(), dst.codes() + 20 * 15, out.codes()));
 }
