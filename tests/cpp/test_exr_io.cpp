@@ -29,6 +29,7 @@
 #include "bixels/exr_io.hpp"
 #include "boundary_oracle.hpp"
 #include "random_bixels.hpp"
+#include "error_of.hpp"
 
 using namespace bixels;
 namespace fs = std::filesystem;
@@ -87,15 +88,6 @@ std::string file_error_of(const std::function<void()>& f) {
         return e.what();
     } catch (const std::exception& e) {
         return std::string("not a FileError: ") + e.what();
-    }
-    return "no error";
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
     }
     return "no error";
 }

@@ -11,6 +11,7 @@
 #include "bixels/error.hpp"
 #include "bixels/labels.hpp"
 #include "boundary_oracle.hpp"
+#include "error_of.hpp"
 
 using namespace bixels;
 
@@ -47,15 +48,6 @@ std::vector<std::int64_t> upsample(const std::vector<std::int64_t>& labels, int 
         for (int i = 0; i < w * factor; ++i)
             out[std::size_t(j) * w * factor + i] = labels[std::size_t(j / factor) * w + i / factor];
     return out;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "no error";
 }
 
 }  // namespace

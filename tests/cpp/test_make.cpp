@@ -13,6 +13,7 @@
 #include "bixels/rasterize.hpp"
 #include "bixels/render.hpp"
 #include "boundary_oracle.hpp"
+#include "error_of.hpp"
 
 using namespace bixels;
 
@@ -70,15 +71,6 @@ std::vector<double> filtered_bilinear(const Image& img, RenderFilter filter) {
                         out[(std::size_t(y) * w + x) * C + c] += k[oy + 1] * k[ox + 1] * s[c];
                 }
     return out;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "no error";
 }
 
 }  // namespace

@@ -14,6 +14,7 @@
 #include "bixels/resize.hpp"
 #include "boundary_oracle.hpp"
 #include "random_bixels.hpp"
+#include "error_of.hpp"
 
 using namespace bixels;
 
@@ -87,15 +88,6 @@ Image boundary_free(int w, int h, int c, unsigned seed) {
     Image img = random_bixels(w, h, c, seed);
     std::fill(img.codes(), img.codes() + img.sample_count(), Code::kNoBoundary);
     return img;
-}
-
-std::string error_of(const std::function<void()>& f) {
-    try {
-        f();
-    } catch (const Error& e) {
-        return e.what();
-    }
-    return "no error";
 }
 
 }  // namespace
