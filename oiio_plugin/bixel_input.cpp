@@ -108,7 +108,7 @@ bool BixelInput::open(const std::string& name, OIIO::ImageSpec& newspec, const O
                                       "bixel:filter");
         int width = info.width, height = info.height;
         if (!raw_ && render_.scale != 1.0) {
-            image_ = std::make_unique<const Image>(read(name));
+            image_ = std::make_unique<const Image>(read(name, nullptr, ReadOptions{render_.threads}));
             render_size(*image_, render_.scale, width, height);
         }
         const int C = int(info.channel_names.size());
@@ -165,7 +165,7 @@ const Image* BixelInput::image() {
     }
     if (!image_) {
         try {
-            image_ = std::make_unique<const Image>(read(path_));
+            image_ = std::make_unique<const Image>(read(path_, nullptr, ReadOptions{render_.threads}));
         } catch (const std::exception& e) {
             errorfmt("{}", e.what());
             return nullptr;

@@ -107,11 +107,11 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
         options_.half = all_half;
         const std::string compression = spec.get_string_attribute("compression", "zip");
         options_.compression = compression.substr(0, compression.find(':'));  // drop a ":level"
-        if (options_.compression.empty()) options_.compression = "zip";
+        if (options_.compression.empty()) options_.compression = WriteOptions{}.compression;
         options_.metadata = metadata_of(spec);  // bixel:* attributes are the layout's, not copied
 
         make_options_ = MakeOptions();
-        make_options_.threads = plugin_threads(threads());
+        make_options_.threads = options_.threads = plugin_threads(threads());
         // Samples with codes and no bixel:model come from a version 1 source: Paper (spec
         // section 8). Pixels are made under the library's default model.
         const DisplayModel fallback = code_channel_ >= 0 ? DisplayModel::Paper : make_options_.model;

@@ -518,3 +518,20 @@ def test_a_header_attribute_claiming_more_than_the_file_is_refused_before_alloca
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 0, done.stderr
     assert "bixel:model (string) claims 2000000000 bytes, more than the file holds" in done.stdout, done.stdout
+
+
+@pytest.mark.parametrize("compression", ["zip", "piz", "none"])
+def test_any_thread_count_reads_and_writes_the_same_file(tmp_path, compression):
+    rng = np.random.default_rng(11)
+    img = bixels.BixelImage(rng.uniform(-1, 1, (700, 300, 3)).astype(np.float32),
+                            rng.integers(0, 256, (700, 300), dtype=np.uint8))
+    paths = []
+    for threads in (1, 2, 0):
+        path = tmp_path / f"t{threads}.bxl"
+        bixels.write(path, img, compression=compression, threads=threads)
+        paths.append(path)
+    assert len({p.read_bytes() for p in paths}) == 1  # the same bytes whatever the threads
+    for threads in (1, 3):
+        back = bixels.read(paths[0], threads=threads)
+        np.testing.assert_array_equal(back.samples, img.samples)
+        np.testing.assert_array_equal(back.codes, bixels.read(paths[0], threads=1).codes)

@@ -353,13 +353,14 @@ def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.Support
     
     Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
     """
-def read(path: os.PathLike | str | bytes) -> BixelImage:
+def read(path: os.PathLike | str | bytes, *, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> BixelImage:
     """
     Reads a bixel file (spec section 8) into a BixelImage. A plain OpenEXR file without a
     bixel.code channel gives an image with no boundaries. Samples come back as float32 (HALF
     values exactly), codes as stored. Raises BixelsFileError naming the file and the problem:
     missing, not OpenEXR, truncated or corrupt, bixel.code not UINT or over 255, sub-sampled
-    channels, a data window not starting at (0, 0), more than 2**28 samples.
+    channels, a data window not starting at (0, 0), more than 2**28 samples. threads:
+    OpenEXR's decompression threads, 0 = all cores.
     """
 def read_info(path: os.PathLike | str | bytes) -> dict:
     """
@@ -471,7 +472,7 @@ def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None,
     given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
     and rasterised again. return_report=True returns (BixelImage, ResizeReport).
     """
-def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None) -> None:
+def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None, *, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
     """
     Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
     a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
@@ -479,7 +480,8 @@ def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, 
     b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
     extra header attributes (str, int or float). The file is written beside the destination
     and renamed into place, so a failed write keeps any old file. Raises BixelsFileError when
-    the file cannot be written, BixelsError for bad arguments.
+    the file cannot be written, BixelsError for bad arguments. threads: OpenEXR's compression
+    threads, 0 = all cores.
     """
 CODE_H_INTACT: int = 64
 CODE_POINT_BITS: int = 3

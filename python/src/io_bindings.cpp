@@ -65,37 +65,43 @@ py::dict info_dict(const FileInfo& info) {
 void bind_io(py::module_& m) {
     m.def(
         "read",
-        [](const std::filesystem::path& path) {
+        [](const std::filesystem::path& path, int threads) {
+            ReadOptions opt;
+            opt.threads = threads;
             py::gil_scoped_release release;
-            return read(path.string());
+            return read(path.string(), nullptr, opt);
         },
-        py::arg("path"), R"doc(
+        py::arg("path"), py::kw_only(), py::arg("threads") = ReadOptions{}.threads, R"doc(
 Reads a bixel file (spec section 8) into a BixelImage. A plain OpenEXR file without a
 bixel.code channel gives an image with no boundaries. Samples come back as float32 (HALF
 values exactly), codes as stored. Raises BixelsFileError naming the file and the problem:
 missing, not OpenEXR, truncated or corrupt, bixel.code not UINT or over 255, sub-sampled
-channels, a data window not starting at (0, 0), more than 2**28 samples.
+channels, a data window not starting at (0, 0), more than 2**28 samples. threads:
+OpenEXR's decompression threads, 0 = all cores.
 )doc");
     m.def(
         "write",
         [](const std::filesystem::path& path, const Image& img, bool half, const std::string& compression,
-           const py::object& attributes) {
+           const py::object& attributes, int threads) {
             WriteOptions opt;
+            opt.threads = threads;
             opt.half = half;
             opt.compression = compression;
             opt.metadata = metadata_from(attributes);
             py::gil_scoped_release release;
             write(path.string(), img, opt);
         },
-        py::arg("path"), py::arg("img"), py::arg("half") = false, py::arg("compression") = "zip",
-        py::arg("attributes") = py::none(), R"doc(
+        py::arg("path"), py::arg("img"), py::arg("half") = WriteOptions{}.half,
+        py::arg("compression") = WriteOptions{}.compression, py::arg("attributes") = py::none(),
+        py::kw_only(), py::arg("threads") = WriteOptions{}.threads, R"doc(
 Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
 a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
 bixel:pointBits 3 and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
 b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
 extra header attributes (str, int or float). The file is written beside the destination
 and renamed into place, so a failed write keeps any old file. Raises BixelsFileError when
-the file cannot be written, BixelsError for bad arguments.
+the file cannot be written, BixelsError for bad arguments. threads: OpenEXR's compression
+threads, 0 = all cores.
 )doc");
     m.def(
         "read_info",

@@ -59,10 +59,14 @@ FileInfo read_info(const std::string& path);
 // bixel file); false for missing and unreadable files. Never throws.
 bool is_openexr_file(const std::string& path);
 
+struct ReadOptions {
+    int threads = 0;  // OpenEXR's decompression threads: 0 all cores, as parallel_for
+};
+
 // Reads the whole file; a file without bixel.code gives codes 0xC0 (no boundaries). The
 // image's model is the file's.
 // Codes are kept as stored. When `info` is given it receives the header as read_info.
-Image read(const std::string& path, FileInfo* info = nullptr);
+Image read(const std::string& path, FileInfo* info = nullptr, const ReadOptions& options = {});
 
 struct WriteOptions {
     bool half = false;  // store samples as HALF (rounded to nearest; over 65504 gives inf)
@@ -71,6 +75,7 @@ struct WriteOptions {
     // channels. The code channel is exact in all of them.
     std::string compression = "zip";
     Metadata metadata;  // names must not be reserved_attribute() names
+    int threads = 0;    // OpenEXR's compression threads: 0 all cores, as parallel_for
 };
 
 // Writes the image with canonicalized codes (Image::canonicalize_codes) and its model. The file is

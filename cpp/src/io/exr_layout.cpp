@@ -2,8 +2,13 @@
 
 #include <algorithm>
 #include <array>
+#include <mutex>
+
+#include <OpenEXR/IlmThread.h>
+#include <OpenEXR/ImfThreading.h>
 
 #include "bixels/exr_io.hpp"
+#include "bixels/parallel.hpp"
 
 namespace bixels {
 
@@ -43,6 +48,14 @@ Imf::Compression compression_from_name(const std::string& name) {
 std::string compression_name(Imf::Compression c) {
     const std::size_t i = std::size_t(c);
     return i < kCompressionNames.size() ? kCompressionNames[i] : "unknown";
+}
+
+int exr_threads(int threads) {
+    const int n = resolve_threads(threads);
+    static std::mutex growing;
+    std::lock_guard<std::mutex> hold(growing);
+    if (n > 1 && IlmThread::supportsThreads() && Imf::globalThreadCount() < n) Imf::setGlobalThreadCount(n);
+    return n > 1 ? n : 0;  // 0: decode in this thread
 }
 
 }  // namespace exr_layout

@@ -14,6 +14,11 @@ namespace bixels::exr_layout {
 Imf::Compression compression_from_name(const std::string& name);
 std::string compression_name(Imf::Compression c);
 
+// The thread count to give an OpenEXR file for the caller's setting (0: all cores, 1
+// inside a parallel_for), with OpenEXR's global pool grown to hold that many, as
+// OpenImageIO's exr_threads does.
+int exr_threads(int threads);
+
 inline FileError read_error(const std::string& path, const std::string& problem) {
     return FileError("cannot read bixel file '" + path + "': " + problem);
 }

@@ -242,7 +242,7 @@ bool is_openexr_file(const std::string& path) {
     return f.read(magic, 4) && Imf::isImfMagic(magic);
 }
 
-Image read(const std::string& path, FileInfo* info_out) {
+Image read(const std::string& path, FileInfo* info_out, const ReadOptions& options) {
     Opened o = open_checked(path);
     const FileInfo& info = o.info;
     const int W = info.width, H = info.height, C = int(info.channel_names.size());
@@ -251,7 +251,7 @@ Image read(const std::string& path, FileInfo* info_out) {
     img.set_model(info.model);
     try {
         o.stream->seekg(0);
-        Imf::InputFile file(*o.stream);
+        Imf::InputFile file(*o.stream, exr_layout::exr_threads(options.threads));
         const std::size_t pixel_stride = sizeof(float) * std::size_t(C);
         std::vector<std::uint32_t> codes;
         const int rows = strip_rows(W);

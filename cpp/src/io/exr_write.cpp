@@ -125,9 +125,9 @@ std::vector<std::uint32_t> canonical_codes(const Image& img, int y0, int y1) {
     return codes;
 }
 
-void write_pixels(Imf::OStream& os, const Image& img, const Imf::Header& header, bool half) {
+void write_pixels(Imf::OStream& os, const Image& img, const Imf::Header& header, bool half, int threads) {
     const int W = img.width(), H = img.height(), C = img.channels();
-    Imf::OutputFile out(os, header, Imf::globalThreadCount());
+    Imf::OutputFile out(os, header, exr_layout::exr_threads(threads));
     const std::size_t pixel_stride = sizeof(float) * std::size_t(C);
     const int rows = std::max(1, (1 << 20) / W);
     std::vector<Imath::half> halves;
@@ -166,7 +166,7 @@ void write(const std::string& path, const Image& img, const WriteOptions& option
     try {
         FdOStream os(fd, tmp);
         try {
-            write_pixels(os, img, header, options.half);
+            write_pixels(os, img, header, options.half, options.threads);
         } catch (const std::exception& e) {
             throw write_error(path, os.error() ? std::strerror(os.error()) : e.what());
         }
