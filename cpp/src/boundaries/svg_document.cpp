@@ -4,16 +4,17 @@
 #include <cctype>
 #include <cerrno>
 #include <cmath>
+#include <cstdint>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <mutex>
-#include <sstream>
 #include <unordered_map>
 #include <vector>
 
 #include "bixels/error.hpp"
 #include "bixels/svg_reader.hpp"
+#include "detail/input_file.hpp"
 
 namespace bixels::svg {
 
@@ -322,18 +323,27 @@ XmlDocument parse_document(const std::string& path, const std::string& data) {
 }
 
 std::string read_file(const std::string& path) {
+    std::uint64_t size = 0;
+    if (const auto problem = detail::input_file_problem(path, &size)) throw FileError(path + ": cannot read: " + *problem);
+    const auto too_large = [&](const std::string& how_large) {
+        return Error(path + ": the SVG is " + how_large + "; boundaries are read from files of at most " +
+                     std::to_string(kSvgMaxBytes >> 20) + " MiB");
+    };
+    if (size > kSvgMaxBytes) throw too_large(std::to_string(size >> 20) + " MiB");
     std::ifstream in(path, std::ios::binary);
     if (!in) throw FileError(path + ": cannot read: " + std::strerror(errno));
-    in.seekg(0, std::ios::end);
-    const std::streamoff size = in.tellg();
-    if (size > std::streamoff(kSvgMaxBytes))
-        throw Error(path + ": the SVG is " + std::to_string(size >> 20) + " MiB; boundaries are read from files of at most " +
-                    std::to_string(kSvgMaxBytes >> 20) + " MiB");
-    in.seekg(0);
-    std::ostringstream data;
-    data << in.rdbuf();
+    // Read in blocks up to the limit, whatever the size said: a file can grow, or (as
+    // files under /proc) hold more than its size.
+    std::string data;
+    data.reserve(std::size_t(size));
+    std::vector<char> block(1 << 16);
+    while (in.read(block.data(), std::streamsize(block.size())) || in.gcount() > 0) {
+        if (data.size() + std::size_t(in.gcount()) > kSvgMaxBytes)
+            throw too_large("over " + std::to_string(kSvgMaxBytes >> 20) + " MiB");
+        data.append(block.data(), std::size_t(in.gcount()));
+    }
     if (in.bad()) throw FileError(path + ": cannot read: " + std::strerror(errno));
-    return data.str();
+    return data;
 }
 
 }  // namespace bixels::svg

@@ -1,7 +1,5 @@
 // Reading bixel files: the header is parsed and checked on its own before OpenEXR sets up
 // the pixel reader, so that absurd sizes are refused before anything is allocated.
-#include <sys/stat.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cerrno>
@@ -25,6 +23,7 @@
 #include <OpenEXR/ImfVersion.h>
 
 #include "bixels/exr_io.hpp"
+#include "detail/input_file.hpp"
 #include "io/exr_layout.hpp"
 
 namespace bixels {
@@ -94,9 +93,8 @@ void check_attribute_sizes(const std::string& path, std::istream& in, std::uint6
 }
 
 void check_openable(const std::string& path) {
-    struct stat st;
-    if (::stat(path.c_str(), &st) != 0) throw read_error(path, std::strerror(errno));
-    if (S_ISDIR(st.st_mode)) throw read_error(path, "it is a folder");
+    std::uint64_t size = 0;
+    if (const auto problem = detail::input_file_problem(path, &size)) throw read_error(path, *problem);
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw read_error(path, std::strerror(errno));
     char magic[4] = {};
@@ -104,7 +102,7 @@ void check_openable(const std::string& path) {
     if (probe.gcount() < 4)
         throw read_error(path, "not an OpenEXR file (" + std::to_string(probe.gcount()) + " bytes long)");
     if (!Imf::isImfMagic(magic)) throw read_error(path, "not an OpenEXR file");
-    check_attribute_sizes(path, probe, std::uint64_t(st.st_size));
+    check_attribute_sizes(path, probe, size);
 }
 
 Metadata read_metadata(const Imf::Header& header) {
@@ -237,6 +235,7 @@ int strip_rows(int width) { return std::max(1, (1 << 20) / width); }
 FileInfo read_info(const std::string& path) { return open_checked(path).info; }
 
 bool is_openexr_file(const std::string& path) {
+    if (detail::input_file_problem(path)) return false;  // opening a FIFO could block
     std::ifstream f(path, std::ios::binary);
     char magic[4] = {};
     return f.read(magic, 4) && Imf::isImfMagic(magic);

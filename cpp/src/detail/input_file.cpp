@@ -1,0 +1,26 @@
+#include "detail/input_file.hpp"
+
+#include <sys/stat.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace bixels::detail {
+
+std::optional<std::string> input_file_problem(const std::string& path, std::uint64_t* size) {
+    struct stat st;
+    if (::stat(path.c_str(), &st) != 0) return std::string(std::strerror(errno));
+    if (S_ISREG(st.st_mode)) {
+        if (size) *size = std::uint64_t(st.st_size);
+        return std::nullopt;
+    }
+    if (S_ISDIR(st.st_mode)) return std::string("it is a folder");
+    const char* kind = S_ISFIFO(st.st_mode)  ? "a FIFO (named pipe)"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                                              : nullptr;
+    return kind ? std::string("it is ") + kind + ", not a regular file" : std::string("it is not a regular file");
+}
+
+}  // namespace bixels::detail
