@@ -101,3 +101,34 @@ def test_a_folder_given_as_an_svg_is_called_a_folder(tmp_path):
         bixels.rasterize(tmp_path / "drawing.svg", 8, 8)
     assert str(e.value) == f"{tmp_path / 'drawing.svg'}: cannot read: it is a folder"
 
+
+
+# -- EXR headers claiming more than the file holds ----------------------------------------
+
+REGRESSIONS = Path(__file__).parent / "fuzz" / "regressions"
+HEADER_BOMB = REGRESSIONS / "exr_read" / "header-claims-16384x16384-floats.bxl"
+
+
+@pytest.mark.parametrize("call", ["bixels.read({p!r})", "bixels.read_info({p!r})"])
+def test_a_header_claiming_gigabytes_is_refused_before_allocating(call):
+    """475 bytes claiming 16384 x 16384 samples of 4 FLOAT channels: 4 GiB were allocated
+    (for 9 s) before OpenEXR found the pixel data missing."""
+    assert HEADER_BOMB.stat().st_size < 500
+    start = time.monotonic()
+    message = refusal(call.format(p=str(HEADER_BOMB)), memory=1 << 30)
+    assert time.monotonic() - start < 10
+    assert message == (f"BixelsFileError: cannot read bixel file '{HEADER_BOMB}': its pixel data is truncated "
+                       "or corrupt (its header's 16384 x 16384 samples take 16384 blocks of scan lines, at "
+                       "least 262583 bytes with their offsets, and the file holds 475)"), message
+
+
+def test_chunk_offsets_outside_the_file_are_refused_before_allocating(tmp_path):
+    """The same header with room for its offset table, every offset pointing past the end."""
+    data = HEADER_BOMB.read_bytes()
+    table_at = len(data) - 8 - 28  # the 1 x 1 file's one offset, then its chunk: y, size, 5 x 4 bytes
+    bomb = data[:table_at] + (10**9).to_bytes(8, "little") * 16384 + bytes(300_000)
+    (tmp_path / "far.bxl").write_bytes(bomb)
+    message = refusal(f"bixels.read({str(tmp_path / 'far.bxl')!r})", memory=1 << 30)
+    assert message.startswith(f"BixelsFileError: cannot read bixel file '{tmp_path / 'far.bxl'}'"), message
+    assert ("truncated or corrupt (chunk 0 of 16384 is said to start at byte 1000000000, outside the "
+            f"{len(bomb)}-byte file's pixel data)") in message, message

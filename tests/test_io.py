@@ -188,6 +188,27 @@ def test_tiled_plain_exr_reads(tmp_path):
     np.testing.assert_array_equal(bixels.read(tmp_path / "t.exr").samples[..., 0], y)
 
 
+@pytest.mark.parametrize("mode", ["MIPMAP_LEVELS", "RIPMAP_LEVELS"])
+@pytest.mark.parametrize("rounding", ["ROUND_DOWN", "ROUND_UP"])
+def test_tiled_exr_with_levels_reads_its_first_level(tmp_path, mode, rounding):
+    """The chunk offset table holds every level's tiles (the PyPI module writes level 0 only,
+    leaving the others' offsets zero): its size must be counted as OpenEXR counts it."""
+    y = np.random.default_rng(15).random((37, 53), dtype=np.float32)
+    t = tiles(8)
+    t.ySize = 5
+    t.mode, t.roundingMode = getattr(OpenEXR, mode), getattr(OpenEXR, rounding)
+    write_plain_exr(tmp_path / "l.exr", {"Y": y}, type=OpenEXR.tiledimage, tiles=t)
+    np.testing.assert_array_equal(bixels.read(tmp_path / "l.exr").samples[..., 0], y)
+
+
+def test_multi_part_exr_reads_its_first_part(tmp_path):
+    """The chunk offset tables follow all the parts' headers."""
+    parts = [OpenEXR.Part({"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage, "name": n},
+                          {"Y": np.full((40, 5), v, np.float32)}) for n, v in [("first", 1.0), ("second", 2.0)]]
+    OpenEXR.File(parts).write(str(tmp_path / "m.exr"))
+    np.testing.assert_array_equal(bixels.read(tmp_path / "m.exr").samples, np.ones((40, 5, 1), np.float32))
+
+
 def test_pypi_openexr_reads_our_files(tmp_path):
     img = random_image(14, 10, 3, seed=8)
     bixels.write(tmp_path / "a.bxl", img, half=True)

@@ -4,7 +4,10 @@
 // samples were made for; a file without it reads as the model Paper).
 //
 // Every failure throws bixels::FileError whose message names the file and the problem:
-// a missing or unreadable file, one that is not OpenEXR, truncated or corrupt data, a
+// a missing or unreadable file, one that is not a regular file (a folder, FIFO or device:
+// refused before it is opened), one that is not OpenEXR, truncated or corrupt data (a
+// header implying more chunks than the file can hold, or chunk offsets outside it, are
+// refused from the header and offset table, before the pixels are allocated), a
 // bixel.code channel that is not UINT, is sub-sampled or holds values over 255, sample
 // channels that are not HALF or FLOAT, a data window that does not start at (0, 0)
 // (refused rather than shifted, so that sample coordinates always mean what the file

@@ -1,5 +1,6 @@
-// Reading bixel files: the header is parsed and checked on its own before OpenEXR sets up
-// the pixel reader, so that absurd sizes are refused before anything is allocated.
+// Reading bixel files: the header, and the chunk offset table against the file's size, are
+// checked on their own before OpenEXR sets up the pixel reader, so that absurd sizes are
+// refused before anything is allocated.
 #include <algorithm>
 #include <cmath>
 #include <cerrno>
@@ -64,10 +65,22 @@ struct Opened {
     FileInfo info;
 };
 
-// The header's attributes, walked before OpenEXR reads them: OpenEXR allocates what an
+// Where a file's parts are laid out, from walking its headers before OpenEXR reads them.
+struct Layout {
+    std::uint64_t file_size = 0;
+    std::uint64_t tables_at = 0;  // the first chunk offset table (part 0's): after the headers
+    bool multipart = false;
+};
+
+std::uint32_t little_endian_u32(const unsigned char* b) {
+    return std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
+}
+
+// The headers' attributes, walked before OpenEXR reads them: OpenEXR allocates what an
 // attribute's size field claims (a few hundred bytes can claim gigabytes), so a size
-// beyond the end of the file is refused first. `in` stands after the magic number.
-void check_attribute_sizes(const std::string& path, std::istream& in, std::uint64_t file_size) {
+// beyond the end of the file is refused first. Returns where the headers end.
+std::uint64_t check_attribute_sizes(const std::string& path, std::istream& in, std::uint64_t file_size,
+                                    bool multipart) {
     in.seekg(8);  // magic number and version field
     auto text = [&](const char* what) {
         std::string s;
@@ -76,25 +89,32 @@ void check_attribute_sizes(const std::string& path, std::istream& in, std::uint6
         if (!in) throw read_error(path, std::string("its header is truncated (in an attribute ") + what + ")");
         return s;
     };
-    for (;;) {
-        const std::string name = text("name");
-        if (name.empty()) return;  // the end of the header
-        const std::string type = text("type");
-        unsigned char b[4];
-        if (!in.read(reinterpret_cast<char*>(b), 4)) throw read_error(path, "its header is truncated (attribute " + name + ")");
-        const std::uint64_t size = std::uint64_t(b[0]) | std::uint64_t(b[1]) << 8 | std::uint64_t(b[2]) << 16 |
-                                   std::uint64_t(b[3]) << 24;  // little-endian int
-        const std::uint64_t at = std::uint64_t(in.tellg());
-        if (size > 0x7fffffffu || size > file_size - std::min(at, file_size))
-            throw read_error(path, "its header attribute " + name + " (" + type + ") claims " + std::to_string(size) +
-                                       " bytes, more than the file holds");
-        in.seekg(std::streamoff(size), std::ios::cur);
+    // One header, or a multi-part file's headers up to the empty one that ends them.
+    for (bool empty = false; !empty;) {
+        empty = true;
+        for (;;) {
+            const std::string name = text("name");
+            if (name.empty()) break;  // the end of the header
+            empty = false;
+            const std::string type = text("type");
+            unsigned char b[4];
+            if (!in.read(reinterpret_cast<char*>(b), 4))
+                throw read_error(path, "its header is truncated (attribute " + name + ")");
+            const std::uint64_t size = little_endian_u32(b);
+            const std::uint64_t at = std::uint64_t(in.tellg());
+            if (size > 0x7fffffffu || size > file_size - std::min(at, file_size))
+                throw read_error(path, "its header attribute " + name + " (" + type + ") claims " +
+                                           std::to_string(size) + " bytes, more than the file holds");
+            in.seekg(std::streamoff(size), std::ios::cur);
+        }
+        if (!multipart) break;
     }
+    return std::uint64_t(in.tellg());
 }
 
-void check_openable(const std::string& path) {
-    std::uint64_t size = 0;
-    if (const auto problem = detail::input_file_problem(path, &size)) throw read_error(path, *problem);
+Layout check_openable(const std::string& path) {
+    Layout layout;
+    if (const auto problem = detail::input_file_problem(path, &layout.file_size)) throw read_error(path, *problem);
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw read_error(path, std::strerror(errno));
     char magic[4] = {};
@@ -102,7 +122,109 @@ void check_openable(const std::string& path) {
     if (probe.gcount() < 4)
         throw read_error(path, "not an OpenEXR file (" + std::to_string(probe.gcount()) + " bytes long)");
     if (!Imf::isImfMagic(magic)) throw read_error(path, "not an OpenEXR file");
-    check_attribute_sizes(path, probe, size);
+    unsigned char version[4] = {};
+    probe.read(reinterpret_cast<char*>(version), 4);
+    layout.multipart = Imf::isMultiPart(int(little_endian_u32(version)));
+    layout.tables_at = check_attribute_sizes(path, probe, layout.file_size, layout.multipart);
+    return layout;
+}
+
+// Scan lines per chunk of a scanline file (OpenEXR's compressors' block heights).
+int lines_per_chunk(Imf::Compression c) {
+    switch (c) {
+        case Imf::NO_COMPRESSION:
+        case Imf::RLE_COMPRESSION:
+        case Imf::ZIPS_COMPRESSION: return 1;
+        case Imf::ZIP_COMPRESSION:
+        case Imf::PXR24_COMPRESSION: return 16;
+        case Imf::PIZ_COMPRESSION:
+        case Imf::B44_COMPRESSION:
+        case Imf::B44A_COMPRESSION:
+        case Imf::DWAA_COMPRESSION: return 32;
+        default: return 256;  // DWAB; for others the fewest chunks, refusing the least
+    }
+}
+
+// The number of a tiled image's levels along a size, and a level's size (OpenEXR's rules).
+int level_count(std::uint64_t size, Imf::LevelRoundingMode mode) {
+    int log = 0;
+    bool exact = true;
+    for (; size > 1; size >>= 1, ++log) exact = exact && !(size & 1);
+    return log + (mode == Imf::ROUND_UP && !exact) + 1;
+}
+std::uint64_t level_size(std::uint64_t size, int level, Imf::LevelRoundingMode mode) {
+    const std::uint64_t b = std::uint64_t(1) << level;
+    std::uint64_t n = size / b;
+    if (mode == Imf::ROUND_UP && n * b < size) ++n;
+    return std::max<std::uint64_t>(n, 1);
+}
+
+// The chunks of part 0's offset table: blocks of scan lines, or tiles over all its levels
+// (level 0's first); `read` gets those that hold what is read, the scan lines or level 0.
+std::uint64_t chunk_count(const Imf::Header& header, bool tiled, std::uint64_t w, std::uint64_t h,
+                          std::uint64_t& read) {
+    if (!tiled) {
+        const std::uint64_t lines = std::uint64_t(lines_per_chunk(header.compression()));
+        return read = (h + lines - 1) / lines;
+    }
+    const Imf::TileDescription& td = header.tileDescription();
+    const std::uint64_t tx = std::max(1u, td.xSize), ty = std::max(1u, td.ySize);
+    auto tiles = [&](int lx, int ly) {
+        return (level_size(w, lx, td.roundingMode) + tx - 1) / tx * ((level_size(h, ly, td.roundingMode) + ty - 1) / ty);
+    };
+    read = tiles(0, 0);
+    std::uint64_t total = 0;
+    if (td.mode == Imf::MIPMAP_LEVELS) {
+        for (int l = 0, n = level_count(std::max(w, h), td.roundingMode); l < n; ++l) total += tiles(l, l);
+    } else if (td.mode == Imf::RIPMAP_LEVELS) {
+        for (int lx = 0, nx = level_count(w, td.roundingMode); lx < nx; ++lx)
+            for (int ly = 0, ny = level_count(h, td.roundingMode); ly < ny; ++ly) total += tiles(lx, ly);
+    } else {
+        total = read;
+    }
+    return total;
+}
+
+// The chunk offset table against the file, before any pixel buffer is allocated: a header
+// of a few hundred bytes can claim gigabytes of samples, which OpenEXR only finds missing
+// once they are being read. Each chunk read needs at least its own header (its position
+// and the size of its data), so those chunks and the table must fit in the file, and their
+// offsets must point inside it. (The other levels of a tiled file may be absent, as some
+// writers leave them, offsets zero: level 0 is all that is read.)
+void check_chunk_offsets(const std::string& path, const Imf::Header& header, bool tiled, const Layout& layout,
+                         const FileInfo& info) {
+    if (tiled && !header.hasTileDescription()) return;  // OpenEXR refuses it
+    std::uint64_t chunks = 0;
+    const std::uint64_t entries =
+        chunk_count(header, tiled, std::uint64_t(info.width), std::uint64_t(info.height), chunks);
+    // y and data size, or tile x, y, level x, y and data size; a multi-part file's chunks
+    // start with their part number.
+    const std::uint64_t chunk_header = (tiled ? 20 : 8) + (layout.multipart ? 4 : 0);
+    const std::uint64_t table_end = layout.tables_at + 8 * entries;
+    const auto corrupt = [&](const std::string& why) {
+        return read_error(path, "its pixel data is truncated or corrupt (" + why + ")");
+    };
+    if (double(table_end) + double(chunks) * double(chunk_header) > double(layout.file_size))
+        throw corrupt("its header's " + std::to_string(info.width) + " x " + std::to_string(info.height) +
+                      " samples take " + std::to_string(chunks) + (tiled ? " tiles" : " blocks of scan lines") +
+                      ", at least " + std::to_string(table_end + chunks * chunk_header) +
+                      " bytes with their offsets, and the file holds " + std::to_string(layout.file_size));
+    std::ifstream in(path, std::ios::binary);
+    in.seekg(std::streamoff(layout.tables_at));
+    unsigned char b[8 * 512];
+    for (std::uint64_t k = 0; k < chunks;) {
+        const std::uint64_t n = std::min<std::uint64_t>(chunks - k, 512);
+        if (!in.read(reinterpret_cast<char*>(b), std::streamsize(8 * n)))
+            throw corrupt("its chunk offset table cannot be read");
+        for (std::uint64_t m = 0; m < n; ++m, ++k) {
+            const std::uint64_t offset =
+                std::uint64_t(little_endian_u32(b + 8 * m)) | std::uint64_t(little_endian_u32(b + 8 * m + 4)) << 32;
+            if (offset < table_end || offset > layout.file_size - chunk_header)
+                throw corrupt("chunk " + std::to_string(k) + " of " + std::to_string(chunks) +
+                              " is said to start at byte " + std::to_string(offset) + ", outside the " +
+                              std::to_string(layout.file_size) + "-byte file's pixel data");
+        }
+    }
 }
 
 Metadata read_metadata(const Imf::Header& header) {
@@ -206,13 +328,13 @@ FileInfo check_header(const std::string& path, const Imf::Header& header) {
 }
 
 Opened open_checked(const std::string& path) {
-    check_openable(path);
+    const Layout layout = check_openable(path);
     Opened o;
+    int version = 0;
     try {
         o.stream = std::make_unique<Imf::StdIFStream>(path.c_str());
         char magic[4];
         o.stream->read(magic, 4);
-        int version = 0;
         o.stream->read(reinterpret_cast<char*>(&version), 4);  // little-endian, like the file
         if (!Imf::supportsFlags(Imf::getFlags(version)))
             throw read_error(path, "it uses OpenEXR features this reader does not know (version field " +
@@ -224,6 +346,10 @@ Opened open_checked(const std::string& path) {
         throw read_error(path, std::string("its header is truncated or corrupt (") + e.what() + ")");
     }
     o.info = check_header(path, o.header);
+    // As OpenEXR tells: a single-part file by its version field, a part by its type.
+    const bool tiled = layout.multipart ? o.header.hasType() && o.header.type() == Imf::TILEDIMAGE
+                                        : Imf::isTiled(version);
+    check_chunk_offsets(path, o.header, tiled, layout, o.info);
     return o;
 }
 
