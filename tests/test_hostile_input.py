@@ -14,6 +14,7 @@ import textwrap
 import time
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import bixels
@@ -132,3 +133,63 @@ def test_chunk_offsets_outside_the_file_are_refused_before_allocating(tmp_path):
     assert message.startswith(f"BixelsFileError: cannot read bixel file '{tmp_path / 'far.bxl'}'"), message
     assert ("truncated or corrupt (chunk 0 of 16384 is said to start at byte 1000000000, outside the "
             f"{len(bomb)}-byte file's pixel data)") in message, message
+
+
+# -- SVG work bombs ------------------------------------------------------------------------
+
+SVG = '<svg xmlns="http://www.w3.org/2000/svg" width="{w}" height="{h}">{body}</svg>'
+
+
+def test_path_data_copied_by_use_is_refused_before_it_is_read(tmp_path):
+    """One <path> of 250,000 line-tos written after a single L (repeats the old command count
+    missed), used 2000 times: a 1 MB file of 5 * 10^8 points took 177 s and 3.7 GB."""
+    path = tmp_path / "copies.svg"
+    path.write_text(SVG.format(w=4000, h=4000, body='<defs><path id="p" d="M 1 1 L ' + "1 2 2 1 " * 125_000
+                               + '"/></defs>' + '<use href="#p"/>' * 2000))
+    assert path.stat().st_size < 1_100_000
+    start = time.monotonic()
+    message = refusal(f"bixels.rasterize({str(path)!r}, 4000, 4000)", memory=1 << 30)
+    assert time.monotonic() - start < 15
+    assert message == (f"BixelsError: {path}: line 1: <path id='p'>: the drawing holds more than its limit of "
+                       "2000000 points as written (in path data and points lists, <use> copies included); raise "
+                       "SvgLimits::max_points (max_points= in Python) to read it"), message
+
+
+# Drawings and their points as written: repeats after one command letter count, closepaths
+# count one, <use> copies count again.
+WRITTEN = {
+    "implicit line-tos": ('<path d="M 1 1 L 2 2 3 1 4 2 5 1 6 2"/>', 6),
+    "relative moves repeat as line-tos": ('<path d="m 1 1 1 1 1 -1 1 1"/>', 4),
+    "H and V take one number": ('<path d="M 1 1 H 2 3 4 V 2 3 4 5"/>', 8),
+    "a cubic is three points": ('<path d="M 1 1 C 2 2 3 2 4 1 5 0 6 0 7 1"/>', 7),
+    "Q and S are two": ('<path d="M 1 1 Q 2 2 3 1 4 0 5 1 S 6 2 7 1"/>', 7),
+    "an arc is one": ('<path d="M 1 1 A 2 2 0 0 1 5 1 2 2 0 0 1 1 1 Z"/>', 4),
+    "points lists are pairs": ('<polyline points="1,1 2,2 3,1 4,2 5,1"/>', 5),
+    "use copies count again": ('<path id="p" d="M 1 1 L 2 2 3 1"/><use href="#p" x="1"/><use href="#p" y="1"/>', 9),
+}
+
+
+@pytest.mark.parametrize("name", WRITTEN)
+def test_points_as_written_count_repeats_closepaths_and_copies(tmp_path, name):
+    body, points = WRITTEN[name]
+    (tmp_path / "d.svg").write_text(SVG.format(w=8, h=8, body=body))
+    with pytest.raises(bixels.BixelsError, match=f"more than its limit of {points - 1} points as written"):
+        bixels.svg.read_svg(tmp_path / "d.svg", 8, 8, max_points=points - 1)
+    try:  # at the limit it is read, unless curves flatten to more points than are written
+        bixels.svg.read_svg(tmp_path / "d.svg", 8, 8, max_points=points)
+    except bixels.BixelsError as e:
+        assert f"limit of {points} points" in str(e) and "as written" not in str(e), str(e)
+
+
+def test_raising_the_limits_reads_a_larger_drawing(tmp_path):
+    (tmp_path / "d.svg").write_text(SVG.format(w=64, h=64, body='<path d="M 1 1 L 60 60"/>' * 50))
+    with pytest.raises(bixels.BixelsError, match="limit of 40 shapes .*SvgLimits::max_shapes"):
+        bixels.rasterize(tmp_path / "d.svg", 64, 64, max_shapes=40)
+    with pytest.raises(bixels.BixelsError, match="limit of 99 points as written .*SvgLimits::max_points"):
+        bixels.rasterize(tmp_path / "d.svg", 64, 64, max_points=99)
+    assert bixels.rasterize(tmp_path / "d.svg", 64, 64, max_shapes=50, max_points=100).report.cut_edges > 0
+
+
+def test_svg_limits_apply_to_svg_files_only():
+    with pytest.raises(bixels.BixelsError, match="max_points applies to SVG files only"):
+        bixels.rasterize([np.array([[0.0, 0.0], [3.0, 3.0]])], 8, 8, max_points=10)

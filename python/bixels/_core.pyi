@@ -334,7 +334,7 @@ def read_info(path: os.PathLike | str | bytes) -> dict:
     "float" per sample channel), has_codes, version (0 for a plain EXR), compression and
     attributes (the other str/int/float header attributes).
     """
-def read_svg(path: os.PathLike | str | bytes, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex | None = None) -> list:
+def read_svg(path: os.PathLike | str | bytes, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000) -> list:
     """
     The boundaries drawn in an SVG file as float64 (N, 2) arrays of (x, y) sample coordinates, for
     a width x height image. SVG user units are the image's pixels, pixel (i, j) covering
@@ -345,10 +345,16 @@ def read_svg(path: os.PathLike | str | bytes, width: typing.SupportsInt | typing
     transforms and units; curves are flattened to within SVG_CHORD_TOLERANCE pixel. Closed shapes
     repeat their first point. Embedded images are skipped; text is refused.
     
-    Raises BixelsFileError when the file cannot be read, BixelsError (naming the file, and the
-    element and its line where there is one) when it is not an SVG this reads, holds no
-    boundaries, or is too large to read (over 2 million points, 200,000 path commands, 40,000
-    shapes, or elements nested over 200 deep).
+    Work limits, beyond which a drawing is refused rather than left to exhaust memory and time:
+    max_points, points as written (each path command's points, repeats after one command letter
+    included, a closepath as one, each pair of a points list; <use> copies count again) and again
+    the points the shapes flatten to; max_shapes, shape elements (<use> copies included; elements
+    of any kind may number ten times this).
+    Elements nested over 200 deep and files over 256 MiB are refused too.
+    
+    Raises BixelsFileError when the file cannot be read (or is not a regular file), BixelsError
+    (naming the file, and the element and its line where there is one) when it is not an SVG
+    this reads, holds no boundaries, or exceeds a limit (naming it and how to raise it).
     """
 def render(img: BixelImage, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'box', model: typing.Any = None, roi: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
     """

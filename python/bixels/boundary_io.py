@@ -14,7 +14,8 @@ Polylines = Sequence[np.ndarray]
 
 
 def rasterize(boundaries: Union[str, os.PathLike, Polylines], width: int, height: int, *,
-              scale: float | None = None, corner_angle: float | None = None) -> _core.Rasterized:
+              scale: float | None = None, corner_angle: float | None = None,
+              max_points: int | None = None, max_shapes: int | None = None) -> _core.Rasterized:
     """Codes for a width x height image from vector boundaries, following the spec's rules:
     one boundary point per tile, segments between 4-adjacent tiles, and every sample edge
     the boundaries separate cut and no other. An open polyline separates every edge it
@@ -27,12 +28,17 @@ def rasterize(boundaries: Union[str, os.PathLike, Polylines], width: int, height
     closed where the last point repeats the first.
     corner_angle: vertices turning by more than this (radians, default 30 degrees) are kept
     as boundary points.
+    max_points, max_shapes: the SVG reader's work limits (bixels.svg.read_svg), by default
+    the C++ reader's.
 
     Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport)."""
+    svg_limits = {"max_points": max_points, "max_shapes": max_shapes}
     if isinstance(boundaries, (str, os.PathLike)):
-        polylines = read_svg(boundaries, width, height, scale)
+        polylines = read_svg(boundaries, width, height, scale, max_points=max_points, max_shapes=max_shapes)
     elif scale is not None:
         raise _core.BixelsError("scale applies to SVG files only; scale polylines yourself")
+    elif given := [k for k, v in svg_limits.items() if v is not None]:
+        raise _core.BixelsError(f"{given[0]} applies to SVG files only")
     else:
         polylines = boundaries
     extra = {} if corner_angle is None else {"corner_angle": corner_angle}

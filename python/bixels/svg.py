@@ -22,11 +22,13 @@ from .atomic import atomic_write
 CHORD_TOLERANCE = _core.SVG_CHORD_TOLERANCE
 
 
-def read_svg(path: str | os.PathLike, width: int, height: int,
-             scale: float | None = None) -> list[np.ndarray]:
+def read_svg(path: str | os.PathLike, width: int, height: int, scale: float | None = None, *,
+             max_points: int | None = None, max_shapes: int | None = None) -> list[np.ndarray]:
     """The boundaries drawn in an SVG file as (N, 2) float64 arrays of sample coordinates,
-    for a width x height image (bixels._core.read_svg has the details: shapes, limits, errors)."""
-    return _core.read_svg(path, width, height, scale)
+    for a width x height image (bixels._core.read_svg has the details: shapes, limits, errors).
+    max_points, max_shapes: work limits, by default the C++ reader's (SvgLimits)."""
+    limits = {k: v for k, v in [("max_points", max_points), ("max_shapes", max_shapes)] if v is not None}
+    return _core.read_svg(path, width, height, scale, **limits)
 
 
 def _number(v: float) -> str:

@@ -14,6 +14,7 @@
 
 #include "bixels/error.hpp"
 #include "bixels/svg_reader.hpp"
+#include "boundaries/svg_geometry.hpp"
 #include "detail/input_file.hpp"
 
 namespace bixels::svg {
@@ -251,16 +252,51 @@ void expand_use(const std::string& path, xmlNode* use, const ElementsById& ids) 
     xmlAddChild(use, xmlDocCopyNode(const_cast<xmlNode*>(target->second), use->doc, 1));
 }
 
-// What a drawing may hold once its <use> elements are expanded.
-struct Budget {
-    std::size_t elements = 0, shapes = 0, commands = 0;
-};
-// Elements of any kind, <use> copies included: a few <use> can otherwise copy without end.
-constexpr std::size_t kMaxElements = 10 * kSvgMaxShapes;
+// Points as written in path data (SvgLimits::max_points has the rule): each command letter
+// sets how many numbers make one repeat of it and how many points that is.
+std::size_t path_points(const std::string& d) {
+    std::size_t points = 0;
+    int arity = 0, per_repeat = 0, numbers = 0;
+    for (std::size_t i = 0; i < d.size();) {
+        if (scan_number(d, i)) {
+            if (arity > 0 && ++numbers == arity) {
+                points += std::size_t(per_repeat);
+                numbers = 0;
+            }
+            continue;
+        }
+        switch (d[i++]) {
+            case 'M': case 'm': case 'L': case 'l': case 'T': case 't': arity = 2, per_repeat = 1; break;
+            case 'H': case 'h': case 'V': case 'v': arity = 1, per_repeat = 1; break;
+            case 'S': case 's': case 'Q': case 'q': arity = 4, per_repeat = 2; break;
+            case 'C': case 'c': arity = 6, per_repeat = 3; break;
+            case 'A': case 'a': arity = 7, per_repeat = 1; break;
+            case 'Z': case 'z': arity = 0, ++points; break;
+            default: continue;  // separators (anything else is refused by check_element)
+        }
+        numbers = 0;
+    }
+    return points;
+}
 
-// Every element in document order, checked, under the depth and size limits (counted as they
-// come, so that <use> copies cannot grow without bound); elements without a namespace are
-// put into SVG's, as browsers read a bare <svg>.
+std::size_t count_numbers(const std::string& s) {
+    std::size_t n = 0;
+    for (std::size_t i = 0; i < s.size();)
+        if (scan_number(s, i)) ++n;
+        else ++i;
+    return n;
+}
+
+// What a drawing holds once its <use> elements are expanded, against its limits.
+struct Budget {
+    const SvgLimits& limits;
+    std::size_t elements = 0, shapes = 0, points = 0;
+};
+
+// Every element in document order, checked, under the depth limit and the budget (counted
+// as they come, before the element is looked into, so that <use> copies cannot grow
+// without bound); elements without a namespace are put into SVG's, as browsers read a
+// bare <svg>.
 void walk(const std::string& path, xmlNode* el, xmlNs* svg_ns, const ElementsById& ids, int depth, Budget& used) {
     for (; el; el = el->next) {
         if (el->type != XML_ELEMENT_NODE) continue;
@@ -269,14 +305,18 @@ void walk(const std::string& path, xmlNode* el, xmlNs* svg_ns, const ElementsByI
                         std::to_string(kSvgMaxDepth) + " deep");
         if (!el->ns && svg_ns) el->ns = svg_ns;
         if (local_name(el) == "use") expand_use(path, el, ids);
-        const std::string d = attribute(el, "d").value_or(""), points = attribute(el, "points").value_or("");
-        used.commands += std::size_t(std::count_if(d.begin(), d.end(), is_path_command)) +
-                         std::size_t(std::count(points.begin(), points.end(), ','));
+        const auto over = [&](std::size_t limit, const std::string& what, const char* field) {
+            return Error(path + ": " + element_name(el) + ": the drawing holds more than its limit of " +
+                         std::to_string(limit) + " " + what + raise_limit(field));
+        };
+        const SvgLimits& limits = used.limits;
+        used.points += path_points(attribute(el, "d").value_or("")) + count_numbers(attribute(el, "points").value_or("")) / 2;
+        if (used.points > limits.max_points) throw over(limits.max_points, "points as written (in path data and points lists, <use> copies included)", "max_points");
         used.shapes += is_geometry(local_name(el));
-        if (++used.elements > kMaxElements || used.commands > kSvgMaxCommands || used.shapes > kSvgMaxShapes)
-            throw Error(path + ": the drawing is too large to read here (over " + std::to_string(kSvgMaxShapes) +
-                        " shapes, " + std::to_string(kSvgMaxCommands) + " path commands or " +
-                        std::to_string(kMaxElements) + " elements): simplify or split it");
+        if (used.shapes > limits.max_shapes) throw over(limits.max_shapes, "shapes (<use> copies included)", "max_shapes");
+        // Elements of any kind: a few <use> can otherwise copy empty groups without end.
+        if (++used.elements > 10 * limits.max_shapes)
+            throw over(10 * limits.max_shapes, "elements (ten a shape, <use> copies included)", "max_shapes");
         check_element(path, el);
         walk(path, el->children, svg_ns, ids, depth + 1, used);
     }
@@ -284,7 +324,7 @@ void walk(const std::string& path, xmlNode* el, xmlNs* svg_ns, const ElementsByI
 
 }  // namespace
 
-XmlDocument parse_document(const std::string& path, const std::string& data) {
+XmlDocument parse_document(const std::string& path, const std::string& data, const SvgLimits& limits) {
     static std::once_flag initialised;  // before threads race to do it lazily
     std::call_once(initialised, xmlInitParser);
     XmlDocument xml;
@@ -317,7 +357,7 @@ XmlDocument parse_document(const std::string& path, const std::string& data) {
     }
     ElementsById ids;
     index_ids(root, ids);
-    Budget used;
+    Budget used{limits};
     walk(path, root, svg_ns, ids, 1, used);
     return xml;
 }

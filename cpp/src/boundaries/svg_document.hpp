@@ -10,6 +10,8 @@
 #include <optional>
 #include <string>
 
+#include "bixels/svg_reader.hpp"
+
 namespace bixels::svg {
 
 struct XmlDocument {
@@ -27,7 +29,8 @@ std::string element_name(const xmlNode* el);
 std::string read_file(const std::string& path);
 
 // The checked document of `data` (read from `path`, which messages name), its <use>
-// elements expanded and every element in SVG's namespace, under the work limits.
-XmlDocument parse_document(const std::string& path, const std::string& data);
+// elements expanded and every element in SVG's namespace, under the depth limit and
+// `limits` (its points as written, shapes and elements).
+XmlDocument parse_document(const std::string& path, const std::string& data, const SvgLimits& limits);
 
 }  // namespace bixels::svg

@@ -6,7 +6,6 @@
 #include <string>
 
 #include "bixels/error.hpp"
-#include "bixels/svg_reader.hpp"
 
 namespace bixels::svg {
 
@@ -47,7 +46,7 @@ void halve(const Point* control, int n, double tol, Polyline& out, int depth) {
     halve(right.data(), n, tol, out, depth + 1);
 }
 
-void flatten_bezier(const Point* control, int n, double tol, Polyline& out) {
+void flatten_bezier(const Point* control, int n, double tol, std::size_t max_points, Polyline& out) {
     for (int k = 0; k < n; ++k)
         if (!std::isfinite(control[k].x) || !std::isfinite(control[k].y))
             throw Error("curve control points are not finite numbers");
@@ -56,8 +55,9 @@ void flatten_bezier(const Point* control, int n, double tol, Polyline& out) {
     double bend = 0;
     for (int k = 0; k + 2 < n; ++k)
         bend = std::max(bend, length(control[k] - 2.0 * control[k + 1] + control[k + 2]));
-    if (std::sqrt(degree * (degree - 1) * bend / (8 * tol)) > double(kSvgMaxPoints))
-        throw Error("a curve needs more than " + std::to_string(kSvgMaxPoints) + " points to flatten");
+    if (std::sqrt(degree * (degree - 1) * bend / (8 * tol)) > double(max_points))
+        throw Error("a curve needs more than the limit of " + std::to_string(max_points) + " points to flatten" +
+                    raise_limit("max_points"));
     halve(control, n, tol, out, 0);
 }
 
@@ -65,7 +65,7 @@ void flatten_bezier(const Point* control, int n, double tol, Polyline& out) {
 // vectors through m), and the curve's distance from a chord is A applied to the circle's,
 // at most A's largest singular value r times it: the step bound of a circle of radius r
 // holds. (r is the transformed ellipse's larger semi-axis; under a skew it exceeds |u| and |v|.)
-void flatten_arc(const Arc& arc, const Matrix& m, Point end, double tol, Polyline& out) {
+void flatten_arc(const Arc& arc, const Matrix& m, Point end, double tol, std::size_t max_points, Polyline& out) {
     const Point axis_x{std::cos(arc.rotation), std::sin(arc.rotation)}, axis_y{-axis_x.y, axis_x.x};
     Point u = m.linear(arc.rx * axis_x), v = m.linear(arc.ry * axis_y);
     const double scale = std::max(length(u), length(v));  // to square without overflow
@@ -83,11 +83,11 @@ void flatten_arc(const Arc& arc, const Matrix& m, Point end, double tol, Polylin
     }
     const double step = 2 * std::acos(std::max(-1.0, 1 - tol / r));
     const double steps = std::max(1.0, std::ceil(std::abs(arc.sweep) / step));
-    if (steps > double(kSvgMaxPoints)) {
+    if (steps > double(max_points)) {
         std::ostringstream radius;
         radius << r;
-        throw Error("an arc of radius " + radius.str() + " needs more than " + std::to_string(kSvgMaxPoints) +
-                    " points");
+        throw Error("an arc of radius " + radius.str() + " needs more than the limit of " +
+                    std::to_string(max_points) + " points" + raise_limit("max_points"));
     }
     const long n = long(steps);
     for (long k = 1; k < n; ++k) out.push_back(m(arc.at(arc.start_angle + arc.sweep * (double(k) / double(n)))));
@@ -126,7 +126,8 @@ std::optional<Arc> center_arc(Point p1, Point p2, double rx, double ry, double r
     return arc;
 }
 
-std::vector<Polyline> shape_polylines(const std::vector<Segment>& segments, const Matrix& m, double tol) {
+std::vector<Polyline> shape_polylines(const std::vector<Segment>& segments, const Matrix& m, double tol,
+                                      std::size_t max_points) {
     std::vector<Polyline> lines;
     Polyline current;
     std::optional<Point> start;
@@ -139,8 +140,9 @@ std::vector<Polyline> shape_polylines(const std::vector<Segment>& segments, cons
         current.clear();
     };
     for (const Segment& seg : segments) {
-        if (finished + current.size() > kSvgMaxPoints)
-            throw Error("the shape flattens to more than " + std::to_string(kSvgMaxPoints) + " points");
+        if (finished + current.size() > max_points)
+            throw Error("the shape flattens to more than the limit of " + std::to_string(max_points) + " points" +
+                        raise_limit("max_points"));
         if (seg.kind == Segment::Move) {
             finish();
             current = {m(seg.points[0])};
@@ -159,10 +161,10 @@ std::vector<Polyline> shape_polylines(const std::vector<Segment>& segments, cons
             const int n = seg.kind == Segment::Quadratic ? 3 : 4;
             std::array<Point, 4> control{};
             for (int k = 0; k < n; ++k) control[k] = m(seg.points[k]);
-            flatten_bezier(control.data(), n, tol, current);
+            flatten_bezier(control.data(), n, tol, max_points, current);
             break;
         }
-        case Segment::EllipticalArc: flatten_arc(seg.arc, m, m(seg.points[1]), tol, current); break;
+        case Segment::EllipticalArc: flatten_arc(seg.arc, m, m(seg.points[1]), tol, max_points, current); break;
         case Segment::Move: break;
         }
     }

@@ -1,11 +1,12 @@
 // The geometry side of reading SVG boundaries (svg_reader.cpp): a shape's segments (lines,
 // Bezier curves, elliptical arcs) and their flattening into polylines within a tolerance,
-// under the work limits of bixels/svg_reader.hpp.
+// under the work limits of bixels/svg_reader.hpp (SvgLimits).
 #pragma once
 
 #include <array>
 #include <cmath>
 #include <optional>
+#include <string>
 #include <vector>
 
 #include "bixels/polyline.hpp"
@@ -13,6 +14,12 @@
 namespace bixels::svg {
 
 inline constexpr double kPi = 3.141592653589793;
+
+// How the SvgLimits field named `field` is raised, for the end of a message saying it was
+// exceeded (every part of the reader says it the same way).
+inline std::string raise_limit(const char* field) {
+    return std::string("; raise SvgLimits::") + field + " (" + field + "= in Python) to read it";
+}
 
 struct Matrix {
     double a = 1, b = 0, c = 0, d = 1, e = 0, f = 0;  // x' = a x + c y + e, y' = b x + d y + f
@@ -47,7 +54,9 @@ struct Segment {
 std::optional<Arc> center_arc(Point p1, Point p2, double rx, double ry, double rotation_degrees, bool large,
                               bool sweep);
 
-// A shape's polylines from its segments, transformed by m, curves within tol of their chords.
-std::vector<Polyline> shape_polylines(const std::vector<Segment>& segments, const Matrix& m, double tol);
+// A shape's polylines from its segments, transformed by m, curves within tol of their
+// chords; refused beyond max_points points.
+std::vector<Polyline> shape_polylines(const std::vector<Segment>& segments, const Matrix& m, double tol,
+                                      std::size_t max_points);
 
 }  // namespace bixels::svg

@@ -245,9 +245,10 @@ std::string shape_label(const Shape& shape) {
     return "<" + shape.tag + (shape.id.empty() ? "" : " id='" + shape.id + "'") + ">";
 }
 
-std::vector<Polyline> read_polylines(const std::string& path, int width, int height, std::optional<double> scale) {
+std::vector<Polyline> read_polylines(const std::string& path, int width, int height, std::optional<double> scale,
+                                     const SvgLimits& limits) {
     if (width < 1 || height < 1) throw Error("read_svg needs a positive image size");
-    const XmlDocument xml = parse_document(path, read_file(path));
+    const XmlDocument xml = parse_document(path, read_file(path), limits);
     xmlNode* root = xmlDocGetRootElement(xml.doc.get());
 
     Collector collector(width, height);
@@ -279,7 +280,7 @@ std::vector<Polyline> read_polylines(const std::string& path, int width, int hei
     for (const Shape& shape : collector.shapes()) {
         std::vector<Polyline> lines;
         try {
-            lines = shape_polylines(shape.segments, shape.matrix, tol);
+            lines = shape_polylines(shape.segments, shape.matrix, tol, limits.max_points);
         } catch (const Error& e) {
             throw Error(path + ": " + shape_label(shape) + ": " + e.what());
         }
@@ -292,8 +293,9 @@ std::vector<Polyline> read_polylines(const std::string& path, int width, int hei
                     throw Error(path + ": " + shape_label(shape) + ": coordinates lie more than 1e12 pixels from the image");
             }
             total += line.size();
-            if (total > kSvgMaxPoints)
-                throw Error(path + ": the drawing flattens to more than " + std::to_string(kSvgMaxPoints) + " points");
+            if (total > limits.max_points)
+                throw Error(path + ": " + shape_label(shape) + ": the drawing flattens to more than its limit of " +
+                            std::to_string(limits.max_points) + " points" + raise_limit("max_points"));
             out.push_back(std::move(line));
         }
     }
@@ -305,8 +307,9 @@ std::vector<Polyline> read_polylines(const std::string& path, int width, int hei
 
 }  // namespace
 
-std::vector<Polyline> read_svg(const std::string& path, int width, int height, std::optional<double> scale) {
-    return read_polylines(path, width, height, scale);
+std::vector<Polyline> read_svg(const std::string& path, int width, int height, std::optional<double> scale,
+                               const SvgLimits& limits) {
+    return read_polylines(path, width, height, scale, limits);
 }
 
 }  // namespace bixels
