@@ -13,6 +13,7 @@
 #include "bixels/image.hpp"
 #include "bixels/polyline.hpp"
 #include "bixels/rasterize.hpp"
+#include "bixels/svg_reader.hpp"
 #include "bixels/render.hpp"
 
 namespace bixels::python {
@@ -39,7 +40,7 @@ RenderOptions render_options(double scale, int supersample, bool antialias, int 
                              const std::string& filter, const py::object& model);
 // bixels.rasterize, codes_from_labels and codes_from_mask (boundary_bindings.cpp), for make.
 Rasterized rasterize_boundaries(const py::object& boundaries, int width, int height, std::optional<double> scale,
-                                double corner_angle, int threads);
+                                double corner_angle, int threads, const SvgLimits& svg_limits = {});
 Rasterized labels_to_codes(const py::object& labels, int factor, double corner_angle, int threads);
 Rasterized mask_to_codes(const py::object& alpha, int factor, double level, double corner_angle, int threads);
 // A BixelImage from Python's arguments (image_bindings.cpp): BixelImage(samples, codes, ...).

@@ -69,14 +69,17 @@ pixels between the input boundaries inside the tile grid and the stored segments
 }  // namespace
 
 Rasterized rasterize_boundaries(const py::object& boundaries, int width, int height, std::optional<double> scale,
-                                double corner_angle, int threads) {
+                                double corner_angle, int threads, const SvgLimits& svg_limits) {
     std::vector<Polyline> lines;
     if (py::isinstance<py::str>(boundaries) || py::hasattr(boundaries, "__fspath__")) {
         const std::string path = boundaries.cast<std::filesystem::path>().string();
         py::gil_scoped_release release;
-        lines = read_svg(path, width, height, scale);
+        lines = read_svg(path, width, height, scale, svg_limits);
     } else {
         if (scale) throw Error("scale applies to SVG files only; scale polylines yourself");
+        const SvgLimits defaults;
+        if (svg_limits.max_points != defaults.max_points) throw Error("max_points applies to SVG files only");
+        if (svg_limits.max_shapes != defaults.max_shapes) throw Error("max_shapes applies to SVG files only");
         lines = polylines_from(boundaries.cast<py::iterable>());
     }
     const RasterizeOptions o = options_from(corner_angle, threads);
@@ -149,9 +152,19 @@ void bind_boundaries(py::module_& m) {
         });
 
     const RasterizeOptions defaults;
-    m.def("rasterize", &rasterize_boundaries, py::arg("boundaries"), py::arg("width"), py::arg("height"),
-          py::kw_only(), py::arg("scale") = py::none(), py::arg("corner_angle") = defaults.corner_angle,
-          py::arg("threads") = defaults.threads, R"doc(
+    const SvgLimits svg_defaults;
+    m.def(
+        "rasterize",
+        [](const py::object& boundaries, int width, int height, std::optional<double> scale, double corner_angle,
+           int threads, std::size_t max_points, std::size_t max_shapes) {
+            SvgLimits limits;
+            limits.max_points = max_points;
+            limits.max_shapes = max_shapes;
+            return rasterize_boundaries(boundaries, width, height, scale, corner_angle, threads, limits);
+        },
+        py::arg("boundaries"), py::arg("width"), py::arg("height"), py::kw_only(), py::arg("scale") = py::none(),
+        py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads,
+        py::arg("max_points") = svg_defaults.max_points, py::arg("max_shapes") = svg_defaults.max_shapes, R"doc(
 Codes for a width x height image from vector boundaries, following the spec's rules: one
 boundary point per tile, segments between 4-adjacent tiles, and every sample edge the
 boundaries separate cut and no other. An open polyline separates every edge it crosses; a
@@ -163,6 +176,7 @@ boundaries: an SVG file (read as read_svg reads it; scale overrides fitting its 
 the image) or a list of (N, 2) arrays of (x, y) sample coordinates, closed where the last
 point repeats the first. corner_angle: vertices turning by more than this (radians) are
 kept as boundary points. threads: 0 for all cores; the result is the same for any number.
+max_points, max_shapes: the SVG reader's work limits (read_svg).
 
 Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
 )doc");
