@@ -337,7 +337,7 @@ def mask_contours(alpha: typing.Any, factor: typing.SupportsInt | typing.Support
     """
     The mask's level iso-contours as (N, 2) arrays in sample coordinates (what codes_from_mask rasterises).
     """
-def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, *, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> Rasterized:
+def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, *, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000) -> Rasterized:
     """
     Codes for a width x height image from vector boundaries, following the spec's rules: one
     boundary point per tile, segments between 4-adjacent tiles, and every sample edge the
@@ -350,6 +350,7 @@ def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.Support
     the image) or a list of (N, 2) arrays of (x, y) sample coordinates, closed where the last
     point repeats the first. corner_angle: vertices turning by more than this (radians) are
     kept as boundary points. threads: 0 for all cores; the result is the same for any number.
+    max_points, max_shapes: the SVG reader's work limits (read_svg).
     
     Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
     """
