@@ -35,7 +35,12 @@ constexpr const char* kFilterAttribute = "bixel:filter";
 // The codes for a width x height image from the SVG file at svg_path, as `bixels make -b` has them.
 std::vector<std::uint8_t> codes_from_svg(const std::string& svg_path, int width, int height) {
 #ifdef BIXELS_HAS_SVG_READER
-    return rasterize(read_svg(svg_path, width, height), width, height).codes;
+    const std::vector<Polyline> lines = read_svg(svg_path, width, height);
+    try {
+        return rasterize(lines, width, height).codes;
+    } catch (const Error& e) {  // name the drawing, as the reader's own messages do
+        throw Error(svg_path + ": " + e.what());
+    }
 #else
     (void)svg_path, (void)width, (void)height;
     throw Error(std::string("this bixel plugin was built without the SVG reader (SVG++ and libxml2), so it "

@@ -7,6 +7,7 @@ not in a crash, a MemoryError or a hang."""
 from __future__ import annotations
 
 import os
+import re
 import resource
 import subprocess
 import sys
@@ -22,6 +23,15 @@ import bixels
 # The command line and the child processes must find the same bixels as these tests.
 ENV = {**os.environ, "OMP_NUM_THREADS": "1", "PYTHONPATH": os.pathsep.join(
     filter(None, [str(Path(bixels.__file__).parents[1]), os.environ.get("PYTHONPATH")]))}
+
+
+def default_of(function, argument: str) -> int:
+    """A keyword's default in a binding's signature: the C++ options' default."""
+    return int(re.search(rf"\b{argument}: [^=,]*= (\d+)", function.__doc__).group(1))
+
+
+DEFAULT_MAX_POINTS = default_of(bixels._core.read_svg, "max_points")  # SvgLimits::max_points
+DEFAULT_MAX_CROSSINGS = default_of(bixels._core.rasterize_polylines, "max_crossings")  # RasterizeOptions
 
 
 def bounded(code: str, memory: int = 1 << 30, timeout: float = 30) -> str:
@@ -151,8 +161,8 @@ def test_path_data_copied_by_use_is_refused_before_it_is_read(tmp_path):
     message = refusal(f"bixels.rasterize({str(path)!r}, 4000, 4000)", memory=1 << 30)
     assert time.monotonic() - start < 15
     assert message == (f"BixelsError: {path}: line 1: <path id='p'>: the drawing holds more than its limit of "
-                       "2000000 points as written (in path data and points lists, <use> copies included); raise "
-                       "SvgLimits::max_points (max_points= in Python) to read it"), message
+                       f"{DEFAULT_MAX_POINTS} points as written (in path data and points lists, <use> copies "
+                       "included); raise SvgLimits::max_points (max_points= in Python) to read it"), message
 
 
 # Drawings and their points as written: repeats after one command letter count, closepaths
@@ -193,3 +203,76 @@ def test_raising_the_limits_reads_a_larger_drawing(tmp_path):
 def test_svg_limits_apply_to_svg_files_only():
     with pytest.raises(bixels.BixelsError, match="max_points applies to SVG files only"):
         bixels.rasterize([np.array([[0.0, 0.0], [3.0, 3.0]])], 8, 8, max_points=10)
+
+
+# -- rasterising: the tile-crossing budget -----------------------------------------------
+
+
+
+def zigzag_svg(path: Path, kilobytes: int) -> None:
+    """A <polyline> zigzagging corner to corner across a 4000 x 4000 canvas."""
+    corners = ["0,0 4000,4000", "0,4000 4000,0"]
+    points, k = [], 0
+    while sum(len(p) + 1 for p in points) < kilobytes * 1000:
+        points.append(corners[k % 2])
+        k += 1
+    path.write_text(SVG.format(w=4000, h=4000, body=f'<polyline points="{" ".join(points)}"/>'))
+
+
+def test_a_zigzag_drawing_is_refused_before_it_is_rasterised(tmp_path):
+    """70 KB of polyline crossing 4000 x 4000 samples ~ 10^4 times: 8 * 10^7 tile sides,
+    records the rasteriser exhausted 10 GB on."""
+    path = tmp_path / "zigzag.svg"
+    zigzag_svg(path, 70)
+    start = time.monotonic()
+    message = refusal(f"bixels.rasterize({str(path)!r}, 4000, 4000)", memory=1 << 30)
+    assert time.monotonic() - start < 15
+    assert message == (f"BixelsError: {path}: boundaries cross more than the limit of {DEFAULT_MAX_CROSSINGS} tile "
+                       "sides (max_crossings) in a 4000 x 4000 image, reached at polyline 0; each takes about 300 "
+                       "bytes to rasterise: raise RasterizeOptions::max_crossings (max_crossings= in Python) to "
+                       "rasterise them"), message
+
+
+def test_polylines_given_directly_are_under_the_same_budget():
+    """Points from Python skip the SVG reader's limits: 4000 corner-to-corner segments."""
+    message = refusal("""import numpy as np
+            corners = np.array([[0, 0], [3999, 3999], [0, 3999], [3999, 0]], float)
+            bixels.rasterize([np.tile(corners, (1000, 1))], 4000, 4000)""", memory=1 << 30)
+    assert f"more than the limit of {DEFAULT_MAX_CROSSINGS} tile sides" in message and "polyline 0" in message, message
+
+
+@pytest.mark.parametrize("line, crossings", [
+    ([[0.5, 0.5], [10.5, 0.5]], 10),  # ten vertical lattice lines
+    ([[0.5, 0.5], [5.5, 3.5]], 8),    # five and three
+    ([[-20.0, 2.5], [40.0, 2.5]], 16),  # clipped to the image: cells -1 to 15
+    ([[2.5, 2.5], [6.5, 2.5], [2.7, 2.5]], 8),  # there and back
+])
+def test_the_crossing_count_is_the_tile_sides_crossed(line, crossings):
+    lines = [np.array(line)]
+    with pytest.raises(bixels.BixelsError, match=f"more than the limit of {crossings - 1} tile sides"):
+        bixels.rasterize(lines, 16, 16, max_crossings=crossings - 1)
+    assert bixels.rasterize(lines, 16, 16, max_crossings=crossings).report.tiles_used > 0
+
+
+@pytest.mark.parametrize("call", [
+    "bixels.codes_from_labels(np.arange(64).reshape(8, 8), max_crossings=10)",
+    "bixels.codes_from_mask(np.indices((8, 8)).sum(0) % 2 * 1.0, max_crossings=10)",
+    "bixels.resize(img, 2, max_crossings=10)",
+    "bixels.warp_bixels(img, np.eye(2, 3), max_crossings=10)",
+])
+def test_every_way_to_codes_takes_the_budget(call):
+    img = bixels.BixelImage(np.zeros((8, 8, 1), np.float32), np.full((8, 8), 0x24, np.uint8))  # every edge cut
+    with pytest.raises(bixels.BixelsError, match="more than the limit of 10 tile sides"):
+        eval(call, {"bixels": bixels, "np": np, "img": img})
+
+
+def test_a_dense_drawing_passes_the_default_budgets(tmp_path):
+    """40,000 small rects over a 4000 x 4000 image (the reader's default shape limit):
+    about 2 * 10^6 tile sides."""
+    rng = np.random.default_rng(3)
+    rects = "".join(f'<rect x="{x:.1f}" y="{y:.1f}" width="{w:.1f}" height="{h:.1f}"/>' for x, y, w, h in
+                    zip(rng.uniform(0, 3980, 40_000), rng.uniform(0, 3980, 40_000), rng.uniform(4, 20, 40_000),
+                        rng.uniform(4, 20, 40_000)))
+    (tmp_path / "dense.svg").write_text(SVG.format(w=4000, h=4000, body=rects))
+    report = bixels.rasterize(tmp_path / "dense.svg", 4000, 4000).report
+    assert report.cut_edges > 1_500_000 and report.dropped_loops == 0

@@ -426,5 +426,5 @@ def test_bad_polylines_are_refused_clearly():
         bixels.rasterize([np.array([[0, 0], [1, 1.0]])], 1, 4)
     with pytest.raises(bixels.BixelsError, match="polyline 0: point 1 lies more than 1e12"):
         bixels.rasterize([np.array([[0, 0], [-1e300, 1.0]])], 4, 4)
-    with pytest.raises(bixels.BixelsError, match="too complex"):
+    with pytest.raises(bixels.BixelsError, match=r"more than the limit of \d+ tile sides"):
         bixels.rasterize([np.array([[0.5, 0.5], [60000.5, 60000.7]] * 2000)], 60001, 60001)

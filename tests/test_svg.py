@@ -336,7 +336,7 @@ def test_use_copies_are_bounded(tmp_path):
     levels = ['<g id="u0">' + "<g/>" * 10 + "</g>"] + [
         f'<g id="u{k}">' + f'<use href="#u{k - 1}"/>' * 10 + "</g>" for k in range(1, 10)]
     start = time.monotonic()
-    with pytest.raises(bixels.BixelsError, match=r"more than its limit of 400000 elements .*raise SvgLimits::max_shapes"):
+    with pytest.raises(bixels.BixelsError, match=r"more than its limit of \d+ elements .*raise SvgLimits::max_shapes"):
         read(tmp_path, HEAD.format('width="8" height="8"', "<defs>" + "".join(levels) + '</defs><use href="#u9"/>'))
     assert time.monotonic() - start < 10
 

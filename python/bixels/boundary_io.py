@@ -14,7 +14,7 @@ Polylines = Sequence[np.ndarray]
 
 
 def rasterize(boundaries: Union[str, os.PathLike, Polylines], width: int, height: int, *,
-              scale: float | None = None, corner_angle: float | None = None,
+              scale: float | None = None, corner_angle: float | None = None, max_crossings: int | None = None,
               max_points: int | None = None, max_shapes: int | None = None) -> _core.Rasterized:
     """Codes for a width x height image from vector boundaries, following the spec's rules:
     one boundary point per tile, segments between 4-adjacent tiles, and every sample edge
@@ -28,6 +28,8 @@ def rasterize(boundaries: Union[str, os.PathLike, Polylines], width: int, height
     closed where the last point repeats the first.
     corner_angle: vertices turning by more than this (radians, default 30 degrees) are kept
     as boundary points.
+    max_crossings: the work limit, tile sides the boundaries may cross (counted before any
+    work; each costs a few hundred bytes), by default the C++ rasteriser's (RasterizeOptions).
     max_points, max_shapes: the SVG reader's work limits (bixels.svg.read_svg), by default
     the C++ reader's.
 
@@ -41,8 +43,13 @@ def rasterize(boundaries: Union[str, os.PathLike, Polylines], width: int, height
         raise _core.BixelsError(f"{given[0]} applies to SVG files only")
     else:
         polylines = boundaries
-    extra = {} if corner_angle is None else {"corner_angle": corner_angle}
-    return _core.rasterize_polylines(polylines, width, height, **extra)
+    extra = {k: v for k, v in [("corner_angle", corner_angle), ("max_crossings", max_crossings)] if v is not None}
+    if polylines is boundaries:
+        return _core.rasterize_polylines(polylines, width, height, **extra)
+    try:
+        return _core.rasterize_polylines(polylines, width, height, **extra)
+    except _core.BixelsError as e:  # name the drawing, as the reader's own messages do
+        raise _core.BixelsError(f"{os.fsdecode(boundaries)}: {e}") from None
 
 
 def boundaries_to_svg(img_or_polylines: Union[_core.BixelImage, Polylines], path: Union[str, os.PathLike],

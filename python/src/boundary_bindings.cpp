@@ -36,12 +36,13 @@ std::vector<Polyline> polylines_from(const py::iterable& items) {
     return out;
 }
 
-RasterizeOptions options_from(double corner_angle, int threads) {
+RasterizeOptions options_from(double corner_angle, int threads, long long max_crossings) {
     RasterizeOptions o;
     if (!(corner_angle >= 0 && corner_angle <= 3.141592653589793))
         throw Error("corner_angle must lie in [0, pi] radians");
     o.corner_angle = corner_angle;
     o.threads = threads;
+    o.max_crossings = max_crossings;
     return o;
 }
 
@@ -125,19 +126,24 @@ void bind_boundaries(py::module_& m) {
                    std::to_string(r.report.tiles_used) + " max_distance=" + std::to_string(r.report.max_distance) + ">";
         });
 
+    const RasterizeOptions defaults;
     m.def("rasterize_polylines",
-          [](const py::iterable& boundaries, int width, int height, double corner_angle, int threads) {
+          [](const py::iterable& boundaries, int width, int height, double corner_angle, int threads,
+             long long max_crossings) {
+              const RasterizeOptions o = options_from(corner_angle, threads, max_crossings);
               const std::vector<Polyline> lines = polylines_from(boundaries);
-              const RasterizeOptions o = options_from(corner_angle, threads);
               py::gil_scoped_release release;
               return rasterize(lines, width, height, o);
           },
           py::arg("boundaries"), py::arg("width"), py::arg("height"),
-          py::arg("corner_angle") = RasterizeOptions{}.corner_angle, py::arg("threads") = 0, R"doc(
+          py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads,
+          py::arg("max_crossings") = defaults.max_crossings, R"doc(
 Codes for a width x height image from polylines: a list of (N, 2) arrays of (x, y) sample
 coordinates; a polyline whose last point repeats its first is a closed loop. Vertices turning
 by more than corner_angle (radians) are corners, kept as boundary points. threads: 0 for all
-cores; the result is the same for any number. Returns Rasterized.
+cores; the result is the same for any number. max_crossings: the work limit, tile sides the
+polylines may cross (counted before any work; each costs a few hundred bytes), beyond which
+they are refused. Returns Rasterized.
 )doc");
 
     m.def("boundaries",
@@ -150,18 +156,18 @@ a sample beyond the outermost samples.
 )doc");
 
     m.def("codes_from_labels",
-          [](const py::object& labels_in, int factor, double corner_angle, int threads) {
+          [](const py::object& labels_in, int factor, double corner_angle, int threads, long long max_crossings) {
               py::array raw = map_array(labels_in, "label map");
               require_kind(raw, "iub", "label map", "integers");
               auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
-              const RasterizeOptions o = options_from(corner_angle, threads);
+              const RasterizeOptions o = options_from(corner_angle, threads, max_crossings);
               const int w = int(a.shape(1)), h = int(a.shape(0));
               const std::int64_t* d = a.data();
               py::gil_scoped_release release;
               return codes_from_labels(d, w, h, factor, o);
           },
-          py::arg("labels"), py::arg("factor") = 1, py::arg("corner_angle") = RasterizeOptions{}.corner_angle,
-          py::arg("threads") = 0,
+          py::arg("labels"), py::arg("factor") = 1, py::arg("corner_angle") = defaults.corner_angle,
+          py::arg("threads") = defaults.threads, py::arg("max_crossings") = defaults.max_crossings,
           R"doc(
 Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
 samples of different labels is cut, and the boundary points follow the labels' boundaries
@@ -170,18 +176,20 @@ Returns Rasterized for the W x H samples.
 )doc");
 
     m.def("codes_from_mask",
-          [](const py::object& alpha_in, int factor, double level, double corner_angle, int threads) {
+          [](const py::object& alpha_in, int factor, double level, double corner_angle, int threads,
+             long long max_crossings) {
               py::array raw = map_array(alpha_in, "mask");
               require_kind(raw, "fiub", "mask", "real numbers");
               auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
-              const RasterizeOptions o = options_from(corner_angle, threads);
+              const RasterizeOptions o = options_from(corner_angle, threads, max_crossings);
               const int w = int(a.shape(1)), h = int(a.shape(0));
               const double* d = a.data();
               py::gil_scoped_release release;
               return codes_from_mask(d, w, h, factor, level, o);
           },
           py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = 0.5,
-          py::arg("corner_angle") = RasterizeOptions{}.corner_angle, py::arg("threads") = 0, R"doc(
+          py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads,
+          py::arg("max_crossings") = defaults.max_crossings, R"doc(
 Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
 found by marching squares with linear interpolation, rasterised as vector boundaries.
 Returns Rasterized for the W x H samples.

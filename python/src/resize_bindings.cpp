@@ -39,10 +39,11 @@ py::object with_report(Image out, const ResizeReport& report, bool return_report
 }
 
 py::object resize_image(const py::object& img_in, const py::object& scale, const py::object& size, int threads,
-                        bool return_report) {
+                        bool return_report, long long max_crossings) {
     const Image& img = image_arg(img_in, "resize");
     ResampleOptions opt;
     opt.threads = threads;
+    opt.raster.max_crossings = max_crossings;
     int width = 0, height = 0;
     const bool sized = size_arg(size, "resize", width, height);
     if (sized == !scale.is_none())
@@ -68,7 +69,7 @@ py::object resize_image(const py::object& img_in, const py::object& scale, const
 }
 
 py::object warp_bixels_image(const py::object& img_in, const py::object& transform, const py::object& size,
-                             int threads, bool return_report) {
+                             int threads, bool return_report, long long max_crossings) {
     const Image& img = image_arg(img_in, "warp_bixels");
     const Transform t = to_transform(transform);
     int width = t.field_width ? t.field_width : img.width(), height = t.field_width ? t.field_height : img.height();
@@ -80,6 +81,7 @@ py::object warp_bixels_image(const py::object& img_in, const py::object& transfo
                     std::to_string(height) + ")");
     ResampleOptions opt;
     opt.threads = threads;
+    opt.raster.max_crossings = max_crossings;
     ResizeReport report;
     Image out;
     {
@@ -145,19 +147,22 @@ void bind_resize(py::module_& m) {
                    " max_distance=" + std::to_string(r.raster.max_distance) + ">";
         });
 
+    const long long max_crossings = RasterizeOptions{}.max_crossings;
     m.def("resize", &resize_image, py::arg("img"), py::arg("scale") = py::none(), py::kw_only(),
-          py::arg("size") = py::none(), py::arg("threads") = 0, py::arg("return_report") = false, R"doc(
+          py::arg("size") = py::none(), py::arg("threads") = 0, py::arg("return_report") = false,
+          py::arg("max_crossings") = max_crossings, R"doc(
 A BixelImage on a new sample grid (paper section 4.2): scale (a number, or (sx, sy)) gives
 round(W * sx) x round(H * sy) samples, halves up; size=(width, height) gives that grid.
 New sample X sits at source (X + 0.5) / s - 0.5 on each axis, as OpenImageIO's resize.
 Enlarging evaluates the source there, region by region; reducing averages each new
 sample's footprint on its own side of the boundaries only. The boundaries are mapped to the
 new grid and rasterised again; islands too small for it are dropped. return_report=True
-returns (BixelImage, ResizeReport). threads: 0 = all cores.
+returns (BixelImage, ResizeReport). threads: 0 = all cores. max_crossings: the rasteriser's
+work limit (rasterize_polylines).
 )doc");
 
     m.def("warp_bixels", &warp_bixels_image, py::arg("img"), py::arg("transform"), py::arg("size") = py::none(),
-          py::arg("threads") = 0, py::arg("return_report") = false, R"doc(
+          py::arg("threads") = 0, py::arg("return_report") = false, py::arg("max_crossings") = max_crossings, R"doc(
 The bixel image resampled through a transform into a new BixelImage of size=(width,
 height) samples (default: a displacement field's size, else the source's). transform: a
 (2, 3) affine matrix source -> destination, a callable f(x, y) -> (xs, ys) taking
@@ -166,7 +171,8 @@ destination samples (source = p + field(p)), as bixels.warp takes it. The new im
 the source's model. Samples: the source evaluated at the inverse-mapped position where the
 map enlarges, its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
 given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
-and rasterised again. return_report=True returns (BixelImage, ResizeReport).
+and rasterised again. return_report=True returns (BixelImage, ResizeReport). max_crossings:
+the rasteriser's work limit (rasterize_polylines).
 )doc");
 }
 

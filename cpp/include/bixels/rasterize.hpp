@@ -37,6 +37,11 @@ struct RasterizeOptions {
     double corner_angle = 0.5235987755982988;  // 30 degrees
     // Threads to work on (0: all cores); the output is the same for any number.
     int threads = 0;
+    // Work limit: tile sides the polylines may cross, counted from each segment's ends
+    // (inside the image) before anything is rasterised; more are refused. Each crossing
+    // costs about 300 bytes and a few microseconds, however many cross one edge: the
+    // default (3 GB, under a minute) takes tens of thousands of shapes over a 4k image.
+    long long max_crossings = 10'000'000;
 };
 
 struct RasterReport {
@@ -60,7 +65,8 @@ struct Rasterized {
 };
 
 // Codes for a width x height image (at least 2 x 2) from polylines in sample coordinates.
-// Throws bixels::Error for non-finite coordinates or inputs too complex to rasterise.
+// Throws bixels::Error for non-finite coordinates, coordinates over 1e12 pixels from the
+// image, or boundaries crossing more than options.max_crossings tile sides.
 Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int height,
                      const RasterizeOptions& options = {});
 

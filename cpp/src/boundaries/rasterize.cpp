@@ -17,9 +17,10 @@ using namespace raster;
 
 namespace {
 
-// Work bound: lattice crossings an input may need (beyond this it is refused rather than
-// left to run for hours).
-constexpr double kMaxCrossings = 2e8;
+// Memory rasterising takes per tile side crossed, about (its records along the walk, for
+// placing points and for measuring the report's distance; measured: 250-350 bytes), for
+// the message refusing more than RasterizeOptions::max_crossings.
+constexpr long long kBytesPerCrossing = 300;
 // Coordinates beyond this are refused: differences of them stay exact enough to clip.
 constexpr double kMaxCoordinate = 1e12;
 // Spacing of the points the report's distance is measured on, and the work it may take
@@ -87,14 +88,17 @@ Prepared prepare(const Polyline& in, std::size_t index) {
     return out;
 }
 
-// Lattice crossings the walk will take, roughly: refuse what would not finish.
-double crossing_estimate(const Prepared& p, int width, int height) {
+// The tile sides the walk will cross (the steps it takes from cell to cell), counted from
+// each segment's end cells once clipped to the image: what its records cost.
+double crossing_count(const Prepared& p, int width, int height) {
     double total = 0;
     for (std::size_t s = 0; s + 1 < p.points.size(); ++s) {
         const Point a = p.points[s], b = p.points[s + 1];
         double t0, t1;
-        if (clip(a, b, -0.5, -0.5, width - 0.5, height - 0.5, t0, t1))
-            total += (t1 - t0) * (std::fabs(b.x - a.x) + std::fabs(b.y - a.y)) + 2;
+        if (!clip(a, b, -0.5, -0.5, width - 0.5, height - 0.5, t0, t1)) continue;
+        const Point a0 = lerp(a, b, t0), b0 = lerp(a, b, t1);
+        total += std::abs(cell_of(b0.x, width - 1) - cell_of(a0.x, width - 1)) +
+                 std::abs(cell_of(b0.y, height - 1) - cell_of(a0.y, height - 1));
     }
     return total;
 }
@@ -109,6 +113,13 @@ public:
     std::vector<Piece> pieces;
     std::vector<std::uint64_t> crossed;  // edge keys, one per crossing
     long long merged = 0;                // crossings a loop's parity took away
+
+    // Room for the records of walking polylines of `vertices` points over `crossings` tile sides.
+    void reserve(std::size_t crossings, std::size_t vertices, std::size_t polylines) {
+        crossed.reserve(crossings);
+        pieces.reserve(crossings + polylines);
+        points.reserve(2 * crossings + vertices);
+    }
 
     static std::uint64_t v_edge(int x, int y, int w) { return (std::uint64_t(y) * w + x) * 2; }
     static std::uint64_t h_edge(int x, int y, int w) { return (std::uint64_t(y) * w + x) * 2 + 1; }
@@ -449,29 +460,38 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
                     " is too large to rasterise boundaries into");
     if (options.threads < 0)
         throw Error("threads must be 0 (all cores) or positive, got " + std::to_string(options.threads));
+    if (options.max_crossings < 0)
+        throw Error("max_crossings must be 0 or positive, got " + std::to_string(options.max_crossings));
 
     Rasterized out;
     out.width = width;
     out.height = height;
     RasterReport& report = out.report;
 
+    // The work is counted before it is done: every tile side crossed is a few records
+    // (RasterizeOptions::max_crossings), whatever the polylines' points cost.
     std::vector<Prepared> lines;
-    double estimate = 0;
+    double crossings = 0;
+    std::size_t vertices = 0;
     for (std::size_t k = 0; k < boundaries.size(); ++k) {
         Prepared p = prepare(boundaries[k], k);
         if (p.points.size() < 2) {
             ++report.uncut_polylines;
             continue;
         }
-        estimate += crossing_estimate(p, width, height);
+        crossings += crossing_count(p, width, height);
+        if (crossings > double(options.max_crossings))
+            throw Error("boundaries cross more than the limit of " + std::to_string(options.max_crossings) +
+                        " tile sides (max_crossings) in a " + std::to_string(width) + " x " + std::to_string(height) +
+                        " image, reached at polyline " + std::to_string(k) + "; each takes about " +
+                        std::to_string(kBytesPerCrossing) + " bytes to rasterise: raise "
+                        "RasterizeOptions::max_crossings (max_crossings= in Python) to rasterise them");
+        vertices += p.points.size();
         lines.push_back(std::move(p));
     }
-    if (estimate > kMaxCrossings)
-        throw Error("boundaries are too complex to rasterise into " + std::to_string(width) + " x " +
-                    std::to_string(height) + " samples: about " + std::to_string(static_cast<long long>(estimate)) +
-                    " lattice crossings (limit " + std::to_string(static_cast<long long>(kMaxCrossings)) + ")");
 
     Walker walker(width, height);
+    walker.reserve(std::size_t(crossings), vertices, lines.size());
     for (const Prepared& line : lines) {
         if (!walker.walk(line, std::size_t(&line - lines.data()))) ++(line.closed ? report.dropped_loops : report.uncut_polylines);
     }
