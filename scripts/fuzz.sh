@@ -41,6 +41,8 @@ for k, compression in enumerate(bixels.COMPRESSIONS):
     img = bixels.BixelImage(rng.random((h, w, c), np.float32), rng.integers(0, 256, (h, w)).astype(np.uint8))
     bixels.write(f"{sys.argv[1]}/seed-{compression}.bxl", img, half=bool(k % 2), compression=compression)
 PY
+# ... and from every file that once broke it (a header bomb among them).
+find tests/fuzz/regressions/exr_read -type f ! -name README -exec cp {} "$work/exr_read/" \;
 
 # A crashing input is kept as a regression input; under CI, whose checkout is thrown away,
 # it is printed in base64 instead (to be added by hand) and does not fail the run.

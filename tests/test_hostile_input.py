@@ -8,10 +8,8 @@ from __future__ import annotations
 
 import os
 import re
-import resource
 import subprocess
 import sys
-import textwrap
 import time
 from pathlib import Path
 
@@ -19,10 +17,7 @@ import numpy as np
 import pytest
 
 import bixels
-
-# The command line and the child processes must find the same bixels as these tests.
-ENV = {**os.environ, "OMP_NUM_THREADS": "1", "PYTHONPATH": os.pathsep.join(
-    filter(None, [str(Path(bixels.__file__).parents[1]), os.environ.get("PYTHONPATH")]))}
+from support.bounded import ENV, refusal
 
 
 def default_of(function, argument: str) -> int:
@@ -32,35 +27,6 @@ def default_of(function, argument: str) -> int:
 
 DEFAULT_MAX_POINTS = default_of(bixels._core.read_svg, "max_points")  # SvgLimits::max_points
 DEFAULT_MAX_CROSSINGS = default_of(bixels._core.rasterize_polylines, "max_crossings")  # RasterizeOptions
-
-
-def bounded(code: str, memory: int = 1 << 30, timeout: float = 30) -> str:
-    """Runs Python code in a child process limited to `memory` bytes of address space (as
-    prlimit --as) and `timeout` seconds; returns what it printed. A child that runs out of
-    time fails the test instead of hanging it."""
-    def limit():
-        resource.setrlimit(resource.RLIMIT_AS, (memory, memory))
-    try:
-        done = subprocess.run([sys.executable, "-c", textwrap.dedent(code)], capture_output=True, text=True,
-                              timeout=timeout, env=ENV, preexec_fn=limit)
-    except subprocess.TimeoutExpired:
-        pytest.fail(f"still running after {timeout} s:\n{code}")
-    assert done.returncode == 0, done.stderr
-    return done.stdout
-
-
-def refusal(call: str, memory: int = 1 << 30, timeout: float = 30) -> str:
-    """The BixelsError message of `call` (Python code using bixels), run bounded."""
-    out = bounded(f"""
-        import bixels
-        try:
-            {call}
-            print("no error")
-        except bixels.BixelsError as e:
-            print(type(e).__name__ + ":", e)
-    """, memory, timeout)
-    assert out.startswith("Bixels"), out
-    return out.strip()
 
 
 # -- inputs that are not regular files ---------------------------------------------------

@@ -19,6 +19,8 @@ foreach(name IN LISTS harnesses)
     add_executable(fuzz_${name} fuzz_${name}.cpp replay_main.cpp)
     add_test(NAME fuzz_regressions_${name}
              COMMAND fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/regressions/${regressions})
+    # As libFuzzer's -timeout in scripts/fuzz.sh, for the whole folder: work bombs fail.
+    set_tests_properties(fuzz_regressions_${name} PROPERTIES TIMEOUT 120)
   endif()
   target_link_libraries(fuzz_${name} PRIVATE bixels)
 endforeach()
