@@ -39,8 +39,8 @@ struct RasterizeOptions {
     int threads = 0;
     // Work limit: tile sides the polylines may cross, counted from each segment's ends
     // (inside the image) before anything is rasterised; more are refused. Each crossing
-    // costs about 300 bytes and a few microseconds, however many cross one edge: the
-    // default (3 GB, under a minute) takes tens of thousands of shapes over a 4k image.
+    // costs about 300 bytes and 1-7 microseconds, however many cross one edge: the default
+    // (about 3 GB and a minute at most) takes tens of thousands of shapes over a 4k image.
     long long max_crossings = 10'000'000;
 };
 
