@@ -39,10 +39,12 @@ void require_kind(const py::array& a, const char* kinds, const std::string& what
 RenderOptions render_options(double scale, int supersample, bool antialias, int threads,
                              const std::string& filter, const py::object& model);
 // bixels.rasterize, codes_from_labels and codes_from_mask (boundary_bindings.cpp), for make.
+// Options checked (corner_angle in [0, pi]); the others are checked by the rasteriser.
+RasterizeOptions raster_options(double corner_angle, int threads, long long max_crossings);
 Rasterized rasterize_boundaries(const py::object& boundaries, int width, int height, std::optional<double> scale,
-                                double corner_angle, int threads, const SvgLimits& svg_limits = {});
-Rasterized labels_to_codes(const py::object& labels, int factor, double corner_angle, int threads);
-Rasterized mask_to_codes(const py::object& alpha, int factor, double level, double corner_angle, int threads);
+                                const RasterizeOptions& options, const SvgLimits& svg_limits = {});
+Rasterized labels_to_codes(const py::object& labels, int factor, const RasterizeOptions& options);
+Rasterized mask_to_codes(const py::object& alpha, int factor, double level, const RasterizeOptions& options);
 // A BixelImage from Python's arguments (image_bindings.cpp): BixelImage(samples, codes, ...).
 Image image_from_arrays(const py::object& samples, const py::object& codes, const py::object& channel_names,
                         const std::string& model);

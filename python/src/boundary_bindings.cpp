@@ -41,15 +41,6 @@ std::vector<Polyline> polylines_from(const py::iterable& items) {
     return out;
 }
 
-RasterizeOptions options_from(double corner_angle, int threads) {
-    RasterizeOptions o;
-    if (!(corner_angle >= 0 && corner_angle <= 3.141592653589793))
-        throw Error("corner_angle must lie in [0, pi] radians");
-    o.corner_angle = corner_angle;
-    o.threads = threads;
-    return o;
-}
-
 py::array map_array(const py::object& obj, const char* what) {
     py::array a = as_array(obj, what);
     if (a.ndim() != 2) throw Error(std::string(what) + " must be a 2-D array (rows, columns), got shape " + shape_text(a));
@@ -68,11 +59,22 @@ pixels between the input boundaries inside the tile grid and the stored segments
 
 }  // namespace
 
+RasterizeOptions raster_options(double corner_angle, int threads, long long max_crossings) {
+    RasterizeOptions o;
+    if (!(corner_angle >= 0 && corner_angle <= 3.141592653589793))
+        throw Error("corner_angle must lie in [0, pi] radians");
+    o.corner_angle = corner_angle;
+    o.threads = threads;
+    o.max_crossings = max_crossings;
+    return o;
+}
+
 Rasterized rasterize_boundaries(const py::object& boundaries, int width, int height, std::optional<double> scale,
-                                double corner_angle, int threads, const SvgLimits& svg_limits) {
+                                const RasterizeOptions& o, const SvgLimits& svg_limits) {
     std::vector<Polyline> lines;
+    std::string path;
     if (py::isinstance<py::str>(boundaries) || py::hasattr(boundaries, "__fspath__")) {
-        const std::string path = boundaries.cast<std::filesystem::path>().string();
+        path = boundaries.cast<std::filesystem::path>().string();
         py::gil_scoped_release release;
         lines = read_svg(path, width, height, scale, svg_limits);
     } else {
@@ -82,27 +84,29 @@ Rasterized rasterize_boundaries(const py::object& boundaries, int width, int hei
         if (svg_limits.max_shapes != defaults.max_shapes) throw Error("max_shapes applies to SVG files only");
         lines = polylines_from(boundaries.cast<py::iterable>());
     }
-    const RasterizeOptions o = options_from(corner_angle, threads);
     py::gil_scoped_release release;
-    return rasterize(lines, width, height, o);
+    try {
+        return rasterize(lines, width, height, o);
+    } catch (const Error& e) {
+        if (path.empty()) throw;
+        throw Error(path + ": " + e.what());  // name the drawing, as the reader's own messages do
+    }
 }
 
-Rasterized labels_to_codes(const py::object& labels_in, int factor, double corner_angle, int threads) {
+Rasterized labels_to_codes(const py::object& labels_in, int factor, const RasterizeOptions& o) {
     py::array raw = map_array(labels_in, "label map");
     require_kind(raw, "iub", "label map", "integers");
     auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
-    const RasterizeOptions o = options_from(corner_angle, threads);
     const int w = int(a.shape(1)), h = int(a.shape(0));
     const std::int64_t* d = a.data();
     py::gil_scoped_release release;
     return codes_from_labels(d, w, h, factor, o);
 }
 
-Rasterized mask_to_codes(const py::object& alpha_in, int factor, double level, double corner_angle, int threads) {
+Rasterized mask_to_codes(const py::object& alpha_in, int factor, double level, const RasterizeOptions& o) {
     py::array raw = map_array(alpha_in, "mask");
     require_kind(raw, "fiub", "mask", "real numbers");
     auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
-    const RasterizeOptions o = options_from(corner_angle, threads);
     const int w = int(a.shape(1)), h = int(a.shape(0));
     const double* d = a.data();
     py::gil_scoped_release release;
@@ -156,15 +160,17 @@ void bind_boundaries(py::module_& m) {
     m.def(
         "rasterize",
         [](const py::object& boundaries, int width, int height, std::optional<double> scale, double corner_angle,
-           int threads, std::size_t max_points, std::size_t max_shapes) {
+           int threads, long long max_crossings, std::size_t max_points, std::size_t max_shapes) {
             SvgLimits limits;
             limits.max_points = max_points;
             limits.max_shapes = max_shapes;
-            return rasterize_boundaries(boundaries, width, height, scale, corner_angle, threads, limits);
+            return rasterize_boundaries(boundaries, width, height, scale,
+                                        raster_options(corner_angle, threads, max_crossings), limits);
         },
         py::arg("boundaries"), py::arg("width"), py::arg("height"), py::kw_only(), py::arg("scale") = py::none(),
         py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads,
-        py::arg("max_points") = svg_defaults.max_points, py::arg("max_shapes") = svg_defaults.max_shapes, R"doc(
+        py::arg("max_crossings") = defaults.max_crossings, py::arg("max_points") = svg_defaults.max_points,
+        py::arg("max_shapes") = svg_defaults.max_shapes, R"doc(
 Codes for a width x height image from vector boundaries, following the spec's rules: one
 boundary point per tile, segments between 4-adjacent tiles, and every sample edge the
 boundaries separate cut and no other. An open polyline separates every edge it crosses; a
@@ -176,7 +182,9 @@ boundaries: an SVG file (read as read_svg reads it; scale overrides fitting its 
 the image) or a list of (N, 2) arrays of (x, y) sample coordinates, closed where the last
 point repeats the first. corner_angle: vertices turning by more than this (radians) are
 kept as boundary points. threads: 0 for all cores; the result is the same for any number.
-max_points, max_shapes: the SVG reader's work limits (read_svg).
+max_crossings: the work limit, tile sides the boundaries may cross (counted before any
+work; each costs a few hundred bytes). max_points, max_shapes: the SVG reader's work
+limits (read_svg).
 
 Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
 )doc");
@@ -190,9 +198,12 @@ side cut on the edge of the tile grid runs on perpendicular to the image's outer
 a sample beyond the outermost samples.
 )doc");
 
-    m.def("codes_from_labels", &labels_to_codes,
+    m.def("codes_from_labels",
+          [](const py::object& labels, int factor, double corner_angle, int threads, long long max_crossings) {
+              return labels_to_codes(labels, factor, raster_options(corner_angle, threads, max_crossings));
+          },
           py::arg("labels"), py::arg("factor") = 1, py::arg("corner_angle") = defaults.corner_angle,
-          py::arg("threads") = defaults.threads,
+          py::arg("threads") = defaults.threads, py::arg("max_crossings") = defaults.max_crossings,
           R"doc(
 Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
 samples of different labels is cut, and the boundary points follow the labels' boundaries
@@ -200,9 +211,14 @@ samples of different labels is cut, and the boundary points follow the labels' b
 Returns Rasterized for the W x H samples.
 )doc");
 
-    m.def("codes_from_mask", &mask_to_codes,
-          py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = 0.5,
-          py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads, R"doc(
+    m.def("codes_from_mask",
+          [](const py::object& alpha, int factor, double level, double corner_angle, int threads,
+             long long max_crossings) {
+              return mask_to_codes(alpha, factor, level, raster_options(corner_angle, threads, max_crossings));
+          },
+          py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = kMaskLevel,
+          py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads,
+          py::arg("max_crossings") = defaults.max_crossings, R"doc(
 Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
 found by marching squares with linear interpolation, rasterised as vector boundaries.
 Returns Rasterized for the W x H samples.
@@ -214,7 +230,7 @@ Returns Rasterized for the W x H samples.
               auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
               return polylines_to_arrays(mask_contours(a.data(), int(a.shape(1)), int(a.shape(0)), factor, level));
           },
-          py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = 0.5,
+          py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = kMaskLevel,
           "The mask's level iso-contours as (N, 2) arrays in sample coordinates (what codes_from_mask rasterises).");
 }
 

@@ -10,6 +10,7 @@
 
 #include "bindings.hpp"
 #include "bixels/error.hpp"
+#include "bixels/labels.hpp"
 #include "bixels/make.hpp"
 #include "report_binding.hpp"
 
@@ -46,7 +47,8 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
         throw Error("pixels must have shape (H, W) or (H, W, C), got " + shape_text(shape_of));
     Image pixels = image_from_arrays(pixels_in, codes, py::none(), model_name(DisplayModel::Area));
     const int w = pixels.width(), h = pixels.height();
-    const RasterizeOptions raster_defaults;
+    RasterizeOptions raster_opt;
+    raster_opt.threads = threads;
     std::optional<Rasterized> raster;
     if (!boundaries.is_none()) {
         if (py::isinstance<Rasterized>(boundaries)) {
@@ -56,12 +58,12 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
                             std::to_string(raster->height) + " samples, the pixels are " + std::to_string(w) +
                             " x " + std::to_string(h));
         } else {
-            raster = rasterize_boundaries(boundaries, w, h, std::nullopt, raster_defaults.corner_angle, threads);
+            raster = rasterize_boundaries(boundaries, w, h, std::nullopt, raster_opt);
         }
     } else if (!labels.is_none()) {
-        raster = labels_to_codes(labels, map_factor(labels, w, h, "labels"), raster_defaults.corner_angle, threads);
+        raster = labels_to_codes(labels, map_factor(labels, w, h, "labels"), raster_opt);
     } else if (!mask.is_none()) {
-        raster = mask_to_codes(mask, map_factor(mask, w, h, "mask"), 0.5, raster_defaults.corner_angle, threads);
+        raster = mask_to_codes(mask, map_factor(mask, w, h, "mask"), kMaskLevel, raster_opt);
     }
     if (raster) std::copy(raster->codes.begin(), raster->codes.end(), pixels.codes());
 

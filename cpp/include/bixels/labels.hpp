@@ -22,6 +22,9 @@ namespace bixels {
 // (ends and junctions fixed) to take out the staircase of its pixels.
 std::vector<Polyline> label_contours(const std::int64_t* labels, int map_width, int map_height, int factor);
 
+// The level a soft mask's boundaries follow unless told otherwise: half coverage.
+inline constexpr double kMaskLevel = 0.5;
+
 // The level iso-contours of a soft mask (alpha), linearly interpolated along pixel pairs;
 // a pixel is inside when its value is >= level. Saddle cells follow their centre's mean.
 std::vector<Polyline> mask_contours(const double* alpha, int map_width, int map_height, int factor,
