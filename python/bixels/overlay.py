@@ -8,7 +8,6 @@ from typing import Union
 import numpy as np
 
 from . import _core
-from .atomic import atomic_write
 
 
 def overlay(img: _core.BixelImage, path: Union[str, os.PathLike, None] = None, scale: int = 8, *,
@@ -16,7 +15,7 @@ def overlay(img: _core.BixelImage, path: Union[str, os.PathLike, None] = None, s
     """The image enlarged scale times (bilinear or nearest interpolation of the samples,
     ignoring boundaries; values taken as display values in [0, 1]) with the boundary segments
     drawn in red and the boundary points as yellow dots. Returns uint8 (H*scale, W*scale, 3)
-    and, given a path, writes it there as a PNG (atomically, bixels.atomic)."""
+    and, given a path, writes it there as a PNG (atomically, bixels._core.atomic_write)."""
     from PIL import Image as PILImage
     from PIL import ImageDraw
 
@@ -55,5 +54,5 @@ def overlay(img: _core.BixelImage, path: Union[str, os.PathLike, None] = None, s
                 draw.ellipse((x - radius, y - radius, x + radius, y + radius), fill=(255, 255, 0))
     out = np.asarray(picture)
     if path is not None:
-        atomic_write(os.fspath(path), lambda tmp: picture.save(tmp, format="PNG"), "PNG")
+        _core.atomic_write(os.fspath(path), lambda tmp: picture.save(tmp, format="PNG"), "PNG")
     return out

@@ -7,7 +7,8 @@ either way. Float TIFF and EXR (HALF or FLOAT) values are taken as they are.
 The codecs: imagecodecs (libpng, libjpeg) for PNG and JPEG and tifffile for TIFF, because
 they keep 16-bit colour images (Pillow, and so imageio, reduce 16-bit RGB PNG and TIFF to
 8 bits); the bixels reader for EXR and the PyPI ``OpenEXR`` module for writing plain EXR.
-Writes go to a temporary file beside the destination, renamed into place.
+Writes go through bixels._core.atomic_write (a temporary beside the destination, renamed
+into place), the writer of bixel files too.
 """
 
 from __future__ import annotations
@@ -20,8 +21,7 @@ from typing import Iterable, Optional, Union
 import numpy as np
 
 from . import _core
-from ._core import BixelsError, BixelsFileError
-from .atomic import atomic_write
+from ._core import BixelsError, BixelsFileError, atomic_write
 
 PathLike = Union[str, "os.PathLike[str]"]
 TIFF_ROWS = 256  # rows per TIFF strip: write_pixel_strips takes strips of this many rows

@@ -15,8 +15,7 @@ from typing import Sequence
 import numpy as np
 
 from . import _core
-from ._core import BixelsError, read_svg  # noqa: F401  (bixels.svg.read_svg: the C++ reader)
-from .atomic import atomic_write
+from ._core import BixelsError, atomic_write, read_svg  # noqa: F401  (bixels.svg.read_svg: the C++ reader)
 
 # Largest distance between a curve and the chords that replace it, in image pixels.
 CHORD_TOLERANCE = _core.SVG_CHORD_TOLERANCE
@@ -28,7 +27,7 @@ def _number(v: float) -> str:
 
 def write_svg(path: str | os.PathLike, polylines: Sequence[np.ndarray], width: int, height: int) -> None:
     """Writes polylines (sample coordinates) as an SVG of width x height pixels, in the
-    convention read_svg reads, atomically (bixels.atomic). Closed
+    convention read_svg reads, atomically (bixels._core.atomic_write). Closed
     polylines (last point repeating the first) become closed paths."""
     name = os.fspath(path)
     body = []

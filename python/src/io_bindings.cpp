@@ -1,11 +1,13 @@
 // Bixel files: bixels.read, bixels.write and bixels.read_info on the C++ reader and writer.
 #include <climits>
 #include <filesystem>
+#include <optional>
 
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
+#include "bixels/atomic_file.hpp"
 #include "bixels/error.hpp"
 #include "bixels/exr_io.hpp"
 
@@ -42,6 +44,15 @@ Metadata metadata_from(const py::object& attributes) {
         }
     }
     return out;
+}
+
+// Why a Python writer failed, for the message: an OSError's strerror, else its text.
+std::string reason_of(const py::error_already_set& e) {
+    if (e.matches(PyExc_OSError)) {
+        const py::object strerror = e.value().attr("strerror");
+        if (!strerror.is_none()) return py::str(strerror);
+    }
+    return py::str(e.value());
 }
 
 py::dict info_dict(const FileInfo& info) {
@@ -118,6 +129,31 @@ The header of a bixel (or plain OpenEXR) file, checked as read() checks it, with
 reading the pixels: a dict with width, height, channel_names, channel_types ("half" or
 "float" per sample channel), has_codes, version (0 for a plain EXR), compression and
 attributes (the other str/int/float header attributes).
+)doc");
+    m.def(
+        "atomic_write",
+        [](const std::filesystem::path& path, const py::function& write, const std::string& what) {
+            std::optional<AtomicFile> file;
+            {
+                py::gil_scoped_release release;
+                file.emplace(path.string(), what);
+            }
+            try {
+                write(file->temporary());
+            } catch (const py::error_already_set& e) {
+                if (!e.matches(PyExc_Exception)) throw;  // KeyboardInterrupt, SystemExit
+                throw file->error(reason_of(e));
+            }
+            py::gil_scoped_release release;
+            file->commit();
+        },
+        py::arg("path"), py::arg("write"), py::arg("what") = "file", R"doc(
+Writes a file atomically with the writer bixels.write uses (C++ AtomicFile): calls
+write(tmp) with the name of a new temporary beside path, then syncs it and renames it over
+path; on any failure the temporary goes and the old file stays. An existing path must be
+a regular file this user may write, and keeps its mode; a symbolic link is written
+through (its target is replaced). Raises BixelsFileError "cannot write <what> '<path>':
+<reason>".
 )doc");
     m.attr("COMPRESSIONS") = py::tuple(py::cast(compression_names()));
 }

@@ -14,12 +14,16 @@ std::optional<std::string> input_file_problem(const std::string& path, std::uint
         if (size) *size = std::uint64_t(st.st_size);
         return std::nullopt;
     }
-    if (S_ISDIR(st.st_mode)) return std::string("it is a folder");
-    const char* kind = S_ISFIFO(st.st_mode)  ? "a FIFO (named pipe)"
-                       : S_ISSOCK(st.st_mode) ? "a socket"
-                       : S_ISCHR(st.st_mode)  ? "a character device"
-                       : S_ISBLK(st.st_mode)  ? "a block device"
-                                              : nullptr;
+    return not_a_regular_file(st.st_mode);
+}
+
+std::string not_a_regular_file(unsigned mode) {
+    if (S_ISDIR(mode)) return "it is a folder";
+    const char* kind = S_ISFIFO(mode)  ? "a FIFO (named pipe)"
+                       : S_ISSOCK(mode) ? "a socket"
+                       : S_ISCHR(mode)  ? "a character device"
+                       : S_ISBLK(mode)  ? "a block device"
+                                        : nullptr;
     return kind ? std::string("it is ") + kind + ", not a regular file" : std::string("it is not a regular file");
 }
 

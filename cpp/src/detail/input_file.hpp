@@ -15,4 +15,8 @@ namespace bixels::detail {
 // file", ...). Null when it can be read, with *size its size in bytes.
 std::optional<std::string> input_file_problem(const std::string& path, std::uint64_t* size = nullptr);
 
+// What a file of this st_mode is when not a regular file, as above ("it is a folder", ...);
+// outputs are refused the same way (AtomicFile).
+std::string not_a_regular_file(unsigned mode);
+
 }  // namespace bixels::detail

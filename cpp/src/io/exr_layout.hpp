@@ -22,8 +22,5 @@ int exr_threads(int threads);
 inline FileError read_error(const std::string& path, const std::string& problem) {
     return FileError("cannot read bixel file '" + path + "': " + problem);
 }
-inline FileError write_error(const std::string& path, const std::string& problem) {
-    return FileError("cannot write bixel file '" + path + "': " + problem);
-}
 
 }  // namespace bixels::exr_layout

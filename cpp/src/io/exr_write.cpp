@@ -1,16 +1,11 @@
-// Writing bixel files: OpenEXR writes into a temporary file, created exclusively in the
-// destination folder, through a stream that records any failed write (OpenEXR's
-// OutputFile destructor swallows errors of its last writes); the file is synced and only
-// then renamed over the destination.
-#include <fcntl.h>
-#include <sys/stat.h>
+// Writing bixel files: OpenEXR writes into the temporary of an AtomicFile (the rules for
+// the destination are there) through a stream that records any failed write (OpenEXR's
+// OutputFile destructor swallows errors of its last writes); commit() renames it into place.
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
-#include <cstdio>
 #include <cstring>
-#include <random>
 #include <set>
 #include <stdexcept>
 
@@ -26,14 +21,13 @@
 #include <OpenEXR/ImfThreading.h>
 #include <Imath/half.h>
 
+#include "bixels/atomic_file.hpp"
 #include "bixels/exr_io.hpp"
 #include "io/exr_layout.hpp"
 
 namespace bixels {
 
 namespace {
-
-using exr_layout::write_error;
 
 // An OpenEXR output stream on a file descriptor that remembers the first failure.
 class FdOStream : public Imf::OStream {
@@ -62,25 +56,6 @@ private:
     std::uint64_t pos_ = 0;
     int error_ = 0;
 };
-
-// A new file beside `path`, opened exclusively; the mode follows the umask like any new file.
-int create_temporary(const std::string& path, std::string& tmp) {
-    const std::size_t slash = path.rfind('/');
-    const std::string dir = slash == std::string::npos ? "" : path.substr(0, slash + 1);
-    const std::string base = slash == std::string::npos ? path : path.substr(slash + 1);
-    std::random_device rd;
-    for (int attempt = 0; attempt < 100; ++attempt) {
-        char suffix[16];
-        std::snprintf(suffix, sizeof suffix, "%08x", unsigned(rd()));
-        tmp = dir + "." + base + ".tmp-" + suffix;
-        const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
-        if (fd >= 0) return fd;
-        if (errno != EEXIST)
-            throw write_error(path, "cannot create a file in folder '" + (dir.empty() ? "." : dir) +
-                                        "': " + std::strerror(errno));
-    }
-    throw write_error(path, "cannot find a free temporary file name");
-}
 
 void check_options(const Image& img, const WriteOptions& options) {
     if (img.width() < 1 || img.height() < 1) throw Error("cannot write an empty bixel image");
@@ -161,26 +136,15 @@ void write_pixels(Imf::OStream& os, const Image& img, const Imf::Header& header,
 void write(const std::string& path, const Image& img, const WriteOptions& options) {
     check_options(img, options);
     const Imf::Header header = make_header(img, options);
-    std::string tmp;
-    int fd = create_temporary(path, tmp);
+    AtomicFile file(path, "bixel file");
+    FdOStream os(file.fd(), file.temporary());
     try {
-        FdOStream os(fd, tmp);
-        try {
-            write_pixels(os, img, header, options.half, options.threads);
-        } catch (const std::exception& e) {
-            throw write_error(path, os.error() ? std::strerror(os.error()) : e.what());
-        }
-        if (os.error()) throw write_error(path, std::strerror(os.error()));
-        if (::fsync(fd) != 0) throw write_error(path, std::strerror(errno));
-        const int closed = ::close(fd);
-        fd = -1;
-        if (closed != 0) throw write_error(path, std::strerror(errno));
-        if (::rename(tmp.c_str(), path.c_str()) != 0) throw write_error(path, std::strerror(errno));
-    } catch (...) {
-        if (fd >= 0) ::close(fd);
-        ::unlink(tmp.c_str());
-        throw;
+        write_pixels(os, img, header, options.half, options.threads);
+    } catch (const std::exception& e) {
+        throw file.error(os.error() ? std::strerror(os.error()) : e.what());
     }
+    if (os.error()) throw file.error(std::strerror(os.error()));
+    file.commit();
 }
 
 }  // namespace bixels
