@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'atomic_write', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -288,6 +288,15 @@ class ResizeReport:
     @property
     def vanished_regions(self) -> int:
         ...
+def atomic_write(path: os.PathLike | str | bytes, write: collections.abc.Callable, what: str = 'file') -> None:
+    """
+    Writes a file atomically with the writer bixels.write uses (C++ AtomicFile): calls
+    write(tmp) with the name of a new temporary beside path, then syncs it and renames it over
+    path; on any failure the temporary goes and the old file stays. An existing path must be
+    a regular file this user may write, and keeps its mode; a symbolic link is written
+    through (its target is replaced). Raises BixelsFileError "cannot write <what> '<path>':
+    <reason>".
+    """
 def boundaries(img: BixelImage) -> list:
     """
     The boundary graph of a BixelImage as a list of float64 (N, 2) arrays of (x, y) sample

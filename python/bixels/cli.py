@@ -21,6 +21,19 @@ import bixels
 STRIP_THRESHOLD = 16_000_000
 STREAMED_FORMATS = (".tif", ".tiff")
 
+# What each command writes to -o, and the extensions that say so (one list of pixel
+# formats, pixels.EXTENSIONS). Checked before any work, as is that no input is the output.
+BIXEL_EXTENSIONS = (".bxl",)
+OUTPUTS = {
+    "make": ("bixels", BIXEL_EXTENSIONS),
+    "render": ("pixels", bixels.pixels.EXTENSIONS),
+    "resize": ("bixels", BIXEL_EXTENSIONS),
+    "warp": ("pixels or bixels", bixels.pixels.EXTENSIONS + BIXEL_EXTENSIONS),
+    "boundaries": ("SVG", (".svg",)),
+    "overlay": ("PNG", (".png",)),
+}
+INPUTS = ("input", "pixels", "boundaries", "labels", "mask", "field")  # the argument names of input files
+
 # The library's defaults and names (spec section 6), from the C++ options structs.
 RENDER_DEFAULTS = bixels._core.DEFAULTS["render"]
 MAKE_DEFAULTS = bixels._core.DEFAULTS["make"]
@@ -278,7 +291,7 @@ def cmd_warp(args: argparse.Namespace) -> None:
     """
     img = bixels.read(args.input)
     transform = warp_transform(args, img)
-    if Path(args.output).suffix.lower() == ".bxl":
+    if Path(args.output).suffix.lower() in BIXEL_EXTENSIONS:
         # Display options do not apply to bixels.
         if args.scale != RENDER_DEFAULTS["scale"] or args.model is not None:
             raise bixels.BixelsError(f"'{args.output}' is bixels: --scale and --model apply to pixel outputs; "
@@ -363,6 +376,32 @@ def cmd_demo(args: argparse.Namespace) -> None:
     from .demo import run_demo
 
     run_demo(Path(args.output), quiet=args.quiet)
+
+
+# --- outputs ---------------------------------------------------------------------------
+
+def check_output(args: argparse.Namespace) -> None:
+    """Refuses an output of the wrong extension for what the command writes, or one that is
+    an input (by device and inode, so through links too): writing it would destroy it."""
+    if args.command not in OUTPUTS:
+        return
+    what, extensions = OUTPUTS[args.command]
+    output = args.output
+    if Path(output).suffix.lower() not in extensions:
+        raise bixels.BixelsError(f"{args.command} writes {what}: output '{output}' must end in "
+                                 f"{', '.join(extensions)}")
+    for name in INPUTS:
+        source = getattr(args, name, None)
+        if source is not None and same_file(source, output):
+            raise bixels.BixelsError(f"output '{output}' is the input '{source}': writing it would "
+                                     "destroy the input; choose another output")
+
+
+def same_file(a: str, b: str) -> bool:
+    try:
+        return Path(a).samefile(b)
+    except OSError:  # either missing: not the same file (a missing input is reported when read)
+        return False
 
 
 # --- the parser -------------------------------------------------------------------------
@@ -489,6 +528,7 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     try:
+        check_output(args)
         args.run(args)
     except (bixels.BixelsError, OSError) as e:
         if args.debug:

@@ -33,6 +33,8 @@ _DEPTHS = {_PNG: ("uint8", "uint16"), _JPEG: ("uint8",), _TIFF: ("uint8", "uint1
            _EXR: ("float", "half")}
 # Channel counts each format can store.
 _CHANNELS = {_PNG: (1, 2, 3, 4), _JPEG: (1, 3), _TIFF: (1, 2, 3, 4), _EXR: None}
+# The extensions read_pixels and write_pixels take (the CLI checks outputs against them).
+EXTENSIONS = tuple(_FORMATS)
 
 
 def _format(path: PathLike) -> str:
