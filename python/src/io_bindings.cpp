@@ -110,7 +110,8 @@ a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
 bixel:pointBits 3 and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
 b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
 extra header attributes (str, int or float). The file is written beside the destination
-and renamed into place, so a failed write keeps any old file. Raises BixelsFileError when
+and renamed into place (atomic_write, whose rules the destination must meet), so a failed
+write keeps any old file. Raises BixelsFileError when
 the file cannot be written, BixelsError for bad arguments. threads: OpenEXR's compression
 threads, 0 = all cores.
 )doc");

@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/resource.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -25,6 +26,7 @@
 #include <OpenEXR/ImfStringAttribute.h>
 #include <OpenEXR/ImfTiledOutputFile.h>
 
+#include "bixels/atomic_file.hpp"
 #include "bixels/error.hpp"
 #include "bixels/exr_io.hpp"
 #include "boundary_oracle.hpp"
@@ -421,6 +423,40 @@ TEST_F(ExrIo, WriteReplacesAnOldFileAndLeavesNoTemporary) {
     EXPECT_EQ(back.width(), 7);
     EXPECT_EQ(bits_of(back), bits_of(second));
     EXPECT_EQ(listing(), std::vector<std::string>{"out.bxl"});
+}
+
+// The destination rules of AtomicFile, through write(): a FIFO stays a FIFO, a replaced
+// file keeps its mode, a link is written through and stays a link.
+TEST_F(ExrIo, WriteKeepsTheDestinationsKindModeAndLinks) {
+    const Image img = random_bixels(5, 4, 1, 8);
+    const std::string fifo = path("fifo.bxl");
+    ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+    const std::string m = file_error_of([&] { write(fifo, img); });
+    EXPECT_TRUE(has(m, fifo) && has(m, "FIFO")) << m;
+    EXPECT_TRUE(fs::is_fifo(fifo));
+
+    const std::string p = path("private.bxl");
+    write(p, img);
+    fs::permissions(p, fs::perms::owner_read | fs::perms::owner_write);
+    write(p, random_bixels(7, 6, 3, 9));
+    EXPECT_EQ(fs::status(p).permissions() & fs::perms::all, fs::perms::owner_read | fs::perms::owner_write);
+    EXPECT_EQ(read(p).width(), 7);
+
+    fs::create_symlink("private.bxl", path("link.bxl"));
+    write(path("link.bxl"), img);
+    EXPECT_TRUE(fs::is_symlink(path("link.bxl")));
+    EXPECT_EQ(read(p).width(), 5);
+    EXPECT_EQ(listing(), (std::vector<std::string>{"fifo.bxl", "link.bxl", "private.bxl"}));
+}
+
+// An AtomicFile not committed leaves nothing; its temporary is hidden, named after the file.
+TEST_F(ExrIo, AnUncommittedAtomicFileLeavesNothing) {
+    {
+        AtomicFile file(path("a.dat"), "data file");
+        EXPECT_EQ(file.temporary().rfind(path(".a.dat.tmp-"), 0), 0u) << file.temporary();
+        ASSERT_EQ(::write(file.fd(), "x", 1), 1);
+    }
+    EXPECT_TRUE(listing().empty());
 }
 
 TEST_F(ExrIo, FailedWritesLeaveNoFileAndKeepTheOldOne) {

@@ -82,8 +82,9 @@ struct WriteOptions {
 };
 
 // Writes the image with canonicalized codes (Image::canonicalize_codes) and its model. The file is
-// written to a temporary file in the same folder and renamed into place, so a failed
-// write leaves no partial file and keeps any old one. Throws bixels::Error for bad
+// written to a temporary file in the same folder and renamed into place (AtomicFile, whose
+// rules the destination must meet), so a failed write leaves no partial file and keeps any
+// old one. Throws bixels::Error for bad
 // options (unknown compression, reserved attribute names, channel names that are empty,
 // repeated or `bixel.code`), bixels::FileError when the file cannot be written.
 void write(const std::string& path, const Image& img, const WriteOptions& options = {});
