@@ -304,14 +304,14 @@ def boundaries(img: BixelImage) -> list:
     side cut on the edge of the tile grid runs on perpendicular to the image's outer edge, half
     a sample beyond the outermost samples.
     """
-def codes_from_labels(labels: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> Rasterized:
+def codes_from_labels(labels: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> Rasterized:
     """
     Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
     samples of different labels is cut, and the boundary points follow the labels' boundaries
     (at factor 1, midway between the samples; at higher factors, as the finer map places them).
     Returns Rasterized for the W x H samples.
     """
-def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> Rasterized:
+def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> Rasterized:
     """
     Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
     found by marching squares with linear interpolation, rasterised as vector boundaries.
@@ -346,7 +346,7 @@ def mask_contours(alpha: typing.Any, factor: typing.SupportsInt | typing.Support
     """
     The mask's level iso-contours as (N, 2) arrays in sample coordinates (what codes_from_mask rasterises).
     """
-def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, *, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000) -> Rasterized:
+def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, *, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000) -> Rasterized:
     """
     Codes for a width x height image from vector boundaries, following the spec's rules: one
     boundary point per tile, segments between 4-adjacent tiles, and every sample edge the
@@ -359,7 +359,9 @@ def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.Support
     the image) or a list of (N, 2) arrays of (x, y) sample coordinates, closed where the last
     point repeats the first. corner_angle: vertices turning by more than this (radians) are
     kept as boundary points. threads: 0 for all cores; the result is the same for any number.
-    max_points, max_shapes: the SVG reader's work limits (read_svg).
+    max_crossings: the work limit, tile sides the boundaries may cross (counted before any
+    work; each costs a few hundred bytes). max_points, max_shapes: the SVG reader's work
+    limits (read_svg).
     
     Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
     """
@@ -427,7 +429,7 @@ def render_strips(img: BixelImage, sink: collections.abc.Callable, strip_rows: t
     float32 strips (rows, W', C) of at most strip_rows output rows, top to bottom. The strips
     put together equal render(img, ...) with the same options.
     """
-def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False) -> typing.Any:
+def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> typing.Any:
     """
     A BixelImage on a new sample grid (paper section 4.2): scale (a number, or (sx, sy)) gives
     round(W * sx) x round(H * sy) samples, halves up; size=(width, height) gives that grid.
@@ -435,7 +437,8 @@ def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None
     Enlarging evaluates the source there, region by region; reducing averages each new
     sample's footprint on its own side of the boundaries only. The boundaries are mapped to the
     new grid and rasterised again; islands too small for it are dropped. return_report=True
-    returns (BixelImage, ResizeReport). threads: 0 = all cores.
+    returns (BixelImage, ResizeReport). threads: 0 = all cores. max_crossings: the rasteriser's
+    work limit (rasterize_polylines).
     """
 def scaled_size(size: typing.SupportsInt | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex) -> int:
     """
@@ -476,7 +479,7 @@ def warp(img: BixelImage, transform: typing.Any, scale: typing.SupportsFloat | t
     outside it show the background: an anti-aliased edge (a zero background with premultiplied
     alpha makes the outside transparent). threads: 0 = all cores.
     """
-def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False) -> typing.Any:
+def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> typing.Any:
     """
     The bixel image resampled through a transform into a new BixelImage of size=(width,
     height) samples (default: a displacement field's size, else the source's). transform: a
@@ -486,7 +489,8 @@ def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None,
     the source's model. Samples: the source evaluated at the inverse-mapped position where the
     map enlarges, its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
     given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
-    and rasterised again. return_report=True returns (BixelImage, ResizeReport).
+    and rasterised again. return_report=True returns (BixelImage, ResizeReport). max_crossings:
+    the rasteriser's work limit (rasterize_polylines).
     """
 def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None, *, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
     """
