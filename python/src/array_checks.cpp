@@ -1,6 +1,7 @@
 // Turning Python objects into numpy arrays for the bindings, with errors that say what was
 // expected and what came.
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -9,16 +10,57 @@
 
 namespace bixels::python {
 
+namespace {
+
+PyObject* PyArray_FromAny_(const py::handle& obj) {
+    return py::detail::npy_api::get().PyArray_FromAny_(obj.ptr(), nullptr, 0, 0, py::detail::npy_api::NPY_ARRAY_ENSUREARRAY_, nullptr);
+}
+
+}  // namespace
+
 std::string shape_text(const py::array& a) {
     std::string s = "(";
     for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? ", " : "") + std::to_string(a.shape(i));
     return s + (a.ndim() == 1 ? ",)" : ")");
 }
 
+std::string array_text(const py::array& a) {
+    std::string s;
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? " x " : "") + std::to_string(a.shape(i));
+    return (a.ndim() ? s + " " : std::string("scalar ")) + std::string(py::str(a.dtype()));
+}
+
+std::string bytes_text(double bytes) {
+    const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB"};
+    int u = 0;
+    while (bytes >= 1024 && u < 5) bytes /= 1024, ++u;
+    char text[32];
+    std::snprintf(text, sizeof text, u ? "%.1f %s" : "%.0f %s", bytes, units[u]);
+    return text;
+}
+
+void conversion_out_of_memory(const py::array& a, const py::dtype& to, const std::string& op,
+                              const std::string& what) {
+    PyErr_Clear();
+    const double bytes = double(a.size()) * double(to.itemsize());
+    const std::string from = array_text(a), target = std::string(py::str(to));
+    const bool same = a.dtype().is(to) || std::string(py::str(a.dtype())) == target;
+    throw OutOfMemory(op + ": not enough memory to " + (same ? "copy " : "convert ") + what + " (" + from +
+                      (same ? "" : " to " + target) + ", " + bytes_text(bytes) + ")");
+}
+
 py::array as_array(const py::handle& obj, const std::string& what) {
-    py::array a = py::array::ensure(obj);
-    if (!a) throw Error(what + " must be array-like");
-    return a;
+    // As np.asarray, but keeping numpy's MemoryError (ensure clears every error).
+    PyObject* raw = PyArray_FromAny_(obj);
+    if (!raw) {
+        if (PyErr_ExceptionMatches(PyExc_MemoryError)) {
+            PyErr_Clear();
+            throw OutOfMemory(what + ": not enough memory to make an array of it");
+        }
+        PyErr_Clear();
+        throw Error(what + " must be array-like");
+    }
+    return py::reinterpret_steal<py::array>(raw);
 }
 
 void require_kind(const py::array& a, const char* kinds, const std::string& what,

@@ -4,7 +4,9 @@
 
 #include <memory>
 #include <optional>
+#include <stdexcept>
 #include <string>
+#include <vector>
 
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
@@ -44,8 +46,9 @@ Rasterized rasterize_boundaries(const py::object& boundaries, int width, int hei
 Rasterized labels_to_codes(const py::object& labels, int factor, double corner_angle, int threads);
 Rasterized mask_to_codes(const py::object& alpha, int factor, double level, double corner_angle, int threads);
 // A BixelImage from Python's arguments (image_bindings.cpp): BixelImage(samples, codes, ...).
+// op and what name the call and the samples in errors.
 Image image_from_arrays(const py::object& samples, const py::object& codes, const py::object& channel_names,
-                        const std::string& model);
+                        const std::string& model, const char* op = "BixelImage", const char* what = "samples");
 // Polylines as a list of float64 (N, 2) numpy arrays of (x, y).
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);
 // size=(width, height): two whole numbers from 1 to INT_MAX, else an Error naming `what`.
@@ -64,7 +67,90 @@ struct Transform {
 };
 Transform to_transform(const py::object& transform);
 
-// A float32 (H, W, C) numpy view of the image's samples that keeps `owner` alive.
+// Raised as Python's MemoryError with its message (module.cpp translates it; a bare
+// std::bad_alloc arrives as a MemoryError too).
+class OutOfMemory : public std::runtime_error {
+public:
+    using std::runtime_error::runtime_error;
+};
+
+// "18000 x 18000 float32": an array's shape and dtype, for messages.
+std::string array_text(const py::array& a);
+// "2.4 GiB".
+std::string bytes_text(double bytes);
+
+[[noreturn]] void conversion_out_of_memory(const py::array& a, const py::dtype& to, const std::string& op,
+                                           const std::string& what);
+
+// Inputs C++ reads with the GIL released: a copy numpy makes now, never the caller's own
+// buffer, which another thread could write meanwhile (numpy writes without the GIL).
+enum class Copy { if_needed, always };
+
+// The array as a C-ordered T array, converted (or copied) by numpy. A conversion numpy cannot
+// allocate raises MemoryError naming the operation, the argument and the size it needed:
+// "codes_from_mask: not enough memory to convert mask (18000 x 18000 float32 to float64, 2.4 GiB)";
+// other conversion errors propagate as numpy raised them.
+template <class T>
+py::array_t<T, py::array::c_style | py::array::forcecast> converted(const py::array& a, const std::string& op,
+                                                                     const std::string& what,
+                                                                     Copy copy = Copy::if_needed) {
+    using Out = py::array_t<T, py::array::c_style | py::array::forcecast>;
+    try {
+        Out out(py::reinterpret_borrow<py::object>(a));  // throws error_already_set, unlike ensure
+        if (copy == Copy::always && out.ptr() == a.ptr())
+            out = Out(out.attr("copy")());
+        return out;
+    } catch (py::error_already_set& e) {
+        if (!e.matches(PyExc_MemoryError)) throw;
+        conversion_out_of_memory(a, py::dtype::of<T>(), op, what);
+    }
+}
+
+// Python may write an image's buffers at any time through numpy views of them (img.samples,
+// img.codes and views of those), and numpy does so without the GIL: C++ reading the image,
+// with or without the GIL, could see codes change between two reads and build inconsistent
+// structures from them. An ImageRead is the image C++ may read: the image itself while no view
+// of its buffers lives (the common case, at no cost), else a copy taken now. While it reads
+// the image itself, new views of it are read-only and the image's setters refuse, naming `op`.
+// Make it with the GIL held, before releasing it, and let it end with the GIL held.
+class ImageRead {
+public:
+    ImageRead(const Image& img, const char* op);
+    ~ImageRead();
+    ImageRead(const ImageRead&) = delete;
+    ImageRead& operator=(const ImageRead&) = delete;
+    const Image& image() const { return copy_ ? *copy_ : *original_; }
+    bool copied() const { return bool(copy_); }
+
+private:
+    const Image* original_;
+    std::optional<Image> copy_;
+};
+
+// The image's codes for operations reading only them (the boundary graph): the image's own
+// while no view lives, else a copy. Same rules as ImageRead.
+class CodesRead {
+public:
+    CodesRead(const Image& img, const char* op);
+    ~CodesRead();
+    CodesRead(const CodesRead&) = delete;
+    CodesRead& operator=(const CodesRead&) = delete;
+    CodeGrid grid() const;
+
+private:
+    const Image* original_;
+    std::vector<std::uint8_t> copy_;
+    bool copied_ = false;
+};
+
+// Refuses (Error naming `op`) while a GIL-released operation reads the image itself: for
+// setters of what C++ reads (channel names, model, codes).
+void check_not_being_read(const Image& img, const char* op);
+
+// float32 (H, W, C) and uint8 (H, W) numpy views of the image's samples and codes that keep
+// `owner` alive and are counted as views (see ImageRead) for as long as they, or any array
+// viewing them, live.
 py::array_t<float> samples_view(Image& img, py::handle owner);
+py::array_t<std::uint8_t> codes_view(Image& img, py::handle owner);
 
 }  // namespace bixels::python

@@ -20,7 +20,7 @@ namespace bixels::python {
 
 namespace {
 
-std::vector<Polyline> polylines_from(const py::iterable& items) {
+std::vector<Polyline> polylines_from(const py::iterable& items, const char* op) {
     if (py::isinstance<py::array>(items))
         throw Error("boundaries must be a list of (N, 2) arrays, not one array");
     std::vector<Polyline> out;
@@ -31,11 +31,17 @@ std::vector<Polyline> polylines_from(const py::iterable& items) {
         require_kind(raw, "fiu", what, "real numbers");
         if (raw.ndim() != 2 || raw.shape(1) != 2)
             throw Error("boundary polyline " + std::to_string(index) + " must have shape (N, 2), got " + shape_text(raw));
-        auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
+        const auto a = converted<double>(raw, op, what);
         const double* d = a.data();
-        Polyline line(std::size_t(a.shape(0)));
-        for (std::size_t k = 0; k < line.size(); ++k) line[k] = {d[2 * k], d[2 * k + 1]};
-        out.push_back(std::move(line));
+        try {
+            Polyline line(std::size_t(a.shape(0)));
+            for (std::size_t k = 0; k < line.size(); ++k) line[k] = {d[2 * k], d[2 * k + 1]};
+            out.push_back(std::move(line));
+        } catch (const std::bad_alloc&) {
+            throw OutOfMemory(std::string(op) + ": not enough memory to copy " + what + " (" +
+                              std::to_string(a.shape(0)) + " points, " +
+                              bytes_text(double(a.shape(0)) * sizeof(Point)) + ")");
+        }
         ++index;
     }
     return out;
@@ -80,7 +86,7 @@ Rasterized rasterize_boundaries(const py::object& boundaries, int width, int hei
         const SvgLimits defaults;
         if (svg_limits.max_points != defaults.max_points) throw Error("max_points applies to SVG files only");
         if (svg_limits.max_shapes != defaults.max_shapes) throw Error("max_shapes applies to SVG files only");
-        lines = polylines_from(boundaries.cast<py::iterable>());
+        lines = polylines_from(boundaries.cast<py::iterable>(), "rasterize");
     }
     const RasterizeOptions o = options_from(corner_angle, threads);
     py::gil_scoped_release release;
@@ -90,8 +96,8 @@ Rasterized rasterize_boundaries(const py::object& boundaries, int width, int hei
 Rasterized labels_to_codes(const py::object& labels_in, int factor, double corner_angle, int threads) {
     py::array raw = map_array(labels_in, "label map");
     require_kind(raw, "iub", "label map", "integers");
-    auto a = py::array_t<std::int64_t, py::array::c_style | py::array::forcecast>::ensure(raw);
     const RasterizeOptions o = options_from(corner_angle, threads);
+    const auto a = converted<std::int64_t>(raw, "codes_from_labels", "labels", Copy::always);
     const int w = int(a.shape(1)), h = int(a.shape(0));
     const std::int64_t* d = a.data();
     py::gil_scoped_release release;
@@ -101,8 +107,8 @@ Rasterized labels_to_codes(const py::object& labels_in, int factor, double corne
 Rasterized mask_to_codes(const py::object& alpha_in, int factor, double level, double corner_angle, int threads) {
     py::array raw = map_array(alpha_in, "mask");
     require_kind(raw, "fiub", "mask", "real numbers");
-    auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
     const RasterizeOptions o = options_from(corner_angle, threads);
+    const auto a = converted<double>(raw, "codes_from_mask", "mask", Copy::always);
     const int w = int(a.shape(1)), h = int(a.shape(0));
     const double* d = a.data();
     py::gil_scoped_release release;
@@ -182,7 +188,11 @@ Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport
 )doc");
 
     m.def("boundaries",
-          [](const Image& img) { return polylines_to_arrays(boundary_polylines(img)); }, py::arg("img"),
+          [](const Image& img) {
+              const CodesRead read(img, "boundaries");
+              return polylines_to_arrays(chain_polylines(boundary_graph(read.grid())));
+          },
+          py::arg("img"),
           R"doc(
 The boundary graph of a BixelImage as a list of float64 (N, 2) arrays of (x, y) sample
 coordinates: chains between junctions and ends, then closed loops (first point repeated). A
@@ -211,7 +221,8 @@ Returns Rasterized for the W x H samples.
     m.def("mask_contours",
           [](const py::object& alpha_in, int factor, double level) {
               py::array raw = map_array(alpha_in, "mask");
-              auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
+              require_kind(raw, "fiub", "mask", "real numbers");
+              const auto a = converted<double>(raw, "mask_contours", "mask");
               return polylines_to_arrays(mask_contours(a.data(), int(a.shape(1)), int(a.shape(0)), factor, level));
           },
           py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = 0.5,

@@ -1,5 +1,7 @@
 // BixelImage: the C++ bixels::Image with numpy arrays in and out, and evaluation.
 #include <cmath>
+#include <optional>
+#include <vector>
 #include <string>
 
 #include <pybind11/stl.h>
@@ -14,51 +16,90 @@ namespace bixels::python {
 namespace {
 
 // Samples: any real number array of shape (H, W) or (H, W, C), converted to float32.
-py::array_t<float, py::array::c_style> samples_array(const py::array& raw) {
-    require_kind(raw, "fiu", "samples", "real numbers (float32 preferred)");
+void check_samples(const py::array& raw, const char* what) {
+    require_kind(raw, "fiu", what, "real numbers (float32 preferred)");
     if (raw.ndim() != 2 && raw.ndim() != 3)
-        throw Error("samples must have shape (H, W) or (H, W, C), got " + shape_text(raw));
-    return py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(raw);
+        throw Error(std::string(what) + " must have shape (H, W) or (H, W, C), got " + shape_text(raw));
+}
+
+// Copies an array into a vector of T as numpy converts it (np.copyto, unsafe casting), without a
+// converted temporary beside the copy. Out of memory: MemoryError naming op, what and the size.
+template <class T>
+std::vector<T> copied_as(const py::array& raw, const char* op, const char* what) {
+    std::vector<T> out;
+    try {
+        out.resize(std::size_t(raw.size()));
+    } catch (const std::bad_alloc&) {
+        conversion_out_of_memory(raw, py::dtype::of<T>(), op, what);
+    }
+    if (out.empty()) return out;
+    std::vector<py::ssize_t> strides(std::size_t(raw.ndim()));
+    py::ssize_t step = sizeof(T);
+    for (py::ssize_t i = raw.ndim() - 1; i >= 0; --i) {
+        strides[std::size_t(i)] = step;
+        step *= raw.shape(i);
+    }
+    const py::capsule no_owner(out.data(), [](void*) {});  // the vector outlives the view
+    py::array_t<T> view(std::vector<py::ssize_t>(raw.shape(), raw.shape() + raw.ndim()), strides, out.data(),
+                        no_owner);
+    try {
+        py::module_::import("numpy").attr("copyto")(view, raw, py::arg("casting") = "unsafe");
+    } catch (py::error_already_set& e) {
+        if (!e.matches(PyExc_MemoryError)) throw;
+        conversion_out_of_memory(raw, py::dtype::of<T>(), op, what);
+    }
+    return out;
 }
 
 // Codes: an integer array of shape (H, W) with values 0-255.
-py::array_t<std::uint8_t, py::array::c_style> codes_array(const py::array& raw, py::ssize_t h,
-                                                          py::ssize_t w) {
+std::vector<std::uint8_t> codes_array(const py::array& raw, py::ssize_t h, py::ssize_t w, const char* op) {
     require_kind(raw, "iu", "codes", "integers (uint8 preferred)");
     const char kind = raw.dtype().kind();
     if (raw.ndim() != 2 || raw.shape(0) != h || raw.shape(1) != w)
         throw Error("codes must have shape (" + std::to_string(h) + ", " + std::to_string(w) +
                     ") to match the samples, got " + shape_text(raw));
     if (!(kind == 'u' && raw.dtype().itemsize() == 1)) {
-        auto wide = py::array_t<long long, py::array::forcecast>::ensure(raw);
-        auto r = wide.unchecked();
+        // Checked as a copy, which another thread cannot change between the check and the use.
+        const std::vector<long long> wide = copied_as<long long>(raw, op, "codes");
         for (py::ssize_t y = 0; y < h; ++y)
-            for (py::ssize_t x = 0; x < w; ++x)
-                if (r(y, x) < 0 || r(y, x) > 255)
-                    throw Error("codes must lie in 0-255, found " + std::to_string(r(y, x)) +
-                                " at row " + std::to_string(y) + ", column " + std::to_string(x));
+            for (py::ssize_t x = 0; x < w; ++x) {
+                const long long v = wide[std::size_t(y * w + x)];
+                if (v < 0 || v > 255)
+                    throw Error("codes must lie in 0-255, found " + std::to_string(v) + " at row " +
+                                std::to_string(y) + ", column " + std::to_string(x));
+            }
+        try {
+            return std::vector<std::uint8_t>(wide.begin(), wide.end());
+        } catch (const std::bad_alloc&) {
+            conversion_out_of_memory(raw, py::dtype::of<std::uint8_t>(), op, "codes");
+        }
     }
-    return py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(raw);
+    return copied_as<std::uint8_t>(raw, op, "codes");
 }
 
 }  // namespace
 
 Image image_from_arrays(const py::object& samples_in, const py::object& codes_in,
-                 const py::object& channel_names, const std::string& model) {
-    auto samples = samples_array(as_array(samples_in, "samples"));
+                 const py::object& channel_names, const std::string& model, const char* op, const char* what) {
+    const py::array samples = as_array(samples_in, what);
+    check_samples(samples, what);
     const py::ssize_t h = samples.shape(0), w = samples.shape(1);
     const py::ssize_t c = samples.ndim() == 3 ? samples.shape(2) : 1;
-    if (h > INT32_MAX || w > INT32_MAX || c > INT32_MAX) throw Error("samples are too large");
-    std::vector<float> s(samples.data(), samples.data() + samples.size());
+    if (h > INT32_MAX || w > INT32_MAX || c > INT32_MAX) throw Error(std::string(what) + " are too large");
+    std::vector<float> s = copied_as<float>(samples, op, what);
     std::vector<std::uint8_t> codes;
-    if (!codes_in.is_none()) {
-        auto a = codes_array(as_array(codes_in, "codes"), h, w);
-        codes.assign(a.data(), a.data() + a.size());
+    if (!codes_in.is_none()) codes = codes_array(as_array(codes_in, "codes"), h, w, op);
+    std::optional<Image> made;
+    try {
+        made.emplace(int(w), int(h), int(c), std::move(s), std::move(codes));
+    } catch (const std::bad_alloc&) {
+        throw OutOfMemory(std::string(op) + ": not enough memory for the codes of " + std::to_string(w) + " x " +
+                          std::to_string(h) + " samples (" + bytes_text(double(w) * double(h)) + ")");
     }
-    Image img(int(w), int(h), int(c), std::move(s), std::move(codes));
+    Image& img = *made;
     if (!channel_names.is_none()) img.set_channel_names(channel_names.cast<std::vector<std::string>>());
     img.set_model(parse_model(model));
-    return img;
+    return std::move(img);
 }
 
 namespace {
@@ -66,38 +107,42 @@ namespace {
 // Points: (..., 2) float64; the leading shape carries over to the result.
 py::array_t<float> evaluate_points(const Image& img, const py::object& points_in, int threads,
                                    bool bilinear) {
+    const char* op = bilinear ? "evaluate_bilinear" : "evaluate";
     const py::array raw = as_array(points_in, "points");
     require_kind(raw, "fiu", "points", "real numbers");
-    auto points = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(raw);
-    if (points.ndim() < 1 || points.shape(points.ndim() - 1) != 2)
+    if (raw.ndim() < 1 || raw.shape(raw.ndim() - 1) != 2)
         throw Error("points must have shape (N, 2) of (x, y) sample coordinates, got " +
                     shape_text(raw));
+    const auto points = converted<double>(raw, op, "points", Copy::always);
     std::vector<py::ssize_t> shape(points.shape(), points.shape() + points.ndim() - 1);
     shape.push_back(img.channels());
-    py::array_t<float> out(shape);
+    py::array_t<float> out;
+    try {
+        out = py::array_t<float>(shape);
+    } catch (py::error_already_set& e) {
+        if (!e.matches(PyExc_MemoryError)) throw;
+        PyErr_Clear();
+        throw OutOfMemory(std::string(op) + ": not enough memory for the values (" +
+                          bytes_text(double(points.size() / 2) * img.channels() * 4.0) + ")");
+    }
     const std::size_t n = std::size_t(points.size() / 2);
     const double* p = points.data();
     float* o = out.mutable_data();
+    const ImageRead read(img, op);
+    const Image& source = read.image();
     {
         py::gil_scoped_release release;
         if (bilinear) {
             const std::size_t C = std::size_t(img.channels());
-            for (std::size_t i = 0; i < n; ++i) evaluate_bilinear(img, p[2 * i], p[2 * i + 1], o + i * C);
+            for (std::size_t i = 0; i < n; ++i) evaluate_bilinear(source, p[2 * i], p[2 * i + 1], o + i * C);
         } else {
-            evaluate(img, p, n, o, threads);
+            evaluate(source, p, n, o, threads);
         }
     }
     return out;
 }
 
 }  // namespace
-
-py::array_t<float> samples_view(Image& img, py::handle owner) {
-    const py::ssize_t C = img.channels();
-    return py::array_t<float>({py::ssize_t(img.height()), py::ssize_t(img.width()), C},
-                              {py::ssize_t(img.width()) * C * 4, C * 4, py::ssize_t(4)},
-                              img.samples(), owner);
-}
 
 void bind_image(py::module_& m) {
     // The code byte's constants (spec section 2), for bixels.codes.
@@ -117,7 +162,11 @@ channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1,
 model: the display model the samples are for (spec section 6), "area" or "paper"; render
 and warp show the image with it, files store it as bixel:model.
 )doc")
-        .def(py::init(&image_from_arrays), py::arg("samples"), py::arg("codes") = py::none(),
+        .def(py::init([](const py::object& samples, const py::object& codes, const py::object& channel_names,
+                         const std::string& model) {
+                 return image_from_arrays(samples, codes, channel_names, model);
+             }),
+             py::arg("samples"), py::arg("codes") = py::none(),
              py::arg("channel_names") = py::none(), py::arg("model") = model_name(Image().model()))
         .def_property_readonly("width", &Image::width, "Number of sample columns W.")
         .def_property_readonly("height", &Image::height, "Number of sample rows H.")
@@ -126,26 +175,27 @@ and warp show the image with it, files store it as bixel:model.
             "samples", [](py::object self) { return samples_view(self.cast<Image&>(), self); },
             "The samples as a float32 (H, W, C) array viewing the image's memory.")
         .def_property_readonly(
-            "codes",
-            [](py::object self) {
-                Image& img = self.cast<Image&>();
-                return py::array_t<std::uint8_t>({py::ssize_t(img.height()), py::ssize_t(img.width())},
-                                                 {py::ssize_t(img.width()), py::ssize_t(1)},
-                                                 img.codes(), self);
-            },
+            "codes", [](py::object self) { return codes_view(self.cast<Image&>(), self); },
             "The code bytes as a uint8 (H, W) array viewing the image's memory.")
         .def_property(
             "channel_names", [](const Image& img) { return img.channel_names(); },
-            [](Image& img, std::vector<std::string> names) { img.set_channel_names(std::move(names)); },
+            [](Image& img, std::vector<std::string> names) {
+                check_not_being_read(img, "channel_names");
+                img.set_channel_names(std::move(names));
+            },
             "Channel names, used when writing files.")
         .def_property(
             "model", [](const Image& img) { return model_name(img.model()); },
-            [](Image& img, const std::string& name) { img.set_model(parse_model(name)); },
+            [](Image& img, const std::string& name) {
+                check_not_being_read(img, "model");
+                img.set_model(parse_model(name));
+            },
             "The display model the samples are for, \"area\" or \"paper\" (spec section 6).")
         .def("has_boundaries", &Image::has_boundaries, "True when some sample edge is cut.")
         .def("boundary_stats",
              [](const Image& img) {
-                 const BoundaryStats s = boundary_stats(img);
+                 const CodesRead read(img, "boundary_stats");
+                 const BoundaryStats s = boundary_stats(read.grid());
                  py::dict d;
                  d["tiles"] = s.tiles;
                  d["points"] = s.points;
@@ -182,7 +232,8 @@ nearest point of the sample rectangle; NaN coordinates give NaN. threads: 0 = al
              [](const Image& img, double x, double y) {
                  PatchMatrix m;
                  Region r;
-                 const TilePoint t = patch_at(img, x, y, m, &r);
+                 const ImageRead read(img, "patch_at");
+                 const TilePoint t = patch_at(read.image(), x, y, m, &r);
                  py::array_t<double> coeff({4, 4, 4});
                  auto c = coeff.mutable_unchecked<3>();
                  for (int n = 0; n < kNeighbourhood; ++n)
@@ -204,7 +255,12 @@ in the near half of a tile with one cut side, else None; coefficients, float64 (
 [oy + 1, ox + 1, :] are the coefficients of [1, dx, dy, dx*dy] weighting the sample at
 offset (ox, oy) from the tile origin, so the value is the sum of sample * (coeff . basis).
 )doc")
-        .def("canonicalize_codes", &Image::canonicalize_codes, R"doc(
+        .def("canonicalize_codes",
+             [](Image& img) {
+                 check_not_being_read(img, "canonicalize_codes");
+                 img.canonicalize_codes();
+             },
+             R"doc(
 Rewrites the codes in the form writers store: V of the last row and H of the last column
 set, point bits zero where no tile uses them. Evaluation is unchanged.
 )doc")

@@ -88,8 +88,9 @@ OpenEXR's decompression threads, 0 = all cores.
             opt.half = half;
             opt.compression = compression;
             opt.metadata = metadata_from(attributes);
+            const ImageRead read(img, "write");
             py::gil_scoped_release release;
-            write(path.string(), img, opt);
+            write(path.string(), read.image(), opt);
         },
         py::arg("path"), py::arg("img"), py::arg("half") = WriteOptions{}.half,
         py::arg("compression") = WriteOptions{}.compression, py::arg("attributes") = py::none(),

@@ -44,7 +44,7 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
     const py::array shape_of = as_array(pixels_in, "pixels");
     if (shape_of.ndim() != 2 && shape_of.ndim() != 3)
         throw Error("pixels must have shape (H, W) or (H, W, C), got " + shape_text(shape_of));
-    Image pixels = image_from_arrays(pixels_in, codes, py::none(), model_name(DisplayModel::Area));
+    Image pixels = image_from_arrays(pixels_in, codes, py::none(), model_name(DisplayModel::Area), "make", "pixels");
     const int w = pixels.width(), h = pixels.height();
     const RasterizeOptions raster_defaults;
     std::optional<Rasterized> raster;

@@ -1,5 +1,6 @@
 // The bixels._core module: the C++ library's Python face. bixels/__init__.py re-exports it.
 #include <cstring>
+#include <new>
 
 #include "bindings.hpp"
 
@@ -27,6 +28,10 @@ void translate_errors(std::exception_ptr p) {
         raise_with_message(file_error_type, e);
     } catch (const Error& e) {
         raise_with_message(error_type, e);
+    } catch (const OutOfMemory& e) {
+        raise_with_message(PyExc_MemoryError, e);
+    } catch (const std::bad_alloc&) {
+        PyErr_SetString(PyExc_MemoryError, "not enough memory: an allocation failed in bixels (std::bad_alloc)");
     }
 }
 

@@ -48,9 +48,10 @@ py::array_t<float> render_image(const Image& img, double scale, int supersample,
     py::array_t<float> out({py::ssize_t(roi.height()), py::ssize_t(roi.width()),
                             py::ssize_t(img.channels())});
     float* o = out.mutable_data();
+    const ImageRead read(img, "render");
     {
         py::gil_scoped_release release;
-        render(o, img, opt, roi);
+        render(o, read.image(), opt, roi);
     }
     return out;
 }
@@ -62,8 +63,9 @@ void render_image_strips(const Image& img, const py::function& sink, int strip_r
     int width, height;
     render_size(img, opt.scale, width, height);
     const py::ssize_t C = img.channels();
+    const ImageRead read(img, "render_strips");  // the sink runs Python, which may change img
     py::gil_scoped_release release;
-    render_strips(img, opt, strip_rows, [&](int y0, int rows, const float* data) {
+    render_strips(read.image(), opt, strip_rows, [&](int y0, int rows, const float* data) {
         py::gil_scoped_acquire acquire;
         py::array_t<float> strip({py::ssize_t(rows), py::ssize_t(width), C});
         std::copy(data, data + strip.size(), strip.mutable_data());

@@ -61,9 +61,11 @@ py::object resize_image(const py::object& img_in, const py::object& scale, const
     }
     ResizeReport report;
     Image out;
+    const ImageRead read(img, "resize");
     {
         py::gil_scoped_release release;
-        out = sized ? resize_to(img, width, height, opt, &report) : resize(img, sx, sy, opt, &report);
+        out = sized ? resize_to(read.image(), width, height, opt, &report)
+                    : resize(read.image(), sx, sy, opt, &report);
     }
     return with_report(std::move(out), report, return_report);
 }
@@ -83,9 +85,10 @@ py::object warp_bixels_image(const py::object& img_in, const py::object& transfo
     opt.threads = threads;
     ResizeReport report;
     Image out;
+    const ImageRead read(img, "warp_bixels");
     {
         py::gil_scoped_release release;  // a callable transform takes the GIL back while it runs
-        out = warp_bixels(img, *t.inverse, t.forward.get(), width, height, opt, &report);
+        out = warp_bixels(read.image(), *t.inverse, t.forward.get(), width, height, opt, &report);
     }
     return with_report(std::move(out), report, return_report);
 }

@@ -26,7 +26,7 @@ std::unique_ptr<CoordinateMap> callable_map(const py::object& f) {
         for (int k = 0; k < 2; ++k) {
             py::array a = as_array(pair[k], "transform: the callable's result");
             require_kind(a, "fiu", "transform: the callable's result", "real numbers");
-            auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+            const auto values = converted<double>(a, "transform", "the callable's result");
             if (std::size_t(values.size()) != n)
                 throw Error("transform: the callable returned " + std::to_string(values.size()) +
                             " coordinates for " + std::to_string(n) + " points");
@@ -47,7 +47,7 @@ Transform to_transform(const py::object& transform) {
     }
     py::array a = as_array(transform, "transform");
     require_kind(a, "fiu", "transform", "real numbers");
-    auto values = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(a);
+    const auto values = converted<double>(a, "transform", "the transform");
     if (a.ndim() == 2 && a.shape(0) == 2 && a.shape(1) == 3) {
         std::array<double, 6> m;
         for (int i = 0; i < 6; ++i) m[i] = values.data()[i];

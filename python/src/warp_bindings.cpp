@@ -19,7 +19,7 @@ std::vector<float> parse_background(const py::object& background, int channels) 
     if (background.is_none()) return {};
     py::array a = as_array(background, "background");
     require_kind(a, "fiub", "background", "numbers");
-    auto values = py::array_t<float, py::array::c_style | py::array::forcecast>::ensure(a);
+    const auto values = converted<float>(a, "warp", "background");
     if (a.ndim() == 0) return std::vector<float>(std::size_t(channels), values.data()[0]);
     if (a.ndim() != 1)
         throw Error("background must be a number or one value per channel, got shape " + shape_text(a));
@@ -57,10 +57,11 @@ py::array_t<float> warp_pixels(const Image& img, const py::object& transform, do
         throw Error(output_text + " floats cannot be allocated");
     }
     float* o = out.mutable_data();
+    const ImageRead read(img, "warp");
     {
         // A callable map takes the GIL back for each batch, on this thread.
         py::gil_scoped_release release;
-        warp(o, img, *t.inverse, opt, RenderRoi{0, 0, width, height});
+        warp(o, read.image(), *t.inverse, opt, RenderRoi{0, 0, width, height});
     }
     return out;
 }
