@@ -3,6 +3,7 @@
 // refused before anything is allocated.
 #include <algorithm>
 #include <cmath>
+#include <new>
 #include <cerrno>
 #include <cstdint>
 #include <cstring>
@@ -342,6 +343,8 @@ Opened open_checked(const std::string& path) {
         o.header.readFrom(*o.stream, version);
     } catch (const FileError&) {
         throw;
+    } catch (const std::bad_alloc&) {  // out of memory, not a corrupt file
+        throw;
     } catch (const std::exception& e) {
         throw read_error(path, std::string("its header is truncated or corrupt (") + e.what() + ")");
     }
@@ -404,6 +407,8 @@ Image read(const std::string& path, FileInfo* info_out, const ReadOptions& optio
             }
         }
     } catch (const FileError&) {
+        throw;
+    } catch (const std::bad_alloc&) {  // out of memory, not a corrupt file
         throw;
     } catch (const std::exception& e) {
         throw read_error(path, std::string("its pixel data is truncated or corrupt (") + e.what() + ")");

@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cerrno>
 #include <cstdio>
+#include <new>
 #include <cstring>
 #include <random>
 #include <set>
@@ -167,6 +168,8 @@ void write(const std::string& path, const Image& img, const WriteOptions& option
         FdOStream os(fd, tmp);
         try {
             write_pixels(os, img, header, options.half, options.threads);
+        } catch (const std::bad_alloc&) {  // out of memory, not a write error
+            throw;
         } catch (const std::exception& e) {
             throw write_error(path, os.error() ? std::strerror(os.error()) : e.what());
         }
