@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <new>
 #include <cstring>
 #include <set>
 #include <stdexcept>
@@ -140,6 +141,8 @@ void write(const std::string& path, const Image& img, const WriteOptions& option
     FdOStream os(file.fd(), file.temporary());
     try {
         write_pixels(os, img, header, options.half, options.threads);
+    } catch (const std::bad_alloc&) {  // out of memory, not a write error
+        throw;
     } catch (const std::exception& e) {
         throw file.error(os.error() ? std::strerror(os.error()) : e.what());
     }
