@@ -26,7 +26,7 @@ def default_of(function, argument: str) -> int:
 
 
 DEFAULT_MAX_POINTS = default_of(bixels._core.read_svg, "max_points")  # SvgLimits::max_points
-DEFAULT_MAX_CROSSINGS = default_of(bixels._core.rasterize_polylines, "max_crossings")  # RasterizeOptions
+DEFAULT_MAX_CROSSINGS = default_of(bixels._core.rasterize, "max_crossings")  # RasterizeOptions
 
 
 # -- inputs that are not regular files ---------------------------------------------------

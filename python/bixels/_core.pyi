@@ -438,7 +438,7 @@ def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None
     sample's footprint on its own side of the boundaries only. The boundaries are mapped to the
     new grid and rasterised again; islands too small for it are dropped. return_report=True
     returns (BixelImage, ResizeReport). threads: 0 = all cores. max_crossings: the rasteriser's
-    work limit (rasterize_polylines).
+    work limit (rasterize).
     """
 def scaled_size(size: typing.SupportsInt | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex) -> int:
     """
@@ -490,7 +490,7 @@ def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None,
     map enlarges, its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
     given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
     and rasterised again. return_report=True returns (BixelImage, ResizeReport). max_crossings:
-    the rasteriser's work limit (rasterize_polylines).
+    the rasteriser's work limit (rasterize).
     """
 def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None, *, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
     """

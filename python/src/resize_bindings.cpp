@@ -139,7 +139,7 @@ Enlarging evaluates the source there, region by region; reducing averages each n
 sample's footprint on its own side of the boundaries only. The boundaries are mapped to the
 new grid and rasterised again; islands too small for it are dropped. return_report=True
 returns (BixelImage, ResizeReport). threads: 0 = all cores. max_crossings: the rasteriser's
-work limit (rasterize_polylines).
+work limit (rasterize).
 )doc");
 
     m.def("warp_bixels", &warp_bixels_image, py::arg("img"), py::arg("transform"), py::arg("size") = py::none(),
@@ -153,7 +153,7 @@ the source's model. Samples: the source evaluated at the inverse-mapped position
 map enlarges, its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
 given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
 and rasterised again. return_report=True returns (BixelImage, ResizeReport). max_crossings:
-the rasteriser's work limit (rasterize_polylines).
+the rasteriser's work limit (rasterize).
 )doc");
 }
 
