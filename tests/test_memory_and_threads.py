@@ -71,12 +71,13 @@ def test_a_conversion_without_memory_raises_memory_error_naming_it(name):
 
 @needs_prlimit
 def test_a_cpp_allocation_failure_is_a_memory_error():
-    # resize to a grid far beyond the limit: the C++ allocation fails inside the call.
+    # A grid whose estimate (22 + 8 C bytes a sample) passes the up-front check, but which the
+    # address space the process already holds leaves no room for: the allocation fails in C++.
     done = run_bounded("""
         import numpy as np, bixels
         img = bixels.BixelImage(np.zeros((4, 4, 3), np.float32))
         try:
-            bixels.resize(img, size=(30000, 30000))
+            bixels.resize(img, size=(4500, 4500))
             print("no error")
         except MemoryError as e:
             print("MemoryError:", e)

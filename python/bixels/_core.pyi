@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'atomic_write', 'boundaries', 'codes_from_labels', 'codes_from_mask', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -303,6 +303,14 @@ def boundaries(img: BixelImage) -> list:
     coordinates: chains between junctions and ends, then closed loops (first point repeated). A
     side cut on the edge of the tile grid runs on perpendicular to the image's outer edge, half
     a sample beyond the outermost samples.
+    """
+def check_fits_in_memory(bytes: typing.SupportsFloat | typing.SupportsIndex, what: str) -> None:
+    """
+    Raises BixelsError when bytes for what exceed this machine's memory (or the process's limit).
+    """
+def check_fits_on_disk(path: str, bytes: typing.SupportsFloat | typing.SupportsIndex, what: str) -> None:
+    """
+    Raises BixelsFileError when the file system of path has fewer than bytes free for what.
     """
 def codes_from_labels(labels: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> Rasterized:
     """

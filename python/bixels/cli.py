@@ -530,11 +530,17 @@ def main(argv: Optional[Sequence[str]] = None) -> int:
     try:
         check_output(args)
         args.run(args)
-    except (bixels.BixelsError, OSError) as e:
+    except (bixels.BixelsError, OSError, MemoryError) as e:
         if args.debug:
             raise
-        message = str(e) if isinstance(e, bixels.BixelsError) or not e.filename else \
-            f"{e.filename}: {e.strerror}"
+        if isinstance(e, MemoryError):
+            message = f"not enough memory: {e}" if str(e) else "not enough memory"
+        elif isinstance(e, bixels.BixelsError) or not e.filename:
+            message = str(e)
+        else:
+            message = f"{e.filename}: {e.strerror}"
+        # One line, whatever a file name or an input holds (C++ messages are escaped already).
+        message = message.encode("unicode_escape").decode("ascii") if not message.isprintable() else message
         print(f"bixels: error: {message}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:

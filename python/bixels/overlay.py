@@ -24,6 +24,10 @@ def overlay(img: _core.BixelImage, path: Union[str, os.PathLike, None] = None, s
     if interpolation not in ("bilinear", "nearest"):
         raise _core.BixelsError(f"overlay interpolation must be 'bilinear' or 'nearest', got {interpolation!r}")
     w, h = img.width, img.height
+    # Refused before the work: its peak is the float64 grid, the values and the picture, about
+    # 48 + 4 C bytes an output pixel.
+    _core.check_fits_in_memory(float(w * scale) * float(h * scale) * (48 + 4 * img.channels),
+                               f"overlay {w * scale} x {h * scale}")
     # Output pixel (u, v) has its centre at sample coordinate ((u + 0.5)/s - 0.5, ...).
     u = (np.arange(w * scale) + 0.5) / scale - 0.5
     v = (np.arange(h * scale) + 0.5) / scale - 0.5

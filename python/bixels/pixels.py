@@ -29,6 +29,7 @@ TIFF_ROWS = 256  # rows per TIFF strip: write_pixel_strips takes strips of this 
 _PNG, _JPEG, _TIFF, _EXR = "png", "jpeg", "tiff", "exr"
 _FORMATS = {".png": _PNG, ".jpg": _JPEG, ".jpeg": _JPEG, ".tif": _TIFF, ".tiff": _TIFF, ".exr": _EXR}
 # The depths each format can store; the first is the default.
+_TIFF_TYPES = {"uint8": np.uint8, "uint16": np.uint16, "float": np.float32}
 _DEPTHS = {_PNG: ("uint8", "uint16"), _JPEG: ("uint8",), _TIFF: ("uint8", "uint16", "float"),
            _EXR: ("float", "half")}
 # Channel counts each format can store.
@@ -148,6 +149,10 @@ def write_pixel_strips(path: PathLike, shape: tuple[int, int, int], strips: Iter
         raise BixelsError(f"TIFF stores depth {', '.join(_DEPTHS[_TIFF])}, not '{depth}'")
     if shape[2] not in _CHANNELS[_TIFF]:
         raise BixelsError(f"TIFF stores {', '.join(map(str, _CHANNELS[_TIFF]))} channels, not {shape[2]}")
+    dtype = np.dtype(_TIFF_TYPES[depth])
+    # Refused before the first strip: the render can take hours to fill a disk.
+    _core.check_fits_on_disk(name, float(np.prod(shape, dtype=float)) * dtype.itemsize,
+                             f"a {shape[1]} x {shape[0]} x {shape[2]} {depth} TIFF")
     atomic_write(name, lambda tmp: _write_tiff(tmp, shape, strips, depth), "pixel file")
 
 
@@ -156,7 +161,7 @@ def _write_tiff(tmp: str, shape: tuple[int, int, int], strips: Iterable[np.ndarr
     import zlib
 
     import tifffile
-    dtype = {"uint8": np.uint8, "uint16": np.uint16, "float": np.float32}[depth]
+    dtype = _TIFF_TYPES[depth]
     encoded = (zlib.compress(np.ascontiguousarray(_quantize(np.asarray(s, np.float32), depth)).tobytes(), 6)
                for s in strips)
     extra = {"extrasamples": ["unassalpha"]} if shape[2] in (2, 4) else {}

@@ -7,6 +7,7 @@
 
 #include "bindings.hpp"
 #include "bixels/error.hpp"
+#include "bixels/output_size.hpp"
 
 namespace bixels::python {
 
@@ -28,15 +29,6 @@ std::string array_text(const py::array& a) {
     std::string s;
     for (py::ssize_t i = 0; i < a.ndim(); ++i) s += (i ? " x " : "") + std::to_string(a.shape(i));
     return (a.ndim() ? s + " " : std::string("scalar ")) + std::string(py::str(a.dtype()));
-}
-
-std::string bytes_text(double bytes) {
-    const char* units[] = {"bytes", "KiB", "MiB", "GiB", "TiB", "PiB"};
-    int u = 0;
-    while (bytes >= 1024 && u < 5) bytes /= 1024, ++u;
-    char text[32];
-    std::snprintf(text, sizeof text, u ? "%.1f %s" : "%.0f %s", bytes, units[u]);
-    return text;
 }
 
 void conversion_out_of_memory(const py::array& a, const py::dtype& to, const std::string& op,
@@ -84,6 +76,18 @@ void parse_size(const py::object& size, const std::string& what, int& width, int
             throw Error(what + ": size must hold whole numbers of samples from 1 to " +
                         std::to_string(std::numeric_limits<int>::max()) + ", got " + got);
         *out[k] = int(d);
+    }
+}
+
+py::array_t<float> output_pixels(int width, int height, int channels, const std::string& operation) {
+    const std::string what = operation + " output " + std::to_string(width) + " x " + std::to_string(height) + " x " +
+                             std::to_string(channels);
+    check_fits_in_memory(double(width) * double(height) * channels * sizeof(float), what);
+    try {
+        return py::array_t<float>({py::ssize_t(height), py::ssize_t(width), py::ssize_t(channels)});
+    } catch (const py::error_already_set& e) {
+        if (!e.matches(PyExc_MemoryError)) throw;
+        throw Error(what + ": not enough memory for its " + bytes_text(double(width) * height * channels * 4));
     }
 }
 

@@ -13,6 +13,7 @@
 
 #include "bixels/coordinate_map.hpp"
 #include "bixels/image.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/polyline.hpp"
 #include "bixels/rasterize.hpp"
 #include "bixels/svg_reader.hpp"
@@ -55,6 +56,9 @@ Image image_from_arrays(const py::object& samples, const py::object& codes, cons
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);
 // size=(width, height): two whole numbers from 1 to INT_MAX, else an Error naming `what`.
 void parse_size(const py::object& size, const std::string& what, int& width, int& height);
+// A float32 (height, width, channels) array for an operation's output pixels, refused in one
+// line naming the operation and sizes when it cannot fit in memory (output_size.hpp).
+py::array_t<float> output_pixels(int width, int height, int channels, const std::string& operation);
 // "(H, W, C)": an array's shape as numpy prints it.
 std::string shape_text(const py::array& a);
 
@@ -78,8 +82,6 @@ public:
 
 // "18000 x 18000 float32": an array's shape and dtype, for messages.
 std::string array_text(const py::array& a);
-// "2.4 GiB".
-std::string bytes_text(double bytes);
 
 [[noreturn]] void conversion_out_of_memory(const py::array& a, const py::dtype& to, const std::string& op,
                                            const std::string& what);

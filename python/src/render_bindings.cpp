@@ -45,8 +45,7 @@ py::array_t<float> render_image(const Image& img, double scale, int supersample,
         roi = RenderRoi{r[0], r[1], r[2], r[3]};
     }
     check_render_roi(img, opt.scale, roi);  // before allocating the output
-    py::array_t<float> out({py::ssize_t(roi.height()), py::ssize_t(roi.width()),
-                            py::ssize_t(img.channels())});
+    py::array_t<float> out = output_pixels(roi.width(), roi.height(), img.channels(), "render");
     float* o = out.mutable_data();
     const ImageRead read(img, "render");
     {
@@ -117,6 +116,11 @@ put together equal render(img, ...) with the same options.
         },
         py::arg("img"), py::arg("scale"),
         "(width, height) of render(img, scale): round(W * scale) x round(H * scale), halves up.");
+
+    m.def("check_fits_in_memory", &check_fits_in_memory, py::arg("bytes"), py::arg("what"),
+          "Raises BixelsError when bytes for what exceed this machine's memory (or the process's limit).");
+    m.def("check_fits_on_disk", &check_fits_on_disk, py::arg("path"), py::arg("bytes"), py::arg("what"),
+          "Raises BixelsFileError when the file system of path has fewer than bytes free for what.");
 
     // The library's defaults, for the command line's options and help (one place: the
     // C++ options structs); make adds its own.

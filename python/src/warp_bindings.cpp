@@ -45,17 +45,7 @@ py::array_t<float> warp_pixels(const Image& img, const py::object& transform, do
     opt.background = parse_background(background, img.channels());
     int width, height;
     warp_size(opt, width, height);  // before allocating the output
-    const std::string output_text = "warp output " + std::to_string(width) + " x " +
-                                    std::to_string(height) + " x " + std::to_string(img.channels());
-    if (double(width) * double(height) * img.channels() > double(std::numeric_limits<py::ssize_t>::max() / 8))
-        throw Error(output_text + " is too large to hold");
-    py::array_t<float> out;
-    try {
-        out = py::array_t<float>({py::ssize_t(height), py::ssize_t(width), py::ssize_t(img.channels())});
-    } catch (const py::error_already_set& e) {
-        if (!e.matches(PyExc_MemoryError)) throw;
-        throw Error(output_text + " floats cannot be allocated");
-    }
+    py::array_t<float> out = output_pixels(width, height, img.channels(), "warp");
     float* o = out.mutable_data();
     const ImageRead read(img, "warp");
     {

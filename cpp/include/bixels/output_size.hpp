@@ -17,4 +17,17 @@ inline constexpr int kMaxOutputSide = std::numeric_limits<int>::max() / 64;
 // pixels or one longer than kMaxOutputSide.
 int scaled_size(int size, double scale, const std::string& operation, const std::string& axis = "");
 
+// A size in bytes as people read it: "512 bytes", "3.2 MiB", "147.0 GiB".
+std::string bytes_text(double bytes);
+
+// The memory an output may take: the machine's physical memory, or the process's
+// address-space limit (RLIMIT_AS) where that is lower.
+double memory_limit_bytes();
+// Throws bixels::Error, before anything is allocated, when `bytes` for `what` ("render output
+// 40000 x 40000 x 3") exceed memory_limit_bytes(): one line saying both sizes.
+void check_fits_in_memory(double bytes, const std::string& what);
+// Throws bixels::FileError when the file system holding `path` (its folder) has fewer than
+// `bytes` free for `what`.
+void check_fits_on_disk(const std::string& path, double bytes, const std::string& what);
+
 }  // namespace bixels

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bixels/error.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/render.hpp"
 
 namespace bixels {
@@ -23,9 +24,8 @@ using StripSink = std::function<void(int y0, int rows, const float* data)>;
 inline std::vector<float> whole_output(int width, int height, int channels, const std::string& operation,
                                        const FillRoi& fill) {
     const double floats = double(width) * double(height) * channels;
-    if (floats > double(std::numeric_limits<std::ptrdiff_t>::max() / 8))
-        throw Error(operation + " output " + std::to_string(width) + " x " + std::to_string(height) +
-                    " is too large to hold; make it in strips");
+    check_fits_in_memory(floats * sizeof(float), operation + " output " + std::to_string(width) + " x " +
+                                                     std::to_string(height) + " x " + std::to_string(channels));
     std::vector<float> out(static_cast<std::size_t>(floats));
     fill(RenderRoi{0, 0, width, height}, out.data());
     return out;

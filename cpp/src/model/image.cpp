@@ -4,6 +4,7 @@
 #include <utility>
 
 #include "bixels/error.hpp"
+#include "bixels/output_size.hpp"
 
 namespace bixels {
 
@@ -15,9 +16,9 @@ void check_size(int width, int height, int channels) {
                     " is empty");
     if (channels < 1) throw Error("bixel image needs at least one channel");
     const double floats = double(width) * double(height) * double(channels);
-    if (floats > double(std::numeric_limits<std::ptrdiff_t>::max() / 8))
-        throw Error("bixel image " + std::to_string(width) + " x " + std::to_string(height) +
-                    " x " + std::to_string(channels) + " is too large for this machine");
+    check_fits_in_memory(floats * sizeof(float) + double(width) * double(height),
+                         "bixel image " + std::to_string(width) + " x " + std::to_string(height) + " x " +
+                             std::to_string(channels));
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 
 #include "bixels/boundary_graph.hpp"
 #include "bixels/boundary_stats.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/error.hpp"
 #include "bixels/evaluate.hpp"
 #include "bixels/parallel.hpp"
@@ -330,6 +331,10 @@ Rasterized resample_boundaries(const Image& src, PointGraph graph, const Coordin
 Image resample_image(const Image& src, const CoordinateMap& inverse, const CoordinateMap* forward, int width, int height,
                const ResampleOptions& options, ResizeReport* report) {
     check_arguments(src, width, height, options);
+    // Its peak: the source positions, the new samples twice (solved, then the image), regions, codes.
+    check_fits_in_memory(double(width) * double(height) * (22.0 + 8.0 * src.channels()),
+                         "bixel image " + std::to_string(width) + " x " + std::to_string(height) + " x " +
+                             std::to_string(src.channels()));
     ResizeReport local;
     ResizeReport& rep = report ? *report : local;
     rep = ResizeReport{};
