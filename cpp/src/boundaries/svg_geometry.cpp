@@ -106,15 +106,21 @@ std::optional<Arc> center_arc(Point p1, Point p2, double rx, double ry, double r
     const double cr = std::cos(arc.rotation), sr = std::sin(arc.rotation);
     const double dx = (p1.x - p2.x) / 2, dy = (p1.y - p2.y) / 2;
     const double x1 = cr * dx + sr * dy, y1 = -sr * dx + cr * dy;
-    const double lambda = x1 * x1 / (rx * rx) + y1 * y1 / (ry * ry);
+    // Scale-free form of F.6.5/F.6.6: X, Y are the half-chord in radius units, so nothing is
+    // squared at the radii's scale (radii of 1e-300 would square to 0 and lambda to inf).
+    const double X = x1 / rx, Y = y1 / ry;
+    const double lambda = X * X + Y * Y;
+    double cx1 = 0, cy1 = 0;  // the centre is the chord's midpoint when the radii are scaled up
     if (lambda > 1) {
-        rx *= std::sqrt(lambda);
-        ry *= std::sqrt(lambda);
+        // rx * sqrt(lambda), ry * sqrt(lambda) without overflow (F.6.6)
+        const double sx = std::hypot(x1, y1 * (rx / ry)), sy = std::hypot(x1 * (ry / rx), y1);
+        rx = sx;
+        ry = sy;
+    } else if (lambda > 0) {
+        const double coef = (large != sweep ? 1 : -1) * std::sqrt(std::max(0.0, (1 - lambda) / lambda));
+        cx1 = coef * rx * Y;
+        cy1 = -coef * ry * X;
     }
-    const double num = rx * rx * ry * ry - rx * rx * y1 * y1 - ry * ry * x1 * x1;
-    const double den = rx * rx * y1 * y1 + ry * ry * x1 * x1;
-    const double coef = (large != sweep ? 1 : -1) * (den == 0 ? 0.0 : std::sqrt(std::max(0.0, num / den)));
-    const double cx1 = coef * rx * y1 / ry, cy1 = -coef * ry * x1 / rx;
     arc.center = {cr * cx1 - sr * cy1 + (p1.x + p2.x) / 2, sr * cx1 + cr * cy1 + (p1.y + p2.y) / 2};
     arc.rx = rx;
     arc.ry = ry;

@@ -1,0 +1,81 @@
+"""Messages that say what is wrong, and no silent changes: each test is a finding of
+"hostile input and careless use, round two" (an arc's tiny radii, a huge warp matrix, a
+header-only EXR through the plugin, bixel:version, NULs in names, the plugin's bixel:raw
+hint, samples beyond HALF's range)."""
+
+from __future__ import annotations
+
+import math
+import os
+import shutil
+import struct
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import bixels
+from bixels.svg import read_svg
+from support.bixel_files import random_image
+
+OpenEXR = pytest.importorskip("OpenEXR")
+OIIOTOOL, IINFO = shutil.which("oiiotool"), shutil.which("iinfo")
+needs_oiio = pytest.mark.skipif(None in (OIIOTOOL, IINFO),
+                                reason="OpenImageIO's tools are not installed (Debian: openimageio-tools)")
+
+# The command runs in other folders: it must find the same bixels as these tests.
+ENV = {**os.environ, "PYTHONPATH": os.pathsep.join(
+    filter(None, [str(Path(bixels.__file__).parents[1]), os.environ.get("PYTHONPATH")]))}
+
+
+def cli(*args, cwd: Path) -> subprocess.CompletedProcess:
+    return subprocess.run([sys.executable, "-m", "bixels", *map(str, args)], cwd=cwd, capture_output=True,
+                          text=True, timeout=300, env=ENV)
+
+
+@pytest.fixture(scope="module")
+def plugin_env():
+    folder = bixels.plugin_path()
+    return {**os.environ, "OIIO_LIBRARY_PATH": folder, "OPENIMAGEIO_PLUGIN_PATH": folder}
+
+
+def oiio(env, *args) -> subprocess.CompletedProcess:
+    return subprocess.run([str(a) for a in args], capture_output=True, text=True, env=env, timeout=300)
+
+
+def write_plain_exr(path: Path, channels: dict, **header) -> None:
+    h = {"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage, **header}
+    OpenEXR.File(h, {k: np.ascontiguousarray(v) for k, v in channels.items()}).write(str(path))
+
+
+def bixel_channels(w=6, h=4) -> dict:
+    return {"Y": np.zeros((h, w), np.float32), "bixel.code": np.full((h, w), 0xC0, np.uint32)}
+
+
+# 1. An arc whose radii are far too small is the half-ellipse SVG 1.1 F.6.6 scales them to.
+
+
+@pytest.mark.parametrize("radius", ["1e-300", "1e-320", "1e-10"])
+def test_an_arc_with_tiny_radii_is_a_half_circle_on_its_chord(tmp_path, radius):
+    path = tmp_path / "arc.svg"
+    path.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="24" height="16">'
+                    f'<path d="M 1 1 A {radius} {radius} 0 0 1 5 5"/></svg>')
+    (line,) = read_svg(path, 24, 16)
+    # SVG point (u, v) is sample point (u - 0.5, v - 0.5): the chord's midpoint (3, 3).
+    np.testing.assert_allclose(line[0], [0.5, 0.5], atol=1e-12)
+    np.testing.assert_allclose(line[-1], [4.5, 4.5], atol=1e-12)
+    assert len(line) > 4
+    r = np.hypot(line[:, 0] - 2.5, line[:, 1] - 2.5)
+    np.testing.assert_allclose(r, math.sqrt(8), rtol=1e-9)
+    # Sweep flag 1 (angles increasing, y down): the half on the side of (5, 1), sample (4.5, 0.5).
+    assert (line[1:-1, 0] - line[1:-1, 1] > 0).all()
+
+
+def test_a_non_finite_arc_radius_is_still_refused(tmp_path):
+    path = tmp_path / "arc.svg"
+    path.write_text('<svg xmlns="http://www.w3.org/2000/svg" width="24" height="16">'
+                    '<path d="M 1 1 A 1e999 1 0 0 1 5 5"/></svg>')
+    with pytest.raises(bixels.BixelsError, match="not finite"):
+        read_svg(path, 24, 16)
