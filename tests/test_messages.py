@@ -79,3 +79,33 @@ def test_a_non_finite_arc_radius_is_still_refused(tmp_path):
                     '<path d="M 1 1 A 1e999 1 0 0 1 5 5"/></svg>')
     with pytest.raises(bixels.BixelsError, match="not finite"):
         read_svg(path, 24, 16)
+
+
+# 2. A warp matrix too large to invert is not called singular.
+
+
+@pytest.fixture
+def small_bxl(tmp_path) -> Path:
+    bixels.write(tmp_path / "in.bxl", random_image(8, 6))
+    return tmp_path / "in.bxl"
+
+
+def test_a_huge_warp_matrix_is_not_called_singular(tmp_path, small_bxl):
+    done = cli("warp", small_bxl, "--matrix", "1e300,0,0,0,1e300,0", "-o", "w.png", cwd=tmp_path)
+    message = done.stdout + done.stderr
+    assert done.returncode != 0, message
+    assert "singular" not in message and "inf" not in message.replace("info", ""), message
+    assert "too large" in message and "inverse" in message, message
+    assert not (tmp_path / "w.png").exists()
+
+
+def test_a_singular_warp_matrix_keeps_its_message(tmp_path, small_bxl):
+    done = cli("warp", small_bxl, "--matrix", "1,2,0,2,4,0", "-o", "w.png", cwd=tmp_path)
+    assert done.returncode != 0 and "singular" in done.stderr, done.stderr
+
+
+def test_a_tiny_inverse_is_computed_not_refused():
+    img = random_image(8, 6)
+    big = np.array([[1e150, 0, 0], [0, 1e150, 0]])
+    out = bixels.warp(img, big, size=(8, 6))
+    assert out.shape[:2] == (6, 8)

@@ -28,13 +28,24 @@ void AffineMap::apply(double* xy, std::size_t n) const {
 }
 
 AffineMap AffineMap::inverse() const {
-    const double det = m_[0] * m_[4] - m_[1] * m_[3];
+    // Singularity is judged on the 2 x 2 part scaled to entries of at most 1, so huge entries
+    // (whose determinant overflows) are not mistaken for a singular matrix.
     const double scale = std::max({std::abs(m_[0]), std::abs(m_[1]), std::abs(m_[3]), std::abs(m_[4])});
-    if (!(std::abs(det) > 1e-12 * scale * scale))
+    const double n0 = m_[0] / scale, n1 = m_[1] / scale, n3 = m_[3] / scale, n4 = m_[4] / scale;
+    const double det = m_[0] * m_[4] - m_[1] * m_[3];
+    if (!(std::abs(n0 * n4 - n1 * n3) > 1e-12))
         throw Error("affine map: the matrix is singular (its 2 x 2 part has determinant " +
-                    std::to_string(det) + ")");
+                    std::to_string(std::isfinite(det) ? det : 0.0) + ")");
+    const auto too_large = [] {
+        return Error("affine map: the matrix's entries are too large (or too small) for its inverse to be "
+                     "computed in double precision");
+    };
+    if (!std::isfinite(det) || det == 0) throw too_large();
     const double a = m_[4] / det, b = -m_[1] / det, c = -m_[3] / det, d = m_[0] / det;
-    return AffineMap({a, b, -(a * m_[2] + b * m_[5]), c, d, -(c * m_[2] + d * m_[5])});
+    const double e = -(a * m_[2] + b * m_[5]), f = -(c * m_[2] + d * m_[5]);
+    for (double v : {a, b, c, d, e, f})
+        if (!std::isfinite(v)) throw too_large();
+    return AffineMap({a, b, e, c, d, f});
 }
 
 DisplacementMap::DisplacementMap(int width, int height, std::vector<double> field)
