@@ -14,8 +14,10 @@
 // An OpenEXR file that is not a valid bixel file (a wrong-typed code channel, say) opens
 // with a 1 x 1 placeholder spec whose "bixel:error" attribute says why, and every read
 // fails with that message: were open() to fail, OpenImageIO would quietly hand the file
-// to its openexr reader instead.
+// to its openexr reader instead. Only a file named .bxl gets the placeholder; for another
+// name this reader is only OpenImageIO's fallback, and open() fails with the message.
 #include <algorithm>
+#include <cctype>
 #include <cstring>
 #include <memory>
 #include <mutex>
@@ -85,6 +87,13 @@ double number_hint(const OIIO::ImageSpec& config, const char* name, double fallb
     throw Error(std::string("config hint ") + name + " must be a number, got " + p->get_string());
 }
 
+// Whether the file's name ends in .bxl (in any case): OpenImageIO picks this reader for it.
+bool named_bxl(const std::string& name) {
+    std::string ext = OIIO::Filesystem::extension(name, false);
+    std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+    return ext == "bxl";
+}
+
 bool BixelInput::valid_file(const std::string& filename) const {
     try {
         return read_info(filename).has_codes;
@@ -131,7 +140,10 @@ bool BixelInput::open(const std::string& name, OIIO::ImageSpec& newspec, const O
         newspec = m_spec;
         return true;
     } catch (const FileError& e) {
-        if (!is_openexr_file(name)) {
+        // The placeholder only where OpenImageIO chose this reader by the .bxl name. Reached as
+        // a fallback (an .exr that OpenImageIO's openexr reader could not open), it would be
+        // taken as a success and the failure then reported as "unknown error".
+        if (!is_openexr_file(name) || !named_bxl(name)) {
             errorfmt("{}", e.what());
             close();
             return false;
@@ -201,7 +213,11 @@ bool BixelInput::produce(const Image& img, int y0, int y1, void* data) {
 }
 
 bool BixelInput::read_native_scanlines(int subimage, int miplevel, int ybegin, int yend, int z, void* data) {
-    if (subimage != 0 || miplevel != 0 || ybegin < 0 || yend > m_spec.height || ybegin > yend) return false;
+    if (subimage != 0 || miplevel != 0 || ybegin < 0 || yend > m_spec.height || ybegin > yend) {
+        errorfmt("no scanlines [{}, {}) of subimage {}, MIP level {}: the image has rows [0, {}) of one level",
+                 ybegin, yend, subimage, miplevel, m_spec.height);
+        return false;
+    }
     if (!raw_ && yend - ybegin < strip_rows()) {
         // Few rows (an ImageCache tile, say): from the cached strip, not a render of their own.
         const std::size_t row_bytes = m_spec.scanline_bytes(true);
@@ -216,7 +232,11 @@ bool BixelInput::read_native_scanlines(int subimage, int miplevel, int ybegin, i
 }
 
 bool BixelInput::read_native_scanline(int subimage, int miplevel, int y, int /*z*/, void* data) {
-    if (subimage != 0 || miplevel != 0 || y < 0 || y >= m_spec.height) return false;
+    if (subimage != 0 || miplevel != 0 || y < 0 || y >= m_spec.height) {
+        errorfmt("no scanline {} of subimage {}, MIP level {}: the image has rows [0, {}) of one level", y,
+                 subimage, miplevel, m_spec.height);
+        return false;
+    }
     const Image* img = image();
     if (!img) return false;
     if (raw_) return produce(*img, y, y + 1, data);

@@ -109,3 +109,49 @@ def test_a_tiny_inverse_is_computed_not_refused():
     big = np.array([[1e150, 0, 0], [0, 1e150, 0]])
     out = bixels.warp(img, big, size=(8, 6))
     assert out.shape[:2] == (6, 8)
+
+
+# 3. A header-only EXR through the plugin: the reader's message, not "unknown error".
+
+
+def header_only(path: Path) -> Path:
+    """A small bixel file cut right after its header, before the offset table."""
+    bixels.write(path, random_image(4, 3))
+    data = path.read_bytes()
+    # After magic and version: attributes: name\0 type\0 size(4) value; the header ends at a lone NUL.
+    pos = 8
+    while data[pos] != 0:
+        pos = data.index(b"\x00", pos) + 1  # name
+        pos = data.index(b"\x00", pos) + 1  # type
+        (size,) = struct.unpack_from("<i", data, pos)
+        pos += 4 + size
+    pos += 1
+    path.write_bytes(data[:pos + 1])
+    return path
+
+
+@needs_oiio
+@pytest.mark.parametrize("tool", ["oiiotool", "iinfo"])
+def test_a_header_only_exr_through_the_plugin_says_why(tmp_path, plugin_env, tool):
+    path = header_only(tmp_path / "x.exr")
+    with pytest.raises(bixels.BixelsFileError, match="truncated") as info:
+        bixels.read(path)
+    reason = str(info.value)
+    if tool == "oiiotool":
+        done = oiio(plugin_env, OIIOTOOL, path, "-o", tmp_path / "y.png")
+    else:
+        done = oiio(plugin_env, IINFO, "-v", path)
+    message = done.stdout + done.stderr
+    assert done.returncode != 0, message
+    assert "unknown error" not in message, message
+    # OpenImageIO shows its openexr reader's reason (it tried that reader first, by the name) or,
+    # when the bixel reader is the one that says, the bixel reader's.
+    assert "Unexpected end of file" in message or reason.split(": ", 1)[-1] in message, (message, reason)
+
+
+@needs_oiio
+def test_a_header_only_bxl_through_the_plugin_says_why(tmp_path, plugin_env):
+    path = header_only(tmp_path / "x.bxl")
+    done = oiio(plugin_env, OIIOTOOL, path, "-o", tmp_path / "y.png")
+    message = done.stdout + done.stderr
+    assert done.returncode != 0 and "its pixel data is truncated" in message, message
