@@ -155,3 +155,24 @@ def test_a_header_only_bxl_through_the_plugin_says_why(tmp_path, plugin_env):
     done = oiio(plugin_env, OIIOTOOL, path, "-o", tmp_path / "y.png")
     message = done.stdout + done.stderr
     assert done.returncode != 0 and "its pixel data is truncated" in message, message
+
+
+# 4. One check of bixel:version for read_info and read.
+
+
+@pytest.mark.parametrize("version", [-5, 0, 2])
+def test_read_info_and_read_refuse_the_same_versions(tmp_path, version):
+    path = tmp_path / "v.bxl"
+    write_plain_exr(path, bixel_channels(), **{"bixel:version": version})
+    for call in (bixels.read_info, bixels.read):
+        with pytest.raises(bixels.BixelsFileError, match=f"bixel:version {version}"):
+            call(path)
+
+
+def test_bixel_version_1_and_absent_are_read(tmp_path):
+    write_plain_exr(tmp_path / "one.bxl", bixel_channels(), **{"bixel:version": 1})
+    write_plain_exr(tmp_path / "none.exr", {"Y": np.zeros((4, 6), np.float32)})
+    assert bixels.read_info(tmp_path / "one.bxl")["version"] == 1
+    assert bixels.read_info(tmp_path / "none.exr")["version"] == 0
+    bixels.read(tmp_path / "one.bxl")
+    bixels.read(tmp_path / "none.exr")

@@ -249,6 +249,20 @@ int int_attribute(const std::string& path, const Imf::Header& header, const char
     return a ? static_cast<const Imf::IntAttribute*>(a)->value() : 0;
 }
 
+// The one check of bixel:version, for read_info and read alike: absent (0, a plain EXR) or an
+// int 1..kFileVersion.
+int file_version(const std::string& path, const Imf::Header& header) {
+    const int version = int_attribute(path, header, kVersionAttribute);
+    if (header.find(kVersionAttribute) == header.end()) return 0;
+    if (version > kFileVersion)
+        throw read_error(path, std::string(kVersionAttribute) + " " + std::to_string(version) +
+                                   " is newer than this reader (" + std::to_string(kFileVersion) + ")");
+    if (version < 1)
+        throw read_error(path, std::string(kVersionAttribute) + " " + std::to_string(version) +
+                                   " is not a version; versions are 1 to " + std::to_string(kFileVersion));
+    return version;
+}
+
 FileInfo check_header(const std::string& path, const Imf::Header& header) {
     FileInfo info;
     if (header.hasType() && Imf::isDeepData(header.type()))
@@ -306,10 +320,7 @@ FileInfo check_header(const std::string& path, const Imf::Header& header) {
         info.channel_types.push_back(header.channels().findChannel(n)->type == Imf::HALF ? SampleType::Half
                                                                                        : SampleType::Float);
 
-    info.version = int_attribute(path, header, kVersionAttribute);
-    if (info.version > kFileVersion)
-        throw read_error(path, "bixel:version " + std::to_string(info.version) +
-                                   " is newer than this reader (" + std::to_string(kFileVersion) + ")");
+    info.version = file_version(path, header);
     const int point_bits = int_attribute(path, header, kPointBitsAttribute);
     if (point_bits != 0 && point_bits != Code::kPointBits)
         throw read_error(path, "bixel:pointBits is " + std::to_string(point_bits) + ", this reader knows " +
