@@ -176,3 +176,21 @@ def test_bixel_version_1_and_absent_are_read(tmp_path):
     assert bixels.read_info(tmp_path / "none.exr")["version"] == 0
     bixels.read(tmp_path / "one.bxl")
     bixels.read(tmp_path / "none.exr")
+
+
+# 5. NULs in names would be cut short by OpenEXR.
+
+
+def test_a_nul_in_a_channel_name_is_refused_naming_it(tmp_path):
+    img = random_image(channels=2, names=["R\x00G", "B"])
+    with pytest.raises(bixels.BixelsError, match=r"R\\x00G") as info:
+        bixels.write(tmp_path / "n.bxl", img)
+    assert "NUL" in str(info.value)
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_nul_in_an_attribute_name_is_refused_naming_it(tmp_path):
+    with pytest.raises(bixels.BixelsError, match=r"a\\x00b") as info:
+        bixels.write(tmp_path / "n.bxl", random_image(), attributes={"a\x00b": 1})
+    assert "NUL" in str(info.value)
+    assert list(tmp_path.iterdir()) == []

@@ -86,7 +86,8 @@ struct WriteOptions {
 // rules the destination must meet), so a failed write leaves no partial file and keeps any
 // old one. Throws bixels::Error for bad
 // options (unknown compression, reserved attribute names, channel names that are empty,
-// repeated or `bixel.code`), bixels::FileError when the file cannot be written.
+// repeated, `bixel.code` or holding a NUL),
+// bixels::FileError when the file cannot be written.
 void write(const std::string& path, const Image& img, const WriteOptions& options = {});
 
 // Compression names understood by write(), in OpenEXR's order.

@@ -67,11 +67,17 @@ void check_options(const Image& img, const WriteOptions& options) {
     for (const auto& n : img.channel_names()) {
         if (n.empty()) throw Error("cannot write a channel with an empty name");
         if (n == kCodeChannel) throw Error(std::string("a sample channel cannot be named ") + kCodeChannel);
+        // OpenEXR keeps names as C strings: a NUL would cut the name short without a word.
+        if (n.find('\0') != std::string::npos)
+            throw Error("channel name '" + n + "' holds a NUL character, which OpenEXR names cannot");
         if (!seen.insert(n).second) throw Error("channel name '" + n + "' is given twice");
     }
-    for (const auto& [name, value] : options.metadata)
+    for (const auto& [name, value] : options.metadata) {
         if (name.empty() || reserved_attribute(name))
             throw Error("attribute name '" + name + "' is reserved for the file layout");
+        if (name.find('\0') != std::string::npos)
+            throw Error("attribute name '" + name + "' holds a NUL character, which OpenEXR names cannot");
+    }
 }
 
 Imf::Header make_header(const Image& img, const WriteOptions& options) {
