@@ -87,6 +87,16 @@ double number_hint(const OIIO::ImageSpec& config, const char* name, double fallb
     throw Error(std::string("config hint ") + name + " must be a number, got " + p->get_string());
 }
 
+// The hint bixel:raw: absent, or the int 0 (rendered) or 1 (raw); anything else is refused,
+// not read as a truth value.
+bool raw_hint(const OIIO::ImageSpec& config) {
+    const OIIO::ParamValue* p = config.find_attribute("bixel:raw");
+    if (!p) return false;
+    if (p->type() == OIIO::TypeInt && (p->get_int() == 0 || p->get_int() == 1)) return p->get_int() == 1;
+    throw Error("config hint bixel:raw must be 0 (rendered) or 1 (raw samples), got " +
+                std::string(p->type().c_str()) + " " + p->get_string());
+}
+
 // Whether the file's name ends in .bxl (in any case): OpenImageIO picks this reader for it.
 bool named_bxl(const std::string& name) {
     std::string ext = OIIO::Filesystem::extension(name, false);
@@ -107,7 +117,7 @@ bool BixelInput::open(const std::string& name, OIIO::ImageSpec& newspec, const O
     try {
         const FileInfo info = read_info(name);
         path_ = name;
-        raw_ = config.get_int_attribute("bixel:raw", 0) != 0;
+        raw_ = raw_hint(config);
         render_ = RenderOptions();
         render_.scale = number_hint(config, "bixel:scale", render_.scale);
         render_.threads = plugin_threads(threads());

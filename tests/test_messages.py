@@ -194,3 +194,28 @@ def test_a_nul_in_an_attribute_name_is_refused_naming_it(tmp_path):
         bixels.write(tmp_path / "n.bxl", random_image(), attributes={"a\x00b": 1})
     assert "NUL" in str(info.value)
     assert list(tmp_path.iterdir()) == []
+
+
+# 6. The plugin's bixel:raw hint is 0 or 1.
+
+
+@needs_oiio
+@pytest.mark.parametrize("value", ["5", "abc", "0.5", "-1"])
+def test_a_bad_raw_hint_is_refused_naming_it(tmp_path, plugin_env, value):
+    bixels.write(tmp_path / "x.bxl", random_image(8, 6))
+    out = tmp_path / "y.exr"
+    done = oiio(plugin_env, OIIOTOOL, "--iconfig", "bixel:raw", value, tmp_path / "x.bxl", "-d", "float",
+                "-o", out)
+    message = done.stdout + done.stderr
+    assert done.returncode != 0, message
+    assert "bixel:raw" in message and value in message, message
+    assert not out.exists()
+
+
+@needs_oiio
+@pytest.mark.parametrize("value, channels", [("0", 3), ("1", 4)])
+def test_raw_hints_0_and_1_still_work(tmp_path, plugin_env, value, channels):
+    bixels.write(tmp_path / "x.bxl", random_image(8, 6))
+    done = oiio(plugin_env, OIIOTOOL, "--iconfig", "bixel:raw", value, tmp_path / "x.bxl", "--printinfo")
+    assert done.returncode == 0, done.stdout + done.stderr
+    assert f"{channels} channel" in done.stdout, done.stdout
