@@ -219,3 +219,46 @@ def test_raw_hints_0_and_1_still_work(tmp_path, plugin_env, value, channels):
     done = oiio(plugin_env, OIIOTOOL, "--iconfig", "bixel:raw", value, tmp_path / "x.bxl", "--printinfo")
     assert done.returncode == 0, done.stdout + done.stderr
     assert f"{channels} channel" in done.stdout, done.stdout
+
+
+# 7. Samples beyond HALF's range are refused when writing HALF, not turned into inf.
+
+
+def test_writing_half_refuses_samples_beyond_its_range(tmp_path):
+    img = random_image(8, 6)
+    samples = img.samples.copy()
+    samples[2, 5, 1] = 1e6
+    samples[4, 1, 0] = -7e4
+    img = bixels.BixelImage(samples, img.codes)
+    with pytest.raises(bixels.BixelsError) as info:
+        bixels.write(tmp_path / "h.bxl", img, half=True)
+    message = str(info.value)
+    assert "(5, 2)" in message and "G" in message and "1e+06" in message and "FLOAT" in message, message
+    assert list(tmp_path.iterdir()) == []
+    bixels.write(tmp_path / "f.bxl", img)  # FLOAT holds them
+    assert bixels.read(tmp_path / "f.bxl").samples[2, 5, 1] == 1e6
+
+
+def test_writing_half_keeps_the_largest_half_and_non_finite_samples(tmp_path):
+    img = random_image(8, 6)
+    samples = img.samples.copy()
+    samples[0, 0, 0], samples[0, 1, 0], samples[0, 2, 0] = 65504, np.inf, np.nan
+    img = bixels.BixelImage(samples, img.codes)
+    bixels.write(tmp_path / "h.bxl", img, half=True)
+    back = bixels.read(tmp_path / "h.bxl").samples
+    assert back[0, 0, 0] == 65504 and back[0, 1, 0] == np.inf and np.isnan(back[0, 2, 0])
+
+
+@needs_oiio
+def test_the_plugin_refuses_samples_beyond_half_when_writing_half(tmp_path, plugin_env):
+    rgb = np.full((4, 6, 3), 0.5, np.float32)
+    rgb[1, 3, 2] = 1e6
+    write_plain_exr(tmp_path / "p.exr", {"R": rgb[..., 0], "G": rgb[..., 1], "B": rgb[..., 2]})
+    out = tmp_path / "h.bxl"
+    done = oiio(plugin_env, OIIOTOOL, tmp_path / "p.exr", "-d", "half", "-o", out)
+    message = done.stdout + done.stderr
+    assert done.returncode != 0, message
+    # The writer makes bixels from the pixels, so the first sample beyond HALF may be a neighbour's.
+    assert "beyond HALF" in message and "FLOAT" in message, message
+    assert not out.exists()
+

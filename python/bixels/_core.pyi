@@ -494,7 +494,8 @@ def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None,
     """
 def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None, *, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
     """
-    Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
+    Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True:
+    finite samples beyond HALF's 65504 are refused, not stored as inf),
     a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
     bixel:pointBits 3 and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
     b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of

@@ -106,7 +106,8 @@ OpenEXR's decompression threads, 0 = all cores.
         py::arg("path"), py::arg("img"), py::arg("half") = WriteOptions{}.half,
         py::arg("compression") = WriteOptions{}.compression, py::arg("attributes") = py::none(),
         py::kw_only(), py::arg("threads") = WriteOptions{}.threads, R"doc(
-Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True),
+Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True:
+finite samples beyond HALF's 65504 are refused, not stored as inf),
 a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
 bixel:pointBits 3 and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
 b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of

@@ -208,7 +208,8 @@ TEST_F(ExrIo, FloatRoundTripIsBitExactAndKeepsTheHeader) {
 
 TEST_F(ExrIo, HalfRoundTripRoundsEachSampleToTheNearestHalf) {
     Image img = random_bixels(11, 7, 2, 2);
-    const float special[] = {65504.0f, 65519.0f, 65520.0f, 70000.0f, -1e6f, 1e-6f, 3e-8f,
+    // Finite samples beyond 65504 are refused (HalfWriteRefusesSamplesBeyondItsRange); inf stays.
+    const float special[] = {65504.0f, -65504.0f, INFINITY, 65488.0f, -1e4f, 1e-6f, 3e-8f,
                              -2.5e-5f, 1.0f + 1.0f / 2048, 1.0f + 3.0f / 2048, 2049.0f, 0.1f};
     std::copy(std::begin(special), std::end(special), img.samples());
     const std::string p = path("half.bxl");
@@ -220,10 +221,36 @@ TEST_F(ExrIo, HalfRoundTripRoundsEachSampleToTheNearestHalf) {
     EXPECT_EQ(info.channel_types, std::vector<SampleType>(2, SampleType::Half));
     for (std::size_t i = 0; i < img.sample_count() * 2; ++i)
         EXPECT_EQ(back.samples()[i], to_half(img.samples()[i])) << "value " << img.samples()[i];
-    EXPECT_TRUE(std::isinf(back.samples()[2]));  // 65520: the tie rounds up, beyond 65504
+    EXPECT_TRUE(std::isinf(back.samples()[2]));
+    EXPECT_EQ(back.samples()[3], 65472.0f);  // a tie to even, down, below the largest half
     EXPECT_EQ(back.samples()[8], 1.0f);          // a tie to even, down
     EXPECT_EQ(back.samples()[9], 1.0f + 2.0f / 1024);  // and up
     EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img), 11, 7));
+}
+
+TEST_F(ExrIo, HalfWriteRefusesSamplesBeyondItsRange) {
+    for (const float v : {65505.0f, 65520.0f, -1e6f, 3e38f}) {
+        Image img = random_bixels(5, 4, 2, 2);
+        img.samples()[(2 * 5 + 3) * 2 + 1] = v;  // sample (3, 2), the second channel
+        WriteOptions opt;
+        opt.half = true;
+        const std::string p = path("over.bxl");
+        try {
+            write(p, img, opt);
+            ADD_FAILURE() << v << " was written as HALF";
+        } catch (const FileError&) {
+            ADD_FAILURE() << "a FileError, not an Error about the sample";
+        } catch (const Error& e) {
+            const std::string m = e.what();
+            EXPECT_NE(m.find("sample (3, 2)"), std::string::npos) << m;
+            EXPECT_NE(m.find("FLOAT"), std::string::npos) << m;
+        }
+        EXPECT_FALSE(std::filesystem::exists(p));
+        opt.half = false;
+        write(p, img, opt);  // FLOAT holds it
+        EXPECT_EQ(read(p).samples()[(2 * 5 + 3) * 2 + 1], v);
+        std::filesystem::remove(p);
+    }
 }
 
 TEST_F(ExrIo, EveryCompressionKeepsTheCodesAndLosslessOnesTheSamples) {

@@ -72,7 +72,7 @@ struct ReadOptions {
 Image read(const std::string& path, FileInfo* info = nullptr, const ReadOptions& options = {});
 
 struct WriteOptions {
-    bool half = false;  // store samples as HALF (rounded to nearest; over 65504 gives inf)
+    bool half = false;  // store samples as HALF (rounded to nearest; finite samples over 65504 are refused)
     // none, rle, zips, zip, piz: lossless. pxr24 rounds FLOAT samples to 24 bits; b44,
     // b44a lose precision of HALF samples; dwaa, dwab are lossy for HALF and FLOAT colour
     // channels. The code channel is exact in all of them.
@@ -86,7 +86,7 @@ struct WriteOptions {
 // rules the destination must meet), so a failed write leaves no partial file and keeps any
 // old one. Throws bixels::Error for bad
 // options (unknown compression, reserved attribute names, channel names that are empty,
-// repeated, `bixel.code` or holding a NUL),
+// repeated, `bixel.code` or holding a NUL, finite samples beyond HALF's range when half),
 // bixels::FileError when the file cannot be written.
 void write(const std::string& path, const Image& img, const WriteOptions& options = {});
 

@@ -4,6 +4,8 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cmath>
+#include <sstream>
 #include <cerrno>
 #include <new>
 #include <cstring>
@@ -58,6 +60,26 @@ private:
     int error_ = 0;
 };
 
+// HALF holds at most 65504: a larger finite sample would be stored as inf.
+constexpr float kHalfMax = 65504.0f;
+
+void check_half_range(const Image& img) {
+    const int W = img.width(), H = img.height(), C = img.channels();
+    for (int y = 0; y < H; ++y)
+        for (int x = 0; x < W; ++x) {
+            const float* s = img.sample(x, y);
+            for (int c = 0; c < C; ++c)
+                if (std::isfinite(s[c]) && std::abs(s[c]) > kHalfMax) {
+                    std::ostringstream value;
+                    value << s[c];
+                    throw Error("sample (" + std::to_string(x) + ", " + std::to_string(y) + ") of channel " +
+                                img.channel_names()[std::size_t(c)] + " is " + value.str() +
+                                ", beyond HALF's range (65504); store FLOAT samples instead (half=False; "
+                                "oiiotool -d float)");
+                }
+        }
+}
+
 void check_options(const Image& img, const WriteOptions& options) {
     if (img.width() < 1 || img.height() < 1) throw Error("cannot write an empty bixel image");
     if (img.sample_count() > kMaxFileSamples || img.sample_count() * img.channels() > kMaxFileValues)
@@ -78,6 +100,7 @@ void check_options(const Image& img, const WriteOptions& options) {
         if (name.find('\0') != std::string::npos)
             throw Error("attribute name '" + name + "' holds a NUL character, which OpenEXR names cannot");
     }
+    if (options.half) check_half_range(img);
 }
 
 Imf::Header make_header(const Image& img, const WriteOptions& options) {
