@@ -201,12 +201,24 @@ def test_tiled_exr_with_levels_reads_its_first_level(tmp_path, mode, rounding):
     np.testing.assert_array_equal(bixels.read(tmp_path / "l.exr").samples[..., 0], y)
 
 
-def test_multi_part_exr_reads_its_first_part(tmp_path):
-    """The chunk offset tables follow all the parts' headers."""
+def test_multi_part_exr_is_refused_rather_than_read_in_part(tmp_path):
+    """Reading part 0 would drop the others without a word."""
     parts = [OpenEXR.Part({"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage, "name": n},
                           {"Y": np.full((40, 5), v, np.float32)}) for n, v in [("first", 1.0), ("second", 2.0)]]
     OpenEXR.File(parts).write(str(tmp_path / "m.exr"))
-    np.testing.assert_array_equal(bixels.read(tmp_path / "m.exr").samples, np.ones((40, 5, 1), np.float32))
+    for read in (bixels.read, bixels.read_info):
+        with pytest.raises(bixels.BixelsFileError, match=r"m\.exr': it is a multi-part OpenEXR file \(2 parts\); "
+                                                         r"bixel files have one part"):
+            read(tmp_path / "m.exr")
+
+
+def test_single_part_exr_written_as_multi_part_reads(tmp_path):
+    """A file with the multi-part flag and one part is one image."""
+    y = np.random.default_rng(3).random((40, 5), dtype=np.float32)
+    part = OpenEXR.Part({"compression": OpenEXR.ZIP_COMPRESSION, "type": OpenEXR.scanlineimage, "name": "only"},
+                        {"Y": y})
+    OpenEXR.File([part]).write(str(tmp_path / "one.exr"))
+    np.testing.assert_array_equal(bixels.read(tmp_path / "one.exr").samples[..., 0], y)
 
 
 def test_pypi_openexr_reads_our_files(tmp_path):

@@ -66,6 +66,20 @@ struct Opened {
     FileInfo info;
 };
 
+// In a catch block: OpenEXR's exceptions as "its <part> is truncated or corrupt"; our own
+// file errors and running out of memory (not a corrupt file) as they are.
+[[noreturn]] void rethrow_as_corrupt(const std::string& path, const char* part) {
+    try {
+        throw;
+    } catch (const FileError&) {
+        throw;
+    } catch (const std::bad_alloc&) {
+        throw;
+    } catch (const std::exception& e) {
+        throw read_error(path, std::string("its ") + part + " is truncated or corrupt (" + e.what() + ")");
+    }
+}
+
 // Where a file's parts are laid out, from walking its headers before OpenEXR reads them.
 struct Layout {
     std::uint64_t file_size = 0;
@@ -79,9 +93,11 @@ std::uint32_t little_endian_u32(const unsigned char* b) {
 
 // The headers' attributes, walked before OpenEXR reads them: OpenEXR allocates what an
 // attribute's size field claims (a few hundred bytes can claim gigabytes), so a size
-// beyond the end of the file is refused first. Returns where the headers end.
+// beyond the end of the file is refused first. Returns where the headers end, and in
+// `parts` how many there are.
 std::uint64_t check_attribute_sizes(const std::string& path, std::istream& in, std::uint64_t file_size,
-                                    bool multipart) {
+                                    bool multipart, int& parts) {
+    parts = 0;
     in.seekg(8);  // magic number and version field
     auto text = [&](const char* what) {
         std::string s;
@@ -108,6 +124,7 @@ std::uint64_t check_attribute_sizes(const std::string& path, std::istream& in, s
                                            std::to_string(size) + " bytes, more than the file holds");
             in.seekg(std::streamoff(size), std::ios::cur);
         }
+        parts += !empty;
         if (!multipart) break;
     }
     return std::uint64_t(in.tellg());
@@ -126,7 +143,13 @@ Layout check_openable(const std::string& path) {
     unsigned char version[4] = {};
     probe.read(reinterpret_cast<char*>(version), 4);
     layout.multipart = Imf::isMultiPart(int(little_endian_u32(version)));
-    layout.tables_at = check_attribute_sizes(path, probe, layout.file_size, layout.multipart);
+    int parts = 0;
+    layout.tables_at = check_attribute_sizes(path, probe, layout.file_size, layout.multipart, parts);
+    // A bixel file is one image; reading the first of several would silently drop the others.
+    if (parts > 1)
+        throw read_error(path, "it is a multi-part OpenEXR file (" + std::to_string(parts) +
+                                   " parts); bixel files have one part: extract the one you want first "
+                                   "(for example oiiotool in.exr --subimage NAME -o part.exr)");
     return layout;
 }
 
@@ -352,12 +375,8 @@ Opened open_checked(const std::string& path) {
             throw read_error(path, "it uses OpenEXR features this reader does not know (version field " +
                                        std::to_string(version) + ")");
         o.header.readFrom(*o.stream, version);
-    } catch (const FileError&) {
-        throw;
-    } catch (const std::bad_alloc&) {  // out of memory, not a corrupt file
-        throw;
-    } catch (const std::exception& e) {
-        throw read_error(path, std::string("its header is truncated or corrupt (") + e.what() + ")");
+    } catch (...) {
+        rethrow_as_corrupt(path, "header");
     }
     o.info = check_header(path, o.header);
     // As OpenEXR tells: a single-part file by its version field, a part by its type.
@@ -417,12 +436,8 @@ Image read(const std::string& path, FileInfo* info_out, const ReadOptions& optio
                 img.codes()[std::size_t(y0) * W + k] = std::uint8_t(codes[k]);
             }
         }
-    } catch (const FileError&) {
-        throw;
-    } catch (const std::bad_alloc&) {  // out of memory, not a corrupt file
-        throw;
-    } catch (const std::exception& e) {
-        throw read_error(path, std::string("its pixel data is truncated or corrupt (") + e.what() + ")");
+    } catch (...) {
+        rethrow_as_corrupt(path, "pixel data");
     }
     if (info_out) *info_out = o.info;
     return img;
