@@ -207,10 +207,10 @@ def test_boundaries_labels_and_mask_are_rasterised_as_their_own_functions_do():
     mask = ((xx - 13.3) ** 2 + (yy - 11.6) ** 2 < 60).astype(float)
     labels = (xx > 9).astype(np.int32) + 2 * (yy > 15)
     line = [np.array([[-1.0, 2.3], [15.0, 9.1]])]
-    for given, raster in ((dict(mask=mask), bixels.codes_from_mask(mask, 2)),
+    for boundaries_given, raster in ((dict(mask=mask), bixels.codes_from_mask(mask, 2)),
                           (dict(labels=labels), bixels.codes_from_labels(labels, 2)),
                           (dict(boundaries=line), bixels.rasterize(line, 14, 12))):
-        img, report = bixels.make(pixels, **given, return_report=True)
+        img, report = bixels.make(pixels, **boundaries_given, return_report=True)
         np.testing.assert_array_equal(img.codes, raster.codes)
         assert report.raster.as_dict() == raster.report.as_dict()
         np.testing.assert_array_equal(img.samples, bixels.make(pixels, raster.codes).samples)

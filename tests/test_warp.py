@@ -14,7 +14,7 @@ from hypothesis import strategies as st
 
 import bixels
 from support import display_model
-from bixels import _core, transforms
+from bixels import transforms
 from support.strategies import bilinear, bixel_arrays
 from test_render import vertical_boundary
 
