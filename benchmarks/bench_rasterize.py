@@ -23,7 +23,7 @@ def resized_boundaries(img: bixels.BixelImage, scale: float) -> list[np.ndarray]
     return [(line + 0.5) * scale - 0.5 for line in bixels.boundaries(img)]
 
 
-def rasterize_polylines(lines, width: int, height: int, threads: int):
+def rasterize_lines(lines, width: int, height: int, threads: int):
     return bixels.rasterize(lines, width, height, threads=threads)
 
 
@@ -48,11 +48,11 @@ def main() -> None:
 
     enlarged = resized_boundaries(img, 2.0)
     row(f"(a) {n} x {n} boundaries enlarged to {2 * n} x {2 * n}", len(enlarged),
-        lambda t: rasterize_polylines(enlarged, 2 * n, 2 * n, t), args.repeats)
+        lambda t: rasterize_lines(enlarged, 2 * n, 2 * n, t), args.repeats)
 
     same = resized_boundaries(img, 1.0)
     row(f"(b) the same boundaries at {n} x {n}", len(same),
-        lambda t: rasterize_polylines(same, n, n, t), args.repeats)
+        lambda t: rasterize_lines(same, n, n, t), args.repeats)
 
     rng = np.random.default_rng(1)
     cells = n // 16

@@ -110,7 +110,7 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
         }
         options_ = WriteOptions();
         options_.half = all_half;
-        const std::string compression = spec.get_string_attribute("compression", "zip");
+        const std::string compression = spec.get_string_attribute("compression", WriteOptions{}.compression);
         options_.compression = compression.substr(0, compression.find(':'));  // drop a ":level"
         if (options_.compression.empty()) options_.compression = WriteOptions{}.compression;
         options_.metadata = metadata_of(spec);  // bixel:* attributes are the layout's, not copied

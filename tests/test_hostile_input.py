@@ -242,3 +242,10 @@ def test_a_dense_drawing_passes_the_default_budgets(tmp_path):
     (tmp_path / "dense.svg").write_text(SVG.format(w=4000, h=4000, body=rects))
     report = bixels.rasterize(tmp_path / "dense.svg", 4000, 4000).report
     assert report.cut_edges > 1_500_000 and report.dropped_loops == 0
+
+
+def test_pixel_readers_refuse_a_fifo_instead_of_blocking(tmp_path):
+    fifo = tmp_path / "p.png"
+    os.mkfifo(fifo)
+    with pytest.raises(bixels.BixelsFileError, match=r"p\.png': it is a FIFO \(named pipe\), not a regular file"):
+        bixels.read_pixels(fifo)

@@ -222,3 +222,10 @@ def test_a_map_of_the_wrong_size_is_refused_with_both_shapes():
     with pytest.raises(bixels.BixelsError, match=r"mask must have shape \(H \* f, W \* f\) for the pixels' "
                                                  r"\(12, 14\) and an integer f >= 1, got \(25, 28\)"):
         bixels.make(np.zeros((12, 14)), mask=np.zeros((25, 28)))
+
+
+def test_make_takes_the_rasterisers_work_limits():
+    line = [np.array([[-1.0, 2.3], [15.0, 9.1]])]
+    with pytest.raises(bixels.BixelsError, match="max_crossings"):
+        bixels.make(np.zeros((12, 14)), boundaries=line, max_crossings=3)
+    assert bixels.make(np.zeros((12, 14)), boundaries=line, max_crossings=100).has_boundaries()

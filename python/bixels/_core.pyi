@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -325,7 +325,11 @@ def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.Suppo
     found by marching squares with linear interpolation, rasterised as vector boundaries.
     Returns Rasterized for the W x H samples.
     """
-def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any = None, labels: typing.Any = None, mask: typing.Any = None, return_report: bool = False, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'area', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None) -> typing.Any:
+def input_file_problem(path: os.PathLike | str | bytes) -> str | None:
+    """
+    What keeps path from being read as an input file (missing, a folder, a FIFO or device), found without opening it; None when it can be read. The readers' one check.
+    """
+def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any = None, labels: typing.Any = None, mask: typing.Any = None, return_report: bool = False, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'area', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000) -> typing.Any:
     """
     The bixel image whose display at scale 1 reproduces pixels: D(S) = P, with D the display
     (render at scale 1) under the model and filter that formed the pixels, for the given
@@ -345,7 +349,8 @@ def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any
     fewest operator applications), "cg" (conjugate gradients on the normal equations) or "paper"
     (the paper's S <- S - step * (D(S) - P), step in (0, 2)). tol: stop once
     max |D(S) - P| <= tol * (max P - min P). max_iter: None for the method's default.
-    supersample, threads: as in render. progress: called as progress(iteration, residual)
+    supersample, threads: as in render. max_crossings, max_points, max_shapes: the work limits
+    of rasterising boundaries (rasterize). progress: called as progress(iteration, residual)
     after each iteration.
     
     Returns a BixelImage, or (BixelImage, MakeReport) with return_report=True.

@@ -60,6 +60,8 @@ def read_pixels(path: PathLike) -> np.ndarray:
         if _core.read_info(name)["has_codes"]:
             raise BixelsFileError(f"cannot read pixel file '{name}': it is a bixel file; use bixels.read")
         return _core.read(name).samples.copy()
+    if problem := _core.input_file_problem(name):  # a FIFO or device would block or never end
+        raise BixelsFileError(f"cannot read pixel file '{name}': {problem}")
     try:
         data = Path(name).read_bytes()
     except OSError as e:

@@ -1,7 +1,6 @@
 // Turning Python objects into numpy arrays for the bindings, with errors that say what was
 // expected and what came.
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <string>
 
@@ -80,14 +79,14 @@ void parse_size(const py::object& size, const std::string& what, int& width, int
 }
 
 py::array_t<float> output_pixels(int width, int height, int channels, const std::string& operation) {
-    const std::string what = operation + " output " + std::to_string(width) + " x " + std::to_string(height) + " x " +
-                             std::to_string(channels);
-    check_fits_in_memory(double(width) * double(height) * channels * sizeof(float), what);
+    check_output_fits(width, height, channels, operation);
     try {
         return py::array_t<float>({py::ssize_t(height), py::ssize_t(width), py::ssize_t(channels)});
     } catch (const py::error_already_set& e) {
         if (!e.matches(PyExc_MemoryError)) throw;
-        throw Error(what + ": not enough memory for its " + bytes_text(double(width) * height * channels * 4));
+        throw OutOfMemory(operation + ": not enough memory for its " + std::to_string(width) + " x " +
+                          std::to_string(height) + " x " + std::to_string(channels) + " output (" +
+                          bytes_text(double(width) * height * channels * 4) + ")");
     }
 }
 

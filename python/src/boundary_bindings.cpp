@@ -88,6 +88,9 @@ Rasterized rasterize_boundaries(const py::object& boundaries, int width, int hei
         const SvgLimits defaults;
         if (svg_limits.max_points != defaults.max_points) throw Error("max_points applies to SVG files only");
         if (svg_limits.max_shapes != defaults.max_shapes) throw Error("max_shapes applies to SVG files only");
+        if (!py::isinstance<py::iterable>(boundaries))
+            throw Error("boundaries must be an SVG file's path or a list of (N, 2) arrays, got " +
+                        std::string(py::str(py::type::of(boundaries).attr("__name__"))));
         lines = polylines_from(boundaries.cast<py::iterable>(), "rasterize");
     }
     py::gil_scoped_release release;

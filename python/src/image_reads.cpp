@@ -1,5 +1,6 @@
 // Keeping C++ off image buffers Python writes (bindings.hpp, ImageRead): the numpy views of
 // an image's buffers are counted, and work that reads an image while one lives reads a copy.
+#include <new>
 #include <string>
 #include <unordered_map>
 
@@ -123,7 +124,7 @@ void check_not_being_read(const Image& img, const char* op) {
     auto it = uses().find(&img);
     if (it != uses().end() && it->second.readers > 0)
         throw Error(std::string(op) + ": the image is being read by " + it->second.reader +
-                    " in another thread; change it once that returns, or change a copy (img.copy())");
+                    "; change it once that returns, or change a copy (img.copy())");
 }
 
 py::array_t<float> samples_view(Image& img, py::handle owner) {

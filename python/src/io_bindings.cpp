@@ -7,6 +7,7 @@
 #include <pybind11/stl/filesystem.h>
 
 #include "bindings.hpp"
+#include "bixels/input_file.hpp"
 #include "bixels/atomic_file.hpp"
 #include "bixels/error.hpp"
 #include "bixels/exr_io.hpp"
@@ -74,6 +75,11 @@ py::dict info_dict(const FileInfo& info) {
 }  // namespace
 
 void bind_io(py::module_& m) {
+    m.def(
+        "input_file_problem", [](const std::filesystem::path& path) { return input_file_problem(path.string()); },
+        py::arg("path"),
+        "What keeps path from being read as an input file (missing, a folder, a FIFO or device), "
+        "found without opening it; None when it can be read. The readers' one check.");
     m.def(
         "read",
         [](const std::filesystem::path& path, int threads) {

@@ -1,11 +1,11 @@
 // Making bixels from pixels: bixels.make, with the boundaries given as codes, as vector
 // boundaries or an SVG (through bixels.rasterize), as a label map or as a soft mask (through
 // codes_from_labels, codes_from_mask); and its report.
+#include <algorithm>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include <pybind11/functional.h>
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
@@ -32,7 +32,8 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
                        const py::object& labels, const py::object& mask, bool return_report,
                        const std::string& method, double tol, const py::object& max_iter, const std::string& filter,
                        int supersample, const std::string& model, double step, int threads,
-                       const py::object& progress) {
+                       const py::object& progress, long long max_crossings, std::size_t max_points,
+                       std::size_t max_shapes) {
     std::vector<std::string> given;
     for (const auto& [name, value] : {std::pair<const char*, const py::object*>{"codes", &codes},
                                       {"boundaries", &boundaries}, {"labels", &labels}, {"mask", &mask}})
@@ -49,6 +50,10 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
     const int w = pixels.width(), h = pixels.height();
     RasterizeOptions raster_opt;
     raster_opt.threads = threads;
+    raster_opt.max_crossings = max_crossings;
+    SvgLimits svg_limits;
+    svg_limits.max_points = max_points;
+    svg_limits.max_shapes = max_shapes;
     std::optional<Rasterized> raster;
     if (!boundaries.is_none()) {
         if (py::isinstance<Rasterized>(boundaries)) {
@@ -58,7 +63,7 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
                             std::to_string(raster->height) + " samples, the pixels are " + std::to_string(w) +
                             " x " + std::to_string(h));
         } else {
-            raster = rasterize_boundaries(boundaries, w, h, std::nullopt, raster_opt);
+            raster = rasterize_boundaries(boundaries, w, h, std::nullopt, raster_opt, svg_limits);
         }
     } else if (!labels.is_none()) {
         raster = labels_to_codes(labels, map_factor(labels, w, h, "labels"), raster_opt);
@@ -144,7 +149,9 @@ void bind_make(py::module_& m) {
           py::arg("tol") = defaults.tolerance, py::arg("max_iter") = py::none(),
           py::arg("filter") = filter_name(defaults.filter), py::arg("supersample") = defaults.supersample,
           py::arg("model") = model_name(defaults.model), py::arg("step") = defaults.step,
-          py::arg("threads") = defaults.threads, py::arg("progress") = py::none(), R"doc(
+          py::arg("threads") = defaults.threads, py::arg("progress") = py::none(),
+          py::arg("max_crossings") = RasterizeOptions{}.max_crossings, py::arg("max_points") = SvgLimits{}.max_points,
+          py::arg("max_shapes") = SvgLimits{}.max_shapes, R"doc(
 The bixel image whose display at scale 1 reproduces pixels: D(S) = P, with D the display
 (render at scale 1) under the model and filter that formed the pixels, for the given
 boundaries, so that render(make(P, ...)) (with the same filter) returns P to the solver's
@@ -163,7 +170,8 @@ that formed the pixels, "box" (area sampling) or "tent". method: "gmres" (restar
 fewest operator applications), "cg" (conjugate gradients on the normal equations) or "paper"
 (the paper's S <- S - step * (D(S) - P), step in (0, 2)). tol: stop once
 max |D(S) - P| <= tol * (max P - min P). max_iter: None for the method's default.
-supersample, threads: as in render. progress: called as progress(iteration, residual)
+supersample, threads: as in render. max_crossings, max_points, max_shapes: the work limits
+of rasterising boundaries (rasterize). progress: called as progress(iteration, residual)
 after each iteration.
 
 Returns a BixelImage, or (BixelImage, MakeReport) with return_report=True.

@@ -1,6 +1,5 @@
 // bixels._core: warp to pixels (bixels.warp's pixel output).
 #include <cmath>
-#include <limits>
 #include <string>
 #include <vector>
 

@@ -64,7 +64,7 @@ struct MakeReport {
     // becomes ConjugateGradient).
     bool converged = false;
     // The rasteriser's report, where the caller made the codes from boundaries first (the
-    // Python make, the OpenImageIO plugin's bixel:boundaries); make itself leaves it empty.
+    // Python make); make itself leaves it empty.
     std::optional<RasterReport> raster;
 };
 

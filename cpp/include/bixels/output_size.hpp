@@ -26,6 +26,9 @@ double memory_limit_bytes();
 // Throws bixels::Error, before anything is allocated, when `bytes` for `what` ("render output
 // 40000 x 40000 x 3") exceed memory_limit_bytes(): one line saying both sizes.
 void check_fits_in_memory(double bytes, const std::string& what);
+// check_fits_in_memory for an operation's width x height x channels float output:
+// "<operation> output W x H x C needs ...".
+void check_output_fits(int width, int height, int channels, const std::string& operation);
 // Throws bixels::FileError when the file system holding `path` (its folder) has fewer than
 // `bytes` free for `what`.
 void check_fits_on_disk(const std::string& path, double bytes, const std::string& what);

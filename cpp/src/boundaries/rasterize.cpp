@@ -24,8 +24,6 @@ namespace {
 // placing points and for measuring the report's distance; measured: 250-350 bytes), for
 // the message refusing more than RasterizeOptions::max_crossings.
 constexpr long long kBytesPerCrossing = 300;
-// Coordinates beyond this are refused: differences of them stay exact enough to clip.
-constexpr double kMaxCoordinate = 1e12;
 // Spacing of the points the report's distance is measured on, and the work it may take
 // (point-to-segment distances) before the spacing grows.
 constexpr double kDistanceStep = 1.0 / 32.0;
@@ -79,7 +77,7 @@ Prepared prepare(const Polyline& in, std::size_t index) {
                         " has a coordinate that is not a finite number");
         if (std::fabs(p.x) > kMaxCoordinate || std::fabs(p.y) > kMaxCoordinate)
             throw Error("boundary polyline " + std::to_string(index) + ": point " + std::to_string(i) +
-                        " lies more than 1e12 pixels from the image");
+                        " lies more than " + max_coordinate_text() + " pixels from the image");
         if (out.points.empty() || out.points.back() != p) out.points.push_back(p);
     }
     const std::size_t n = out.points.size();

@@ -289,8 +289,9 @@ std::vector<Polyline> read_polylines(const std::string& path, int width, int hei
                 if (!std::isfinite(p.x) || !std::isfinite(p.y))
                     throw Error(path + ": " + shape_label(shape) + ": coordinates are not finite numbers");
                 p = {p.x * sx - 0.5, p.y * sy - 0.5};
-                if (!(std::abs(p.x) <= 1e12 && std::abs(p.y) <= 1e12))
-                    throw Error(path + ": " + shape_label(shape) + ": coordinates lie more than 1e12 pixels from the image");
+                if (!(std::abs(p.x) <= kMaxCoordinate && std::abs(p.y) <= kMaxCoordinate))
+                    throw Error(path + ": " + shape_label(shape) + ": coordinates lie more than " +
+                                max_coordinate_text() + " pixels from the image");
             }
             total += line.size();
             if (total > limits.max_points)

@@ -5,7 +5,7 @@
 #include <cerrno>
 #include <cstring>
 
-namespace bixels::detail {
+namespace bixels {
 
 std::optional<std::string> input_file_problem(const std::string& path, std::uint64_t* size) {
     struct stat st;
@@ -14,8 +14,10 @@ std::optional<std::string> input_file_problem(const std::string& path, std::uint
         if (size) *size = std::uint64_t(st.st_size);
         return std::nullopt;
     }
-    return not_a_regular_file(st.st_mode);
+    return detail::not_a_regular_file(st.st_mode);
 }
+
+namespace detail {
 
 std::string not_a_regular_file(unsigned mode) {
     if (S_ISDIR(mode)) return "it is a folder";
@@ -27,4 +29,6 @@ std::string not_a_regular_file(unsigned mode) {
     return kind ? std::string("it is ") + kind + ", not a regular file" : std::string("it is not a regular file");
 }
 
-}  // namespace bixels::detail
+}  // namespace detail
+
+}  // namespace bixels

@@ -23,10 +23,8 @@ using StripSink = std::function<void(int y0, int rows, const float* data)>;
 // when it is too large to hold.
 inline std::vector<float> whole_output(int width, int height, int channels, const std::string& operation,
                                        const FillRoi& fill) {
-    const double floats = double(width) * double(height) * channels;
-    check_fits_in_memory(floats * sizeof(float), operation + " output " + std::to_string(width) + " x " +
-                                                     std::to_string(height) + " x " + std::to_string(channels));
-    std::vector<float> out(static_cast<std::size_t>(floats));
+    check_output_fits(width, height, channels, operation);
+    std::vector<float> out(std::size_t(width) * std::size_t(height) * std::size_t(channels));
     fill(RenderRoi{0, 0, width, height}, out.data());
     return out;
 }

@@ -4,10 +4,9 @@
 #include <sys/statvfs.h>
 #include <unistd.h>
 
-#include <cerrno>
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
 #include <filesystem>
 
 #include "bixels/error.hpp"
@@ -50,8 +49,15 @@ void check_fits_in_memory(double bytes, const std::string& what) {
         throw Error(what + " needs " + bytes_text(bytes) + ", more than the " + bytes_text(limit) + " of memory here");
 }
 
+void check_output_fits(int width, int height, int channels, const std::string& operation) {
+    check_fits_in_memory(double(width) * double(height) * channels * sizeof(float),
+                         operation + " output " + std::to_string(width) + " x " + std::to_string(height) + " x " +
+                             std::to_string(channels));
+}
+
 void check_fits_on_disk(const std::string& path, double bytes, const std::string& what) {
-    std::filesystem::path folder = std::filesystem::path(path).parent_path();
+    std::error_code ignored;  // the file (or link target) may not exist yet
+    std::filesystem::path folder = std::filesystem::weakly_canonical(path, ignored).parent_path();
     if (folder.empty()) folder = ".";
     struct statvfs fs {};
     if (statvfs(folder.c_str(), &fs) != 0) return;  // the writer will say why it cannot write

@@ -1,5 +1,5 @@
 // Shared by the bixel file reader and writer: the names the layout gives OpenEXR's
-// compressions and the form of file error messages.
+// compressions, the thread count given to OpenEXR, and the form of file error messages.
 #pragma once
 
 #include <string>

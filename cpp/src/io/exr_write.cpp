@@ -21,7 +21,6 @@
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
-#include <OpenEXR/ImfThreading.h>
 #include <Imath/half.h>
 
 #include "bixels/atomic_file.hpp"
