@@ -568,3 +568,13 @@ def test_any_thread_count_reads_and_writes_the_same_file(tmp_path, compression):
         back = bixels.read(paths[0], threads=threads)
         np.testing.assert_array_equal(back.samples, img.samples)
         np.testing.assert_array_equal(back.codes, bixels.read(paths[0], threads=1).codes)
+
+
+@pytest.mark.parametrize("compression", bixels.COMPRESSIONS)
+def test_flat_images_compress_far_and_still_read(tmp_path, compression):
+    """The expansion bound that refuses tiny files claiming huge images must leave the most
+    compressible real files alone: constant images, in every codec."""
+    img = bixels.BixelImage(np.zeros((1024, 2048, 3), np.float32))
+    for half in (False, True):
+        bixels.write(tmp_path / "flat.bxl", img, compression=compression, half=half)
+        np.testing.assert_array_equal(bixels.read(tmp_path / "flat.bxl").samples, img.samples)

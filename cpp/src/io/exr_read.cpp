@@ -25,6 +25,7 @@
 #include <OpenEXR/ImfVersion.h>
 
 #include "bixels/exr_io.hpp"
+#include "bixels/output_size.hpp"
 #include "detail/input_file.hpp"
 #include "io/exr_layout.hpp"
 
@@ -215,6 +216,23 @@ std::uint64_t chunk_count(const Imf::Header& header, bool tiled, std::uint64_t w
 // and the size of its data), so those chunks and the table must fit in the file, and their
 // offsets must point inside it. (The other levels of a tiled file may be absent, as some
 // writers leave them, offsets zero: level 0 is all that is read.)
+// The most a codec expands its data, generously: zlib's limit (about 1032) for the
+// zip family, 64 for RLE's two-byte runs of 128, fixed blocks for B44; PIZ and DWA, whose
+// stages compound, are given wide margins.
+double max_expansion(Imf::Compression c) {
+    switch (c) {
+        case Imf::NO_COMPRESSION: return 1;
+        case Imf::RLE_COMPRESSION: return 64;
+        case Imf::ZIPS_COMPRESSION:
+        case Imf::ZIP_COMPRESSION: return 1100;
+        case Imf::PXR24_COMPRESSION: return 1500;
+        case Imf::B44_COMPRESSION:
+        case Imf::B44A_COMPRESSION: return 16;
+        case Imf::PIZ_COMPRESSION: return 1e5;
+        default: return 1e6;
+    }
+}
+
 void check_chunk_offsets(const std::string& path, const Imf::Header& header, bool tiled, const Layout& layout,
                          const FileInfo& info) {
     if (tiled && !header.hasTileDescription()) return;  // OpenEXR refuses it
@@ -249,6 +267,18 @@ void check_chunk_offsets(const std::string& path, const Imf::Header& header, boo
                               std::to_string(layout.file_size) + "-byte file's pixel data");
         }
     }
+    // No codec expands its data more than max_expansion times, so a file much smaller than
+    // its pixels at that rate cannot hold them (an 822-byte file claiming 3 GB of floats).
+    double bytes_per_pixel = 0;
+    for (auto c = header.channels().begin(); c != header.channels().end(); ++c)
+        bytes_per_pixel += c.channel().type == Imf::HALF ? 2 : 4;
+    const double pixel_bytes = double(info.width) * double(info.height) * bytes_per_pixel;
+    const double data_bytes = double(layout.file_size - std::min(layout.file_size, table_end));
+    if (pixel_bytes > (data_bytes + 1) * max_expansion(header.compression()))
+        throw corrupt("its header's " + std::to_string(info.width) + " x " + std::to_string(info.height) +
+                      " samples take " + bytes_text(pixel_bytes) + ", more than its " +
+                      std::to_string(std::uint64_t(data_bytes)) + " bytes of pixel data can hold under " +
+                      exr_layout::compression_name(header.compression()) + " compression");
 }
 
 Metadata read_metadata(const Imf::Header& header) {
