@@ -12,6 +12,13 @@ with) next to bilinear, bicubic and Lanczos enlargement of the same pixels. Writ
 side-by-side PNGs at 8x.
 Targets: bixels-area at 8x at least 6 dB above Lanczos on the edge band (and above it over
 the whole image) on every scene, and an edge rise of at most 1.1 output pixels at 8x.
+
+Then point bits (spec section 2a): the 14 x 14 "icon" scene (and the others) made with
+point_bits 3 to 7 and enlarged 8x and 40x, where a point on the paper's 1/8 grid may sit
+2.5 output pixels off: edge-band PSNR next to Lanczos, and the file size (ZIP) of each.
+Targets: with point_bits >= 6 at least 6 dB above Lanczos at 40x on the edge band; the
+default point_bits for new boundaries is 6 where 6 gains at least 2 dB over 3 at 40x and
+its file grows by less than 25%.
 Prints figures; asserts nothing."""
 
 from __future__ import annotations
@@ -33,6 +40,7 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("--out", default=os.path.join(tempfile.gettempdir(), "bixels-quality"))
     parser.add_argument("--scenes", nargs="*", default=["shapes", "text", "wedges", "spokes"])
+    parser.add_argument("--point-bits-scenes", nargs="*", default=["icon", "shapes", "text"])
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
     print("PSNR in dB (peak 1); edge band: output pixels within 2 pixels of a true boundary; "
@@ -79,6 +87,48 @@ def main() -> None:
                   f"final residual {report.final_residual:.1e}, {report.seconds:.2f} s")
     print(f"side-by-side PNGs (truth | bilinear | Lanczos | bixels-area | bixels-paper) and SVGs in {args.out}")
     print("scenes short of a target at 8x: " + (", ".join(shortfalls) or "none"))
+    point_bits_section(args.out, args.point_bits_scenes)
+
+
+def point_bits_section(out: str, names: list[str]) -> None:
+    """Edge-band PSNR at 8x and 40x, and file sizes, for every point_bits."""
+    bits = range(bixels.MIN_POINT_BITS, bixels.MAX_POINT_BITS + 1)
+    print(f"\npoint bits (default for new boundaries: {bixels.DEFAULT_POINT_BITS}); edge-band PSNR in dB, "
+          "gain over Lanczos, file bytes (ZIP)")
+    gains_40x: dict[int, list[float]] = {p: [] for p in bits}
+    growth: list[float] = []
+    for name in names:
+        scene = scenes.scene(name)
+        outlines = scenes.boundaries(scene)
+        pixels = scenes.render_truth(scene)
+        svg = os.path.join(out, f"{name}.svg")
+        scenes.write_svg(scene, svg)
+        made, size = {}, {}
+        for p in bits:
+            made[p] = bixels.make(pixels, boundaries=svg, filter="box", point_bits=p)
+            path = os.path.join(out, f"{name}-p{p}.bxl")
+            bixels.write(path, made[p], compression="zip")
+            size[p] = os.path.getsize(path)
+        growth.append(size[6] / size[3] - 1)
+        for scale in (8, 40):
+            truth = scenes.render_truth(scene, scale=scale)
+            band = quality.edge_band(outlines, truth.shape[:2], scale)
+            lanczos = quality.psnr(quality.enlarge(pixels, scale, "lanczos"), truth, band)
+            print(f"{name:8s} {scale:3d}x lanczos {lanczos:6.2f}")
+            for p in bits:
+                edge = quality.psnr(bixels.render(made[p], scale, filter="box"), truth, band)
+                if scale == 40:
+                    gains_40x[p].append(edge - lanczos)
+                print(f"{'':8s} {scale:3d}x point_bits {p}: {edge:6.2f} ({edge - lanczos:+5.2f}) {size[p]:9d} bytes")
+    for p in bits:
+        print(f"point_bits {p}: gain over Lanczos at 40x {min(gains_40x[p]):+.2f} dB worst, "
+              f"{np.mean(gains_40x[p]):+.2f} dB mean")
+    six_over_three = min(a - b for a, b in zip(gains_40x[6], gains_40x[3]))
+    target = min(min(gains_40x[p]) for p in bits if p >= 6)
+    print(f"target: point_bits >= 6 at 40x {target:+.2f} dB over Lanczos (>= 6): {'met' if target >= 6 else 'MISSED'}")
+    print(f"default rule: point_bits 6 over 3 at 40x {six_over_three:+.2f} dB (>= 2), file growth "
+          f"{max(growth):+.1%} (< 25%): {'6' if six_over_three >= 2 and max(growth) < 0.25 else '3'} "
+          f"(the library's: {bixels.DEFAULT_POINT_BITS})")
 
 
 if __name__ == "__main__":

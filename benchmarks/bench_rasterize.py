@@ -4,7 +4,9 @@
 tiles) mapped as resizing by 2 maps them, rasterised into 2048 x 2048 samples; (b) the
 same image's boundaries kept at 1x, and a 4x label map (bixels.codes_from_labels). Each on
 1 and 2 threads, in seconds, polylines per second and boundary tiles (tiles_used) per
-second. Prints figures; asserts nothing."""
+second; (c) (a)'s boundaries on 2 threads for every point_bits 3-7 (spec section 2a), with
+the time as a ratio to point_bits 3 measured in the same run. Prints figures; asserts
+nothing."""
 
 from __future__ import annotations
 
@@ -23,8 +25,8 @@ def resized_boundaries(img: bixels.BixelImage, scale: float) -> list[np.ndarray]
     return [(line + 0.5) * scale - 0.5 for line in bixels.boundaries(img)]
 
 
-def rasterize_lines(lines, width: int, height: int, threads: int):
-    return bixels.rasterize(lines, width, height, threads=threads)
+def rasterize_lines(lines, width: int, height: int, threads: int, point_bits: int | None = None):
+    return bixels.rasterize(lines, width, height, threads=threads, point_bits=point_bits)
 
 
 def row(name: str, count: int, fn, repeats: int) -> None:
@@ -59,6 +61,15 @@ def main() -> None:
     labels = (rng.random((cells, cells)) * 4).astype(np.int64).repeat(64, 0).repeat(64, 1)
     row(f"(b) label map {4 * n} x {4 * n} at factor 4", 1,
         lambda t: bixels._core.codes_from_labels(labels, 4, threads=t), args.repeats)
+
+    print("  (c) (a) by point bits, 2 threads:")
+    baseline = None
+    for p in range(bixels.MIN_POINT_BITS, bixels.MAX_POINT_BITS + 1):
+        result = rasterize_lines(enlarged, 2 * n, 2 * n, 2, p)
+        seconds = best_of(args.repeats, lambda: rasterize_lines(enlarged, 2 * n, 2 * n, 2, p))
+        baseline = baseline or seconds
+        print(f"      point_bits {p}: {seconds:8.3f} s, {seconds / baseline:5.2f}x point_bits "
+              f"{bixels.MIN_POINT_BITS}, max_distance {result.report.max_distance:.4f}")
 
 
 if __name__ == "__main__":

@@ -144,6 +144,7 @@ bool BixelInput::open(const std::string& name, OIIO::ImageSpec& newspec, const O
         add_metadata(spec, info.metadata);
         spec.attribute(kVersionAttribute, info.version);
         spec.attribute(kModelAttribute, model_name(info.model));
+        spec.attribute(kPointBitsAttribute, info.point_bits);
         spec.attribute("bixel:raw", raw_ ? 1 : 0);
         if (!raw_) spec.attribute("bixel:scale", float(render_.scale));
         m_spec = spec;

@@ -33,16 +33,18 @@ constexpr const char* kBoundariesAttribute = "bixel:boundaries";
 constexpr const char* kFilterAttribute = "bixel:filter";
 
 // The codes for a width x height image from the SVG file at svg_path, as `bixels make -b` has them.
-std::vector<std::uint8_t> codes_from_svg(const std::string& svg_path, int width, int height) {
+CodeGrid codes_from_svg(const std::string& svg_path, int width, int height, int point_bits) {
 #ifdef BIXELS_HAS_SVG_READER
     const std::vector<Polyline> lines = read_svg(svg_path, width, height);
     try {
-        return rasterize(lines, width, height).codes;
+        RasterizeOptions options;
+        options.point_bits = point_bits;
+        return rasterize(lines, width, height, options).codes;
     } catch (const Error& e) {  // name the drawing, as the reader's own messages do
         throw Error(svg_path + ": " + e.what());
     }
 #else
-    (void)svg_path, (void)width, (void)height;
+    (void)svg_path, (void)width, (void)height, (void)point_bits;
     throw Error(std::string("this bixel plugin was built without the SVG reader (SVG++ and libxml2), so it "
                             "cannot take ") + kBoundariesAttribute);
 #endif
@@ -70,7 +72,7 @@ private:
     int code_channel_ = -1;  // index of bixel.code in the spec, -1 without one
     WriteOptions options_;
     // Codes rasterised from bixel:boundaries, for the samples made on close().
-    std::optional<std::vector<std::uint8_t>> boundary_codes_;
+    std::optional<CodeGrid> boundary_codes_;
     MakeOptions make_options_;  // for pixels without a code channel
     std::unique_ptr<Image> image_;
     std::vector<unsigned char> scratch_;
@@ -125,6 +127,11 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
         if (code_channel_ < 0)
             make_options_.filter = parse_filter(
                 spec.get_string_attribute(kFilterAttribute, filter_name(make_options_.filter)), kFilterAttribute);
+        // Codes written as they are keep the point bits a raw read gave them (3 where none
+        // is said, as in files); boundaries are rasterised as the library's default.
+        const int point_bits = spec.get_int_attribute(
+            kPointBitsAttribute, code_channel_ >= 0 ? Code::kPaperPointBits : RasterizeOptions{}.point_bits);
+        CodeGrid::check_point_bits(point_bits, kPointBitsAttribute);
         boundary_codes_.reset();
         if (const std::string svg = spec.get_string_attribute(kBoundariesAttribute); !svg.empty()) {
             if (code_channel_ >= 0) {
@@ -132,10 +139,10 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
                          name, kCodeChannel, kBoundariesAttribute);
                 return false;
             }
-            boundary_codes_ = codes_from_svg(svg, spec.width, spec.height);
+            boundary_codes_ = codes_from_svg(svg, spec.width, spec.height, point_bits);
         }
 
-        auto img = std::make_unique<Image>(spec.width, spec.height, int(names.size()));
+        auto img = std::make_unique<Image>(spec.width, spec.height, int(names.size()), point_bits);
         img->set_channel_names(names);
         img->set_model(make_options_.model);
         // Native layout: a float per sample channel and a uint32 code, 4 bytes each.
@@ -177,13 +184,14 @@ bool BixelOutput::write_scanline(int y, int z, OIIO::TypeDesc format, const void
             }
             std::uint32_t code;
             std::memcpy(&code, v, sizeof code);
-            if (code > 255) {
-                errorfmt("cannot write {}: {} holds {} at column {}, row {}; codes are bytes, 0-255", path_,
-                         kCodeChannel, code, x, row);
+            const int p = image_->point_bits();
+            if (code >= Code::value_limit(p)) {
+                errorfmt("cannot write {}: {} holds {} at column {}, row {}; with {} {} codes are 0-{}", path_,
+                         kCodeChannel, code, x, row, kPointBitsAttribute, p, Code::value_limit(p) - 1);
                 image_.reset();  // nothing is written for a refused image
                 return false;
             }
-            image_->set_code(x, row, Code(std::uint8_t(code)));
+            image_->set_code(x, row, Code(std::uint16_t(code), p));
         }
     }
     return true;
@@ -196,7 +204,7 @@ bool BixelOutput::close() {
         if (code_channel_ >= 0) {
             write(path_, *image_, options_);
         } else {
-            if (boundary_codes_) std::copy(boundary_codes_->begin(), boundary_codes_->end(), image_->codes());
+            if (boundary_codes_) image_->codes() = std::move(*boundary_codes_);
             write(path_, make(*image_, make_options_), options_);
         }
     } catch (const std::exception& e) {

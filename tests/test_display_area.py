@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import bixels
 from support import spec_model
-from support.strategies import bixel_arrays
+from support.strategies import bixel_arrays, bixel_arrays_any_point_bits
 
 FILTERS = ["box", "tent"]
 MODELS = ["area", "paper"]
@@ -128,17 +128,18 @@ def test_the_supersample_grids_used_hold_no_ambiguous_point():
 
 
 @settings(max_examples=40)
-@given(bixel_arrays(max_size=6), st.sampled_from(SCALE_Q), st.sampled_from(FILTERS),
+@given(bixel_arrays_any_point_bits(max_size=6), st.sampled_from(SCALE_Q), st.sampled_from(FILTERS),
        st.sampled_from(MODELS))
 def test_display_is_exact_bilinear_part_plus_residue_from_the_supersamples(arrays, scale_q, filt, model):
-    samples, codes = arrays
+    samples, codes, p = arrays
     scale, q = scale_q
-    img = bixels.BixelImage(samples, codes, model=model)
+    img = bixels.BixelImage(samples, codes, model=model, point_bits=p)
     kwargs = {} if q == 4 else {"supersample": q}  # 4: the default
     out = bixels.render(img, scale, filter=filt, **kwargs)  # the image's own model
-    other = bixels.BixelImage(samples, codes, model="paper" if model == "area" else "area")
+    other = bixels.BixelImage(samples, codes, model="paper" if model == "area" else "area", point_bits=p)
     np.testing.assert_array_equal(bixels.render(other, scale, filter=filt, model=model, **kwargs), out)
-    expected, spread = spec_model.display(samples, img.codes, scale, model, filt, q, with_spread=True)
+    expected, spread = spec_model.display(samples, img.codes, scale, model, filt, q, with_spread=True,
+                                          point_bits=p)
     assert out.shape == expected.shape
     excess = np.abs(out - expected) - spread
     assert excess.max() <= 1e-5, np.unravel_index(excess.argmax(), excess.shape)
@@ -217,10 +218,11 @@ def check_round_trip(pixels, img, report, model, filt, codes=None):
 
 
 @settings(max_examples=40)
-@given(bixel_arrays(min_size=3, max_size=10), st.sampled_from(MODELS), st.sampled_from(FILTERS))
+@given(bixel_arrays_any_point_bits(min_size=3, max_size=10), st.sampled_from(MODELS), st.sampled_from(FILTERS))
 def test_made_from_random_codes_displays_the_pixels(arrays, model, filt):
-    pixels, codes = arrays
-    img, report = bixels.make(pixels, codes, model=model, filter=filt, return_report=True)
+    pixels, codes, p = arrays
+    img, report = bixels.make(pixels, codes, model=model, filter=filt, point_bits=p, return_report=True)
+    assert img.point_bits == p
     check_round_trip(pixels, img, report, model, filt, codes)
 
 

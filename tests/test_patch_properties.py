@@ -1,5 +1,5 @@
 """The properties every implementation must show (spec section 5, end), over random code
-images and samples."""
+images and samples, with every number of point bits (spec section 2a)."""
 
 from __future__ import annotations
 
@@ -10,7 +10,7 @@ from hypothesis import strategies as st
 
 import bixels
 from support.spec_model import SpecModel
-from support.strategies import bilinear, bixel_arrays, points_in
+from support.strategies import POINT_BITS, bilinear, bixel_arrays_any_point_bits, points_in
 
 CORNER_OFFSETS = [(0, 0), (1, 0), (1, 1), (0, 1)]  # A, B, C, D
 NUDGE = 1e-9
@@ -24,11 +24,11 @@ def region_samples(img: bixels.BixelImage, x: float, y: float) -> set[tuple[int,
 
 
 # (1) Each patch takes the sample value at each true corner.
-@given(bixel_arrays())
+@given(bixel_arrays_any_point_bits())
 def test_patches_interpolate_the_samples(arrays):
-    samples, codes = arrays
+    samples, codes, p = arrays
     h, w = codes.shape
-    img = bixels.BixelImage(samples, codes)
+    img = bixels.BixelImage(samples, codes, point_bits=p)
     for y in range(h):
         for x in range(w):
             np.testing.assert_allclose(img.evaluate([[x, y]])[0], samples[y, x], atol=1e-6)
@@ -43,12 +43,12 @@ def test_patches_interpolate_the_samples(arrays):
 
 
 # (2) Across every uncut tile side the image is continuous.
-@given(bixel_arrays(), st.data())
+@given(bixel_arrays_any_point_bits(), st.data())
 def test_continuous_across_uncut_tile_sides(arrays, data):
-    samples, codes = arrays
+    samples, codes, p = arrays
     h, w = codes.shape
-    img = bixels.BixelImage(samples, codes)
-    model = SpecModel(samples, codes)
+    img = bixels.BixelImage(samples, codes, point_bits=p)
+    model = SpecModel(samples, codes, p)
     t = points_in(data.draw, 2, 2, 6)[:, 0]  # positions along a side, in [0, 1]
     for y in range(h - 1):
         for x in range(w - 1):
@@ -66,48 +66,49 @@ def test_continuous_across_uncut_tile_sides(arrays, data):
 
 # (3) With no cut sides the image is the bilinear interpolation of the samples, whatever
 # the point bits hold.
-@given(bixel_arrays(codes=st.integers(0, 63).map(lambda b: 0xC0 | b)), st.data())
+@given(bixel_arrays_any_point_bits(boundary_free=True), st.data())
 def test_boundary_free_images_are_bilinear(arrays, data):
-    samples, codes = arrays
+    samples, codes, p = arrays
     h, w = codes.shape
     points = points_in(data.draw, w, h, 50, margin=0.5)
-    img = bixels.BixelImage(samples, codes)
+    img = bixels.BixelImage(samples, codes, point_bits=p)
     assert not img.has_boundaries()
     np.testing.assert_allclose(img.evaluate(points), bilinear(samples, points), atol=1e-6)
 
 
 # (4) A patch reproduces a plane exactly when every sample it reads lies on the plane and
 # every path bit it reads is intact; three-corner patches always do.
-@given(bixel_arrays(max_channels=1), st.floats(-2, 2), st.floats(-2, 2), st.floats(-2, 2),
+@given(bixel_arrays_any_point_bits(max_channels=1), st.floats(-2, 2), st.floats(-2, 2), st.floats(-2, 2),
        st.data())
 def test_patches_reproduce_planes(arrays, a, b, c, data):
-    _, codes = arrays
+    _, codes, p = arrays
     h, w = codes.shape
     ys, xs = np.mgrid[0:h, 0:w]
     samples = (a + b * xs + c * ys).astype(np.float64)[:, :, None]
-    img = bixels.BixelImage(samples.astype(np.float32), codes)
-    model = SpecModel(samples.astype(np.float32), codes)
+    img = bixels.BixelImage(samples.astype(np.float32), codes, point_bits=p)
+    model = SpecModel(samples.astype(np.float32), codes, p)
     for x, y in points_in(data.draw, w, h, 40):
         e = model.evaluate(x, y)
         if all(e.paths_read):
             assert img.evaluate([[x, y]])[0, 0] == pytest.approx(a + b * x + c * y, abs=1e-4)
 
 
-def loop_codes(w: int, h: int, inside: set[tuple[int, int]], rng) -> np.ndarray:
-    """Random codes, then every edge from an inside sample to an outside one cut and every
-    edge between inside samples intact."""
-    codes = rng.integers(0, 256, (h, w)).astype(np.uint8)
+def loop_codes(w: int, h: int, inside: set[tuple[int, int]], rng, p: int) -> np.ndarray:
+    """Random codes with p point bits, then every edge from an inside sample to an outside
+    one cut and every edge between inside samples intact."""
+    codes = rng.integers(0, 1 << (2 * p + 2), (h, w)).astype(np.int64)
+    v_bit, h_bit = 1 << (2 * p + 1), 1 << (2 * p)
     for y in range(h):
         for x in range(w):
-            for nx, ny, bit, ex, ey in ((x + 1, y, 0x40, x, y), (x, y + 1, 0x80, x, y)):
+            for nx, ny, bit, ex, ey in ((x + 1, y, h_bit, x, y), (x, y + 1, v_bit, x, y)):
                 if nx >= w or ny >= h:
                     continue
                 a, b = (x, y) in inside, (nx, ny) in inside
                 if a != b:
-                    codes[ey, ex] &= ~bit & 0xFF
+                    codes[ey, ex] &= ~bit
                 elif a and b:
                     codes[ey, ex] |= bit
-    return codes
+    return codes.astype(bixels.code_dtype(p))
 
 
 LOOPS = {
@@ -120,19 +121,19 @@ LOOPS = {
 # (5) A region closed around one sample is constant, around two or three samples linear;
 # and a closed region reads only its own samples.
 @pytest.mark.parametrize("loop", LOOPS.values(), ids=LOOPS.keys())
-@given(seed=st.integers(0, 2**32 - 1))
-def test_small_closed_loops(loop, seed):
+@given(seed=st.integers(0, 2**32 - 1), p=POINT_BITS)
+def test_small_closed_loops(loop, seed, p):
     rng = np.random.default_rng(seed)
     w = h = 8
-    codes = loop_codes(w, h, loop, rng)
+    codes = loop_codes(w, h, loop, rng, p)
     samples = rng.uniform(-1, 1, (h, w, 1)).astype(np.float32)
-    img = bixels.BixelImage(samples, codes)
+    img = bixels.BixelImage(samples, codes, point_bits=p)
     other = samples.copy()
     outside = np.ones((h, w), bool)
     for x, y in loop:
         outside[y, x] = False
     other[outside] = rng.uniform(-1, 1, (int(outside.sum()), 1))
-    img_other = bixels.BixelImage(other, codes)
+    img_other = bixels.BixelImage(other, codes, point_bits=p)
     v = {p: float(samples[p[1], p[0], 0]) for p in loop}
     checked = 0
     # Random points, and the loop's own samples (a loop's region may be too thin for any
@@ -154,46 +155,47 @@ def test_small_closed_loops(loop, seed):
     assert checked > 0
 
 
-def split_codes(codes: np.ndarray):
+def split_codes(codes: np.ndarray, p: int):
     """Codes as geometry: H-edge cuts (H, W-1), V-edge cuts (H-1, W), tile point indices."""
-    hcut = (codes[:, :-1] & 0x40) == 0
-    vcut = (codes[:-1, :] & 0x80) == 0
-    i = ((codes[:-1, :-1] >> 3) & 7).astype(np.int64)
-    j = (codes[:-1, :-1] & 7).astype(np.int64)
+    c = codes.astype(np.int64)
+    hcut = (c[:, :-1] >> (2 * p) & 1) == 0
+    vcut = (c[:-1, :] >> (2 * p + 1) & 1) == 0
+    i = (c[:-1, :-1] >> p) % (1 << p)
+    j = c[:-1, :-1] % (1 << p)
     return hcut, vcut, i, j
 
 
-def join_codes(hcut, vcut, i, j) -> np.ndarray:
+def join_codes(hcut, vcut, i, j, p: int) -> np.ndarray:
     h, w = vcut.shape[0] + 1, hcut.shape[1] + 1
-    codes = np.full((h, w), 0xC0, np.int64)
-    codes[:, :-1] &= np.where(hcut, ~0x40, 0xFF)
-    codes[:-1, :] &= np.where(vcut, ~0x80, 0xFF)
-    codes[:-1, :-1] |= (i << 3) | j
-    return (codes & 0xFF).astype(np.uint8)
+    codes = np.full((h, w), 3 << (2 * p), np.int64)
+    codes[:, :-1] &= np.where(hcut, ~(1 << (2 * p)), -1)
+    codes[:-1, :] &= np.where(vcut, ~(1 << (2 * p + 1)), -1)
+    codes[:-1, :-1] |= (i << p) | j
+    return codes.astype(bixels.code_dtype(p))
 
 
-def mirror_x(samples, codes, points):
-    hcut, vcut, i, j = split_codes(codes)
+def mirror_x(samples, codes, points, p):
+    hcut, vcut, i, j = split_codes(codes, p)
     w = codes.shape[1]
-    out = join_codes(hcut[:, ::-1], vcut[:, ::-1], 7 - i[:, ::-1], j[:, ::-1])
-    return samples[:, ::-1], out, np.column_stack([w - 1 - points[:, 0], points[:, 1]])
+    out = join_codes(hcut[:, ::-1], vcut[:, ::-1], (1 << p) - 1 - i[:, ::-1], j[:, ::-1], p)
+    return samples[:, ::-1], out, np.column_stack([w - 1 - points[:, 0], points[:, 1]]), p
 
 
-def mirror_y(samples, codes, points):
-    hcut, vcut, i, j = split_codes(codes)
+def mirror_y(samples, codes, points, p):
+    hcut, vcut, i, j = split_codes(codes, p)
     h = codes.shape[0]
-    out = join_codes(hcut[::-1], vcut[::-1], i[::-1], 7 - j[::-1])
-    return samples[::-1], out, np.column_stack([points[:, 0], h - 1 - points[:, 1]])
+    out = join_codes(hcut[::-1], vcut[::-1], i[::-1], (1 << p) - 1 - j[::-1], p)
+    return samples[::-1], out, np.column_stack([points[:, 0], h - 1 - points[:, 1]]), p
 
 
-def transpose(samples, codes, points):
-    hcut, vcut, i, j = split_codes(codes)
-    out = join_codes(vcut.T, hcut.T, j.T, i.T)
-    return samples.transpose(1, 0, 2), out, points[:, ::-1]
+def transpose(samples, codes, points, p):
+    hcut, vcut, i, j = split_codes(codes, p)
+    out = join_codes(vcut.T, hcut.T, j.T, i.T, p)
+    return samples.transpose(1, 0, 2), out, points[:, ::-1], p
 
 
-def rotate90(samples, codes, points):
-    return mirror_x(*transpose(samples, codes, points))
+def rotate90(samples, codes, points, p):
+    return mirror_x(*transpose(samples, codes, points, p))
 
 
 SYMMETRIES = {
@@ -210,14 +212,14 @@ SYMMETRIES = {
 # (6) The ten patch kinds map onto each other under the tile's rotations and mirrors:
 # evaluating a rotated or mirrored image at the moved point gives the same value.
 @pytest.mark.parametrize("steps", SYMMETRIES.values(), ids=SYMMETRIES.keys())
-@given(bixel_arrays(), st.data())
+@given(bixel_arrays_any_point_bits(), st.data())
 def test_rotations_and_mirrors(steps, arrays, data):
-    samples, codes = arrays
+    samples, codes, p = arrays
     h, w = codes.shape
     points = points_in(data.draw, w, h, 40)
-    want = bixels.BixelImage(samples, codes).evaluate(points)
-    s, c, p = samples, codes, points
+    want = bixels.BixelImage(samples, codes, point_bits=p).evaluate(points)
+    s, c, q = samples, codes, points
     for step in steps:
-        s, c, p = step(s, c, p)
-    got = bixels.BixelImage(np.ascontiguousarray(s), c).evaluate(p)
+        s, c, q, _ = step(s, c, q, p)
+    got = bixels.BixelImage(np.ascontiguousarray(s), c, point_bits=p).evaluate(q)
     np.testing.assert_allclose(got, want, atol=1e-5)

@@ -125,6 +125,36 @@ def test_raw_round_trip_is_bit_for_bit(env, tmp_path, half):
     assert after.model == before.model == img.model  # bixel:model travels through the raw read
 
 
+@pytest.mark.parametrize("p", range(3, 8))
+def test_every_point_bits_reads_and_round_trips_raw(env, tmp_path, p):
+    """Spec section 2a: iinfo shows bixel:pointBits; a raw read gives the codes as stored
+    and writing them back keeps them and their point bits; the rendered read is the display."""
+    rng = np.random.default_rng(30 + p)
+    img = bixels.BixelImage(rng.random((13, 17, 3), np.float32),
+                            rng.integers(0, 1 << (2 * p + 2), (13, 17)).astype(bixels.code_dtype(p)), point_bits=p)
+    bixels.write(tmp_path / "x.bxl", img)
+    assert f'bixel:pointBits: {p}' in run(env, IINFO, "-v", tmp_path / "x.bxl").stdout
+    run(env, OIIOTOOL, "--iconfig", "bixel:raw", "1", tmp_path / "x.bxl", "-d", "float", "-d", "bixel.code=uint",
+        "-o", tmp_path / "r.bxl")
+    back = bixels.read(tmp_path / "r.bxl")
+    assert back.point_bits == p
+    np.testing.assert_array_equal(back.codes, canonical_codes(img))
+    run(env, OIIOTOOL, tmp_path / "x.bxl", "-o", tmp_path / "shown.exr")
+    np.testing.assert_allclose(rgb_of(tmp_path / "shown.exr"), bixels.render(img), rtol=0, atol=1e-6)
+
+
+def test_raw_writes_refuse_codes_beyond_their_point_bits(env, tmp_path):
+    img = bixels.BixelImage(np.zeros((4, 4), np.float32), np.full((4, 4), 3 << 10, np.uint16), point_bits=5)
+    bixels.write(tmp_path / "x.bxl", img)
+    r = run(env, OIIOTOOL, "--iconfig", "bixel:raw", "1", tmp_path / "x.bxl", "-d", "bixel.code=uint",
+            "--attrib", "bixel:pointBits", "4", "-o", tmp_path / "r.bxl", ok=False)
+    assert r.returncode == 1 and "with bixel:pointBits 4 codes are 0-1023" in r.stderr, r.stderr
+    r = run(env, OIIOTOOL, "--iconfig", "bixel:raw", "1", tmp_path / "x.bxl", "-d", "bixel.code=uint",
+            "--attrib", "bixel:pointBits", "9", "-o", tmp_path / "r.bxl", ok=False)
+    assert r.returncode == 1 and "bixel:pointBits is 9" in r.stderr, r.stderr
+    assert not (tmp_path / "r.bxl").exists()
+
+
 def test_raw_codes_survive_oiiotool_converting_every_channel_to_float(env, disc, tmp_path):
     """Without -d, oiiotool holds bixel.code as float; the writer turns it back to UINT."""
     img, path = disc

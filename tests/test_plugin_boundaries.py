@@ -66,6 +66,21 @@ def test_oiiotool_with_bixel_boundaries_writes_what_bixels_make_writes(env, tmp_
     assert "bixel:boundaries" not in stored and "bixel:filter" not in stored
 
 
+def test_bixel_point_bits_attribute_chooses_the_grid(env, tmp_path):
+    png, path = tmp_path / "in.png", tmp_path / "curved.svg"
+    bixels.write_pixels(png, pixels())
+    path.write_text(CURVED)
+    r = oiiotool(env, png, "--attrib", "bixel:boundaries", path, "--attrib", "bixel:pointBits", "5",
+                 "-o", tmp_path / "p5.bxl")
+    assert r.returncode == 0, r.stdout + r.stderr
+    made = bixels.read(tmp_path / "p5.bxl")
+    assert made.point_bits == 5
+    np.testing.assert_array_equal(made.codes, bixels.rasterize(str(path), made.width, made.height,
+                                                               point_bits=5).codes)
+    r = oiiotool(env, png, "--attrib", "bixel:boundaries", path, "-o", tmp_path / "default.bxl")
+    assert bixels.read(tmp_path / "default.bxl").point_bits == bixels.DEFAULT_POINT_BITS
+
+
 def test_bixel_filter_and_model_attributes_choose_make_options(env, tmp_path):
     """bixel:filter and bixel:model give what bixels.make gives with the same options."""
     png, svg = tmp_path / "in.png", tmp_path / "shapes.svg"

@@ -11,8 +11,8 @@ from hypothesis import given
 from hypothesis import strategies as st
 
 import bixels
-from support.boundary_oracle import (boundary_points, canonical, cut_edges, separated_edges,
-                             tile_cut_counts)
+from support.boundary_oracle import (boundary_points, canonical, cut_edges, directed_distance, hausdorff,
+                             separated_edges, tile_cut_counts)
 
 
 def assert_cuts_follow(polylines, result, w, h):
@@ -45,32 +45,6 @@ def write(tmp_path, name, text):
     p = tmp_path / name
     p.write_text(textwrap.dedent(text).strip() + "\n")
     return p
-
-
-def dense_points(lines, step):
-    out = []
-    for line in lines:
-        for p, q in zip(line[:-1], line[1:]):
-            n = max(1, int(np.ceil(np.hypot(*(q - p)) / step)))
-            out.append(p + (q - p) * np.linspace(0, 1, n + 1)[:, None])
-    return np.vstack(out)
-
-
-def directed_distance(points, lines):
-    """Largest distance from the points to the nearest segment of the polylines."""
-    best = np.full(len(points), np.inf)
-    for line in lines:
-        for p, q in zip(line[:-1], line[1:]):
-            d = q - p
-            t = np.clip(((points - p) @ d) / max(d @ d, 1e-300), 0, 1)
-            best = np.minimum(best, np.hypot(*(points - (p + t[:, None] * d)).T))
-    return best.max()
-
-
-def hausdorff(a_lines, b_lines, step=0.004):
-    """Symmetric distance between two sets of polylines, by brute force on dense points."""
-    return max(directed_distance(dense_points(a_lines, step), b_lines),
-               directed_distance(dense_points(b_lines, step), a_lines))
 
 
 def nearest_point_distance(codes, p):

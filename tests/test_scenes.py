@@ -172,7 +172,7 @@ def test_the_svg_holds_the_boundaries_in_pixel_units(tmp_path):
 
 
 def test_unknown_scene_names_the_scenes():
-    with pytest.raises(ValueError, match="shapes, text, wedges, spokes, demo"):
+    with pytest.raises(ValueError, match="shapes, text, wedges, spokes, icon, demo"):
         scenes.scene("nope")
 
 

@@ -1,12 +1,13 @@
 """Bixels: picture samples with sharp embedded boundaries.
 
-A bixel image is a grid of samples, like pixels, where each sample carries one code byte
-that places infinitely sharp boundaries between samples with sub-pixel precision. The work
+A bixel image is a grid of samples, like pixels, where each sample carries one code that
+places infinitely sharp boundaries between samples with sub-pixel precision. The work
 happens in the C++ core, ``bixels._core``; this package re-exports it.
 """
 
 from ._core import BixelImage, BixelsError, BixelsFileError, __version__
-from .codes import decode_codes, encode_codes
+from .codes import MAX_POINT_BITS, MIN_POINT_BITS, PAPER_POINT_BITS, code_dtype, decode_codes, encode_codes
+from ._core import DEFAULT_POINT_BITS
 from ._core import COMPRESSIONS, read, read_info, write
 from .pixels import read_pixels, write_pixels
 from .plugin import plugin_path
@@ -23,8 +24,13 @@ __all__ = [
     "BixelsError",
     "BixelsFileError",
     "__version__",
+    "code_dtype",
     "decode_codes",
     "encode_codes",
+    "DEFAULT_POINT_BITS",
+    "MAX_POINT_BITS",
+    "MIN_POINT_BITS",
+    "PAPER_POINT_BITS",
     "COMPRESSIONS",
     "read",
     "read_info",

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'CODE_H_INTACT', 'CODE_POINT_BITS', 'CODE_V_INTACT', 'COMPRESSIONS', 'DEFAULTS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MakeReport', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -18,22 +18,25 @@ class BixelsFileError(BixelsError, OSError):
     """
 class BixelImage:
     """
-    A bixel image: W x H samples of C float32 channels, each with one code byte that places
-    sharp boundaries between samples (see the spec, section 2).
+    A bixel image: W x H samples of C float32 channels, each with one code that places sharp
+    boundaries between samples (see the spec, sections 2 and 2a).
     
-    BixelImage(samples, codes=None, channel_names=None, model="area")
+    BixelImage(samples, codes=None, channel_names=None, model="area", point_bits=3)
     
     samples: array (H, W) or (H, W, C) of real numbers, stored as float32.
-    codes: integer array (H, W) of code bytes 0-255; default all 0xC0 (no boundaries).
+    codes: integer array (H, W) of codes below 2^(2 point_bits + 2): with the paper's 3 point
+    bits, bytes 0-255; default no boundaries (0xC0 for 3 point bits).
     channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1, ...
     model: the display model the samples are for (spec section 6), "area" or "paper"; render
     and warp show the image with it, files store it as bixel:model.
+    point_bits: p, 3 to 7 (spec section 2a): boundary points sit on a 2^p grid per sample;
+    files store it as bixel:pointBits.
     """
     def __copy__(self) -> BixelImage:
         ...
     def __deepcopy__(self, memo: dict) -> BixelImage:
         ...
-    def __init__(self, samples: typing.Any, codes: typing.Any = None, channel_names: typing.Any = None, model: str = 'area') -> None:
+    def __init__(self, samples: typing.Any, codes: typing.Any = None, channel_names: typing.Any = None, model: str = 'area', point_bits: typing.SupportsInt | typing.SupportsIndex = 3) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -90,9 +93,9 @@ class BixelImage:
         Number of channels C.
         """
     @property
-    def codes(self) -> numpy.typing.NDArray[numpy.uint8]:
+    def codes(self) -> numpy.ndarray:
         """
-        The code bytes as a uint8 (H, W) array viewing the image's memory.
+        The codes as a (H, W) array viewing the image's memory: uint8 with 3 point bits, else uint16.
         """
     @property
     def height(self) -> int:
@@ -107,6 +110,11 @@ class BixelImage:
     @model.setter
     def model(self, arg1: str) -> None:
         ...
+    @property
+    def point_bits(self) -> int:
+        """
+        Point bits p of the codes (spec section 2a): points on a 2^p grid per sample.
+        """
     @property
     def samples(self) -> numpy.typing.NDArray[numpy.float32]:
         """
@@ -160,13 +168,18 @@ class Rasterized:
     def __repr__(self) -> str:
         ...
     @property
-    def codes(self) -> numpy.typing.NDArray[numpy.uint8]:
+    def codes(self) -> numpy.ndarray:
         """
-        The code bytes, uint8 (height, width), in the writers' canonical form.
+        The codes (height, width), uint8 with 3 point bits, else uint16, in the writers' canonical form.
         """
     @property
     def height(self) -> int:
         ...
+    @property
+    def point_bits(self) -> int:
+        """
+        Point bits of the codes.
+        """
     @property
     def report(self) -> RasterReport:
         """
@@ -312,24 +325,24 @@ def check_fits_on_disk(path: str, bytes: typing.SupportsFloat | typing.SupportsI
     """
     Raises BixelsFileError when the file system of path has fewer than bytes free for what.
     """
-def codes_from_labels(labels: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> Rasterized:
+def codes_from_labels(labels: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, point_bits: typing.SupportsInt | typing.SupportsIndex | None = None) -> Rasterized:
     """
     Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
     samples of different labels is cut, and the boundary points follow the labels' boundaries
     (at factor 1, midway between the samples; at higher factors, as the finer map places them).
-    Returns Rasterized for the W x H samples.
+    Returns Rasterized for the W x H samples. Other arguments as in rasterize.
     """
-def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> Rasterized:
+def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.SupportsIndex = 1, level: typing.SupportsFloat | typing.SupportsIndex = 0.5, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, point_bits: typing.SupportsInt | typing.SupportsIndex | None = None) -> Rasterized:
     """
     Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
     found by marching squares with linear interpolation, rasterised as vector boundaries.
-    Returns Rasterized for the W x H samples.
+    Returns Rasterized for the W x H samples. Other arguments as in rasterize.
     """
 def input_file_problem(path: os.PathLike | str | bytes) -> str | None:
     """
     What keeps path from being read as an input file (missing, a folder, a FIFO or device), found without opening it; None when it can be read. The readers' one check.
     """
-def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any = None, labels: typing.Any = None, mask: typing.Any = None, return_report: bool = False, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'area', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000) -> typing.Any:
+def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any = None, labels: typing.Any = None, mask: typing.Any = None, return_report: bool = False, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, model: str = 'area', step: typing.SupportsFloat | typing.SupportsIndex = 1.0, threads: typing.SupportsInt | typing.SupportsIndex = 0, progress: typing.Any = None, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000, point_bits: typing.SupportsInt | typing.SupportsIndex | None = None) -> typing.Any:
     """
     The bixel image whose display at scale 1 reproduces pixels: D(S) = P, with D the display
     (render at scale 1) under the model and filter that formed the pixels, for the given
@@ -337,7 +350,7 @@ def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any
     tolerance, where that is possible (see MakeReport.converged).
     
     pixels: (H, W) or (H, W, C) real numbers. Boundaries, at most one of (none: no boundaries):
-    codes, uint8 (H, W) code bytes; boundaries, an SVG file, a list of (N, 2) polylines in
+    codes, (H, W) codes (uint8 bytes for 3 point bits); boundaries, an SVG file, a list of (N, 2) polylines in
     sample coordinates (both through rasterize) or a Rasterized; labels, an integer label map of
     shape (H * f, W * f) for an integer factor f (through codes_from_labels); mask, a soft mask
     of that shape, with boundaries at its 0.5 level (through codes_from_mask).
@@ -350,7 +363,8 @@ def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any
     (the paper's S <- S - step * (D(S) - P), step in (0, 2)). tol: stop once
     max |D(S) - P| <= tol * (max P - min P). max_iter: None for the method's default.
     supersample, threads: as in render. max_crossings, max_points, max_shapes: the work limits
-    of rasterising boundaries (rasterize). progress: called as progress(iteration, residual)
+    of rasterising boundaries (rasterize). point_bits: p of the codes, 3 to 7 (spec section
+    2a); None: 3 for codes given, DEFAULT_POINT_BITS for boundaries, labels and masks. progress: called as progress(iteration, residual)
     after each iteration.
     
     Returns a BixelImage, or (BixelImage, MakeReport) with return_report=True.
@@ -359,7 +373,7 @@ def mask_contours(alpha: typing.Any, factor: typing.SupportsInt | typing.Support
     """
     The mask's level iso-contours as (N, 2) arrays in sample coordinates (what codes_from_mask rasterises).
     """
-def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, *, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000) -> Rasterized:
+def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, *, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, corner_angle: typing.SupportsFloat | typing.SupportsIndex = 0.5235987755982988, threads: typing.SupportsInt | typing.SupportsIndex = 0, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000, point_bits: typing.SupportsInt | typing.SupportsIndex | None = None) -> Rasterized:
     """
     Codes for a width x height image from vector boundaries, following the spec's rules: one
     boundary point per tile, segments between 4-adjacent tiles, and every sample edge the
@@ -374,9 +388,11 @@ def rasterize(boundaries: typing.Any, width: typing.SupportsInt | typing.Support
     kept as boundary points. threads: 0 for all cores; the result is the same for any number.
     max_crossings: the work limit, tile sides the boundaries may cross (counted before any
     work; each costs a few hundred bytes). max_points, max_shapes: the SVG reader's work
-    limits (read_svg).
+    limits (read_svg). point_bits: p, 3 to 7 (spec section 2a), boundary points on a 2^p grid
+    per sample; None: DEFAULT_POINT_BITS.
     
-    Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
+    Returns a Rasterized: .codes ((height, width), uint8 for 3 point bits, else uint16) and
+    .report (a RasterReport).
     """
 def read(path: os.PathLike | str | bytes, *, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> BixelImage:
     """
@@ -391,8 +407,8 @@ def read_info(path: os.PathLike | str | bytes) -> dict:
     """
     The header of a bixel (or plain OpenEXR) file, checked as read() checks it, without
     reading the pixels: a dict with width, height, channel_names, channel_types ("half" or
-    "float" per sample channel), has_codes, version (0 for a plain EXR), compression and
-    attributes (the other str/int/float header attributes).
+    "float" per sample channel), has_codes, version (0 for a plain EXR), point_bits
+    (bixel:pointBits, 3 when absent), model, compression and attributes (the other str/int/float header attributes).
     """
 def read_svg(path: os.PathLike | str | bytes, width: typing.SupportsInt | typing.SupportsIndex, height: typing.SupportsInt | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex | None = None, max_points: typing.SupportsInt | typing.SupportsIndex = 2000000, max_shapes: typing.SupportsInt | typing.SupportsIndex = 40000) -> list:
     """
@@ -442,7 +458,7 @@ def render_strips(img: BixelImage, sink: collections.abc.Callable, strip_rows: t
     float32 strips (rows, W', C) of at most strip_rows output rows, top to bottom. The strips
     put together equal render(img, ...) with the same options.
     """
-def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> typing.Any:
+def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, point_bits: typing.SupportsInt | typing.SupportsIndex | None = None) -> typing.Any:
     """
     A BixelImage on a new sample grid (paper section 4.2): scale (a number, or (sx, sy)) gives
     round(W * sx) x round(H * sy) samples, halves up; size=(width, height) gives that grid.
@@ -451,7 +467,7 @@ def resize(img: typing.Any, scale: typing.Any = None, *, size: typing.Any = None
     sample's footprint on its own side of the boundaries only. The boundaries are mapped to the
     new grid and rasterised again; islands too small for it are dropped. return_report=True
     returns (BixelImage, ResizeReport). threads: 0 = all cores. max_crossings: the rasteriser's
-    work limit (rasterize).
+    work limit (rasterize). point_bits: the new codes' (3 to 7); None keeps the source's.
     """
 def scaled_size(size: typing.SupportsInt | typing.SupportsIndex, scale: typing.SupportsFloat | typing.SupportsIndex) -> int:
     """
@@ -492,7 +508,7 @@ def warp(img: BixelImage, transform: typing.Any, scale: typing.SupportsFloat | t
     outside it show the background: an anti-aliased edge (a zero background with premultiplied
     alpha makes the outside transparent). threads: 0 = all cores.
     """
-def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000) -> typing.Any:
+def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False, max_crossings: typing.SupportsInt | typing.SupportsIndex = 10000000, point_bits: typing.SupportsInt | typing.SupportsIndex | None = None) -> typing.Any:
     """
     The bixel image resampled through a transform into a new BixelImage of size=(width,
     height) samples (default: a displacement field's size, else the source's). transform: a
@@ -503,14 +519,14 @@ def warp_bixels(img: typing.Any, transform: typing.Any, size: typing.Any = None,
     map enlarges, its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
     given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
     and rasterised again. return_report=True returns (BixelImage, ResizeReport). max_crossings:
-    the rasteriser's work limit (rasterize).
+    the rasteriser's work limit (rasterize). point_bits: as in resize.
     """
 def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, compression: str = 'zip', attributes: typing.Any = None, *, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> None:
     """
     Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True:
     finite samples beyond HALF's 65504 are refused, not stored as inf),
     a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
-    bixel:pointBits 3 and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
+    bixel:pointBits (the image's point_bits) and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
     b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
     extra header attributes (str, int or float). The file is written beside the destination
     and renamed into place (atomic_write, whose rules the destination must meet), so a failed
@@ -518,13 +534,14 @@ def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, 
     the file cannot be written, BixelsError for bad arguments. threads: OpenEXR's compression
     threads, 0 = all cores.
     """
-CODE_H_INTACT: int = 64
-CODE_POINT_BITS: int = 3
-CODE_V_INTACT: int = 128
 COMPRESSIONS: tuple = ('none', 'rle', 'zips', 'zip', 'piz', 'pxr24', 'b44', 'b44a', 'dwaa', 'dwab')
 DEFAULTS: dict = {'render': {'scale': 1.0, 'supersample': 4, 'filter': 'box', 'threads': 0, 'antialias': True}, 'make': {'method': 'gmres', 'tol': 1e-06, 'filter': 'box', 'model': 'area', 'supersample': 4, 'step': 1.0, 'threads': 0}}
+DEFAULT_POINT_BITS: int = 3
 DISPLAY_MODELS: tuple = ('area', 'paper')
 FILTERS: tuple = ('box', 'tent')
 MAKE_METHODS: tuple = ('gmres', 'cg', 'paper')
+MAX_POINT_BITS: int = 7
+MIN_POINT_BITS: int = 3
+PAPER_POINT_BITS: int = 3
 SVG_CHORD_TOLERANCE: float = 0.02
 __version__: str = '0.1.0'

@@ -17,7 +17,8 @@ def boundaries_to_svg(img_or_polylines: Union[_core.BixelImage, Polylines], path
                       width: int | None = None, height: int | None = None) -> None:
     """Writes the boundary graph of a BixelImage (or given polylines in sample coordinates)
     as an SVG in the pixel-unit convention rasterize reads, so that rasterising the file
-    gives back the same codes. width and height default to the image's."""
+    gives back the same codes (rasterised with the image's point_bits). width and height
+    default to the image's."""
     if isinstance(img_or_polylines, _core.BixelImage):
         polylines = _core.boundaries(img_or_polylines)
         width = img_or_polylines.width if width is None else width

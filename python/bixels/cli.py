@@ -97,6 +97,13 @@ def positive_float(text: str) -> float:
     return value
 
 
+def point_bits_argument(p: argparse.ArgumentParser, default: str) -> None:
+    bits = range(bixels.MIN_POINT_BITS, bixels.MAX_POINT_BITS + 1)
+    p.add_argument("--point-bits", type=int, choices=bits, default=None, metavar="P",
+                   help=f"boundary points on a 1/2^P sample grid, {bits.start}-{bits.stop - 1} "
+                        f"(spec section 2a; {default})")
+
+
 def roi_type(text: str) -> tuple[int, int, int, int]:
     parts = text.split(",")
     try:
@@ -145,7 +152,7 @@ def cmd_make(args: argparse.Namespace) -> None:
         img, report = bixels.make(
             pixels, **given, method=args.solver, tol=args.tol, max_iter=args.max_iter,
             filter=args.filter, model=args.model, supersample=args.supersample,
-            progress=lambda i, r: bar.update(residual=f"{r:.2e}"),
+            point_bits=args.point_bits, progress=lambda i, r: bar.update(residual=f"{r:.2e}"),
             return_report=True)
     finally:
         bar.close()
@@ -245,7 +252,7 @@ def cmd_resize(args: argparse.Namespace) -> None:
     """
     img = bixels.read(args.input)
     out, report = bixels.resize(img, args.scale, size=args.size, threads=args.threads,
-                                return_report=True)
+                                point_bits=args.point_bits, return_report=True)
     bixels.write(args.output, out, half=args.half)
     print_raster_report(args, report.raster)
     say(args, f"simplified: {report.merged_points} boundary points merged, "
@@ -296,10 +303,13 @@ def cmd_warp(args: argparse.Namespace) -> None:
         if args.scale != RENDER_DEFAULTS["scale"] or args.model is not None:
             raise bixels.BixelsError(f"'{args.output}' is bixels: --scale and --model apply to pixel outputs; "
                                      "compose a scale into the transform (--matrix) or render the result")
-        out = bixels.warp_bixels(img, transform, size=args.size, threads=args.threads)
+        out = bixels.warp_bixels(img, transform, size=args.size, threads=args.threads,
+                                 point_bits=args.point_bits)
         bixels.write(args.output, out)
         say(args, f"wrote {args.output} ({out.width}x{out.height} bixels)")
         return
+    if args.point_bits is not None:
+        raise bixels.BixelsError(f"'{args.output}' is pixels: --point-bits applies to bixel outputs (.bxl)")
     pixels = bixels.warp(img, transform, scale=args.scale, size=args.size, threads=args.threads,
                          supersample=args.supersample, filter=args.filter, model=args.model)
     bixels.write_pixels(args.output, pixels, depth=args.depth)
@@ -325,6 +335,7 @@ def cmd_info(args: argparse.Namespace) -> None:
         f"  channels: {types}",
         f"  compression: {header['compression']}",
         f"  display model: {header['model']}",
+        f"  point bits: {header['point_bits']} (boundary points on a 1/{1 << header['point_bits']} sample grid)",
         f"  boundary points: {s['points']} in {s['tile_share']:.1%} of {s['tiles']} tiles",
         f"  segments: {s['segments']} ({s['edge_exits']} leaving the image)",
         f"  junctions: {s['junctions']}",
@@ -475,6 +486,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--supersample", type=int, default=MAKE_DEFAULTS["supersample"],
                    help="q x q samples per pixel near boundaries, as in render")
     p.add_argument("--half", action="store_true", help="store samples as HALF")
+    point_bits_argument(p, f"default: {bixels._core.DEFAULT_POINT_BITS}")
 
     p = command("render", cmd_render)
     p.add_argument("--scale", type=positive_float, default=RENDER_DEFAULTS["scale"])
@@ -489,6 +501,7 @@ def build_parser() -> argparse.ArgumentParser:
     how.add_argument("--scale", type=positive_float)
     how.add_argument("--size", type=size_type, metavar="WxH")
     p.add_argument("--half", action="store_true", help="store samples as HALF")
+    point_bits_argument(p, "default: the input's")
     work_and_output_arguments(p, "OUT.bxl", pixels=False)
 
     p = command("warp", cmd_warp)
@@ -505,6 +518,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--size", type=size_type, metavar="WxH",
                    help="destination size in samples (default: the input's, or the field's)")
     display_arguments(p, "q x q samples per pixel")
+    point_bits_argument(p, "for .bxl outputs; default: the input's")
     work_and_output_arguments(p, "OUT.png|.exr|.tif|.bxl", pixels=True)
 
     p = command("info", cmd_info)

@@ -73,13 +73,13 @@ def run_demo(folder: Path, quiet: bool = False) -> dict[str, float]:
     bixels.write_pixels(folder / "demo-pixels.png", pixels)
 
     raster = bixels.rasterize(str(svg_in), scene.width, scene.height)
-    img, report = bixels.make(pixels, raster.codes, return_report=True)
+    img, report = bixels.make(pixels, boundaries=raster, return_report=True)
     bxl = folder / "demo.bxl"
     bixels.write(bxl, img)
     say(f"made {scene.width}x{scene.height} bixels: {raster.report.tiles_used} boundary points, "
         f"final residual {report.final_residual:.2g}")
 
-    paper = bixels.make(pixels, raster.codes, model="paper")
+    paper = bixels.make(pixels, boundaries=raster, model="paper")
     enlarged = {"bixels": bixels.render(img, SCALE), "bixels-paper": bixels.render(paper, SCALE),
                 **{m: quality.enlarge(pixels, SCALE, m) for m in ("bilinear", "bicubic")}}
     comparison = folder / "demo-comparison.png"

@@ -302,6 +302,19 @@ def _spokes() -> Scene:
     ))
 
 
+def _icon() -> Scene:
+    # A 14 x 14 icon for large enlargements (40x): a curve, slanted straight sides and
+    # corners, all off the sample grid and more than a sample apart, so that each tile
+    # holds at most one of them.
+    return Scene("icon", 14, 14, Gradient((0, 0), (13, 13), (0.92, 0.90, 0.84), (0.70, 0.76, 0.88)), (
+        Shape((disk(4.23, 4.37, 2.91),), Gradient((1, 1), (7, 7), (0.88, 0.28, 0.16), (0.55, 0.10, 0.28))),
+        Shape((polygon((9.61, 1.37), (12.68, 2.44), (11.62, 5.53), (8.54, 4.46)),),
+              Gradient((8, 1), (12, 6), (0.12, 0.28, 0.62), (0.30, 0.62, 0.88))),
+        Shape((polygon((3.12, 9.61), (11.37, 8.13), (8.84, 12.42)),),
+              Gradient((3, 10), (11, 10), (0.10, 0.42, 0.16), (0.52, 0.76, 0.20))),
+    ))
+
+
 def _demo() -> Scene:
     deg = math.pi / 180
     return Scene("demo", 96, 64, Gradient((0, 0), (95, 63), (0.90, 0.86, 0.76), (0.62, 0.72, 0.88)), (
@@ -314,12 +327,13 @@ def _demo() -> Scene:
 
 
 _BUILDERS: dict[str, Callable[[], Scene]] = {
-    "shapes": _shapes, "text": _text, "wedges": _wedges, "spokes": _spokes, "demo": _demo}
+    "shapes": _shapes, "text": _text, "wedges": _wedges, "spokes": _spokes, "icon": _icon, "demo": _demo}
 NAMES = tuple(_BUILDERS)
 
 
 def scene(name: str) -> Scene:
-    """The named scene: "shapes", "text", "wedges", "spokes" or "demo" (the `bixels demo` one)."""
+    """The named scene: "shapes", "text", "wedges", "spokes", "icon" (14 x 14, for 40x) or
+    "demo" (the `bixels demo` one)."""
     try:
         return _BUILDERS[name]()
     except KeyError:

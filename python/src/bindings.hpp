@@ -43,7 +43,9 @@ RenderOptions render_options(double scale, int supersample, bool antialias, int 
                              const std::string& filter, const py::object& model);
 // bixels.rasterize, codes_from_labels and codes_from_mask (boundary_bindings.cpp), for make.
 // Options checked (corner_angle in [0, pi]); the others are checked by the rasteriser.
-RasterizeOptions raster_options(double corner_angle, int threads, long long max_crossings);
+// point_bits None: the rasteriser's default.
+RasterizeOptions raster_options(double corner_angle, int threads, long long max_crossings,
+                                std::optional<int> point_bits);
 Rasterized rasterize_boundaries(const py::object& boundaries, int width, int height, std::optional<double> scale,
                                 const RasterizeOptions& options, const SvgLimits& svg_limits = {});
 Rasterized labels_to_codes(const py::object& labels, int factor, const RasterizeOptions& options);
@@ -51,7 +53,8 @@ Rasterized mask_to_codes(const py::object& alpha, int factor, double level, cons
 // A BixelImage from Python's arguments (image_bindings.cpp): BixelImage(samples, codes, ...).
 // op and what name the call and the samples in errors.
 Image image_from_arrays(const py::object& samples, const py::object& codes, const py::object& channel_names,
-                        const std::string& model, const char* op = "BixelImage", const char* what = "samples");
+                        const std::string& model, int point_bits, const char* op = "BixelImage",
+                        const char* what = "samples");
 // Polylines as a list of float64 (N, 2) numpy arrays of (x, y).
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);
 // size=(width, height): two whole numbers from 1 to INT_MAX, else an Error naming `what`.
@@ -139,22 +142,27 @@ public:
     ~CodesRead();
     CodesRead(const CodesRead&) = delete;
     CodesRead& operator=(const CodesRead&) = delete;
-    CodeGrid grid() const;
+    const CodeGrid& grid() const { return copy_ ? *copy_ : original_->code_grid(); }
 
 private:
     const Image* original_;
-    std::vector<std::uint8_t> copy_;
-    bool copied_ = false;
+    std::optional<CodeGrid> copy_;
 };
 
 // Refuses (Error naming `op`) while a GIL-released operation reads the image itself: for
 // setters of what C++ reads (channel names, model, codes).
 void check_not_being_read(const Image& img, const char* op);
 
-// float32 (H, W, C) and uint8 (H, W) numpy views of the image's samples and codes that keep
-// `owner` alive and are counted as views (see ImageRead) for as long as they, or any array
-// viewing them, live.
+// float32 (H, W, C) and (H, W) numpy views of the image's samples and codes (uint8 for the
+// paper's 3 point bits, else uint16) that keep `owner` alive and are counted as views (see
+// ImageRead) for as long as they, or any array viewing them, live.
 py::array_t<float> samples_view(Image& img, py::handle owner);
-py::array_t<std::uint8_t> codes_view(Image& img, py::handle owner);
+py::array codes_view(Image& img, py::handle owner);
+
+// A (H, W) array of codes viewing a grid `owner` keeps alive, uint8 or uint16 as above.
+py::array codes_array(CodeGrid& codes, py::handle owner);
+// Codes from an integer array of shape (h, w), checked against p point bits (spec section
+// 2a): a value with bits above 2p+1 is refused naming its row and column.
+CodeGrid codes_from_array(const py::array& raw, py::ssize_t h, py::ssize_t w, int point_bits, const char* op);
 
 }  // namespace bixels::python

@@ -65,8 +65,10 @@ pixels between the input boundaries inside the tile grid and the stored segments
 
 }  // namespace
 
-RasterizeOptions raster_options(double corner_angle, int threads, long long max_crossings) {
+RasterizeOptions raster_options(double corner_angle, int threads, long long max_crossings,
+                                std::optional<int> point_bits) {
     RasterizeOptions o;
+    if (point_bits) o.point_bits = *point_bits;
     if (!(corner_angle >= 0 && corner_angle <= 3.141592653589793))
         throw Error("corner_angle must lie in [0, pi] radians");
     o.corner_angle = corner_angle;
@@ -153,11 +155,11 @@ void bind_boundaries(py::module_& m) {
         .def_property_readonly(
             "codes",
             [](py::object self) {
-                Rasterized& r = self.cast<Rasterized&>();
-                return py::array_t<std::uint8_t>({py::ssize_t(r.height), py::ssize_t(r.width)},
-                                                 {py::ssize_t(r.width), py::ssize_t(1)}, r.codes.data(), self);
+                return codes_array(self.cast<Rasterized&>().codes, self);
             },
-            "The code bytes, uint8 (height, width), in the writers' canonical form.")
+            "The codes (height, width), uint8 with 3 point bits, else uint16, in the writers' canonical form.")
+        .def_property_readonly(
+            "point_bits", [](const Rasterized& r) { return r.codes.point_bits(); }, "Point bits of the codes.")
         .def_readonly("report", &Rasterized::report, "A RasterReport.")
         .def("__repr__", [](const Rasterized& r) {
             return "<Rasterized " + std::to_string(r.width) + "x" + std::to_string(r.height) + " tiles_used=" +
@@ -166,20 +168,22 @@ void bind_boundaries(py::module_& m) {
 
     const RasterizeOptions defaults;
     const SvgLimits svg_defaults;
+    m.attr("DEFAULT_POINT_BITS") = defaults.point_bits;  // for new boundaries (spec section 2a)
     m.def(
         "rasterize",
         [](const py::object& boundaries, int width, int height, std::optional<double> scale, double corner_angle,
-           int threads, long long max_crossings, std::size_t max_points, std::size_t max_shapes) {
+           int threads, long long max_crossings, std::size_t max_points, std::size_t max_shapes,
+           std::optional<int> point_bits) {
             SvgLimits limits;
             limits.max_points = max_points;
             limits.max_shapes = max_shapes;
             return rasterize_boundaries(boundaries, width, height, scale,
-                                        raster_options(corner_angle, threads, max_crossings), limits);
+                                        raster_options(corner_angle, threads, max_crossings, point_bits), limits);
         },
         py::arg("boundaries"), py::arg("width"), py::arg("height"), py::kw_only(), py::arg("scale") = py::none(),
         py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads,
         py::arg("max_crossings") = defaults.max_crossings, py::arg("max_points") = svg_defaults.max_points,
-        py::arg("max_shapes") = svg_defaults.max_shapes, R"doc(
+        py::arg("max_shapes") = svg_defaults.max_shapes, py::arg("point_bits") = py::none(), R"doc(
 Codes for a width x height image from vector boundaries, following the spec's rules: one
 boundary point per tile, segments between 4-adjacent tiles, and every sample edge the
 boundaries separate cut and no other. An open polyline separates every edge it crosses; a
@@ -193,9 +197,11 @@ point repeats the first. corner_angle: vertices turning by more than this (radia
 kept as boundary points. threads: 0 for all cores; the result is the same for any number.
 max_crossings: the work limit, tile sides the boundaries may cross (counted before any
 work; each costs a few hundred bytes). max_points, max_shapes: the SVG reader's work
-limits (read_svg).
+limits (read_svg). point_bits: p, 3 to 7 (spec section 2a), boundary points on a 2^p grid
+per sample; None: DEFAULT_POINT_BITS.
 
-Returns a Rasterized: .codes (uint8 (height, width)) and .report (a RasterReport).
+Returns a Rasterized: .codes ((height, width), uint8 for 3 point bits, else uint16) and
+.report (a RasterReport).
 )doc");
 
     m.def("boundaries",
@@ -212,29 +218,31 @@ a sample beyond the outermost samples.
 )doc");
 
     m.def("codes_from_labels",
-          [](const py::object& labels, int factor, double corner_angle, int threads, long long max_crossings) {
-              return labels_to_codes(labels, factor, raster_options(corner_angle, threads, max_crossings));
+          [](const py::object& labels, int factor, double corner_angle, int threads, long long max_crossings,
+             std::optional<int> point_bits) {
+              return labels_to_codes(labels, factor, raster_options(corner_angle, threads, max_crossings, point_bits));
           },
           py::arg("labels"), py::arg("factor") = 1, py::arg("corner_angle") = defaults.corner_angle,
           py::arg("threads") = defaults.threads, py::arg("max_crossings") = defaults.max_crossings,
-          R"doc(
+          py::arg("point_bits") = py::none(), R"doc(
 Codes from an integer label map of shape (H * factor, W * factor): every sample edge joining
 samples of different labels is cut, and the boundary points follow the labels' boundaries
 (at factor 1, midway between the samples; at higher factors, as the finer map places them).
-Returns Rasterized for the W x H samples.
+Returns Rasterized for the W x H samples. Other arguments as in rasterize.
 )doc");
 
     m.def("codes_from_mask",
           [](const py::object& alpha, int factor, double level, double corner_angle, int threads,
-             long long max_crossings) {
-              return mask_to_codes(alpha, factor, level, raster_options(corner_angle, threads, max_crossings));
+             long long max_crossings, std::optional<int> point_bits) {
+              return mask_to_codes(alpha, factor, level,
+                                   raster_options(corner_angle, threads, max_crossings, point_bits));
           },
           py::arg("alpha"), py::arg("factor") = 1, py::arg("level") = kMaskLevel,
           py::arg("corner_angle") = defaults.corner_angle, py::arg("threads") = defaults.threads,
-          py::arg("max_crossings") = defaults.max_crossings, R"doc(
+          py::arg("max_crossings") = defaults.max_crossings, py::arg("point_bits") = py::none(), R"doc(
 Codes from a soft mask (alpha) of shape (H * factor, W * factor): its level iso-contours,
 found by marching squares with linear interpolation, rasterised as vector boundaries.
-Returns Rasterized for the W x H samples.
+Returns Rasterized for the W x H samples. Other arguments as in rasterize.
 )doc");
 
     m.def("mask_contours",

@@ -51,50 +51,56 @@ std::vector<T> copied_as(const py::array& raw, const char* op, const char* what)
     return out;
 }
 
-// Codes: an integer array of shape (H, W) with values 0-255.
-std::vector<std::uint8_t> codes_array(const py::array& raw, py::ssize_t h, py::ssize_t w, const char* op) {
-    require_kind(raw, "iu", "codes", "integers (uint8 preferred)");
-    const char kind = raw.dtype().kind();
+}  // namespace
+
+CodeGrid codes_from_array(const py::array& raw, py::ssize_t h, py::ssize_t w, int point_bits, const char* op) {
+    require_kind(raw, "iu", "codes", "integers (uint8 for 3 point bits, uint16 for more, preferred)");
     if (raw.ndim() != 2 || raw.shape(0) != h || raw.shape(1) != w)
         throw Error("codes must have shape (" + std::to_string(h) + ", " + std::to_string(w) +
                     ") to match the samples, got " + shape_text(raw));
-    if (!(kind == 'u' && raw.dtype().itemsize() == 1)) {
-        // Checked as a copy, which another thread cannot change between the check and the use.
-        const std::vector<long long> wide = copied_as<long long>(raw, op, "codes");
-        for (py::ssize_t y = 0; y < h; ++y)
-            for (py::ssize_t x = 0; x < w; ++x) {
-                const long long v = wide[std::size_t(y * w + x)];
-                if (v < 0 || v > 255)
-                    throw Error("codes must lie in 0-255, found " + std::to_string(v) + " at row " +
-                                std::to_string(y) + ", column " + std::to_string(x));
-            }
-        try {
-            return std::vector<std::uint8_t>(wide.begin(), wide.end());
-        } catch (const std::bad_alloc&) {
-            conversion_out_of_memory(raw, py::dtype::of<std::uint8_t>(), op, "codes");
+    CodeGrid::check_point_bits(point_bits, "point_bits");
+    const bool narrow = point_bits == Code::kPaperPointBits;
+    const py::dtype stored = narrow ? py::dtype::of<std::uint8_t>() : py::dtype::of<std::uint16_t>();
+    try {
+        // Copies, which another thread cannot change between the check and the use; the
+        // stored type itself needs no wider one.
+        if (narrow && raw.dtype().is(stored))
+            return CodeGrid(int(w), int(h), copied_as<std::uint8_t>(raw, op, "codes"));
+        if (!narrow && raw.dtype().is(stored)) {
+            std::vector<std::uint16_t> words = copied_as<std::uint16_t>(raw, op, "codes");
+            return CodeGrid(int(w), int(h), point_bits, std::move(words));  // checks the values' bits
         }
+        const std::vector<long long> wide = copied_as<long long>(raw, op, "codes");
+        for (std::size_t k = 0; k < wide.size(); ++k)
+            if (wide[k] < 0 || wide[k] > 0xFFFF)
+                throw Error("codes must lie in 0-" + std::to_string(Code::value_limit(point_bits) - 1) + " with " +
+                            std::to_string(point_bits) + " point bits, found " + std::to_string(wide[k]) +
+                            " at column " + std::to_string(k % std::size_t(w)) + ", row " +
+                            std::to_string(k / std::size_t(w)));
+        // The grid checks the bits above 2p+1 (and stores bytes for p = 3).
+        return CodeGrid(int(w), int(h), point_bits, std::vector<std::uint16_t>(wide.begin(), wide.end()));
+    } catch (const std::bad_alloc&) {
+        conversion_out_of_memory(raw, stored, op, "codes");
     }
-    return copied_as<std::uint8_t>(raw, op, "codes");
 }
 
-}  // namespace
-
 Image image_from_arrays(const py::object& samples_in, const py::object& codes_in,
-                 const py::object& channel_names, const std::string& model, const char* op, const char* what) {
+                 const py::object& channel_names, const std::string& model, int point_bits, const char* op,
+                 const char* what) {
     const py::array samples = as_array(samples_in, what);
     check_samples(samples, what);
     const py::ssize_t h = samples.shape(0), w = samples.shape(1);
     const py::ssize_t c = samples.ndim() == 3 ? samples.shape(2) : 1;
     if (h > INT32_MAX || w > INT32_MAX || c > INT32_MAX) throw Error(std::string(what) + " are too large");
     std::vector<float> s = copied_as<float>(samples, op, what);
-    std::vector<std::uint8_t> codes;
-    if (!codes_in.is_none()) codes = codes_array(as_array(codes_in, "codes"), h, w, op);
     std::optional<Image> made;
     try {
+        CodeGrid codes = codes_in.is_none() ? CodeGrid(int(w), int(h), point_bits)
+                                            : codes_from_array(as_array(codes_in, "codes"), h, w, point_bits, op);
         made.emplace(int(w), int(h), int(c), std::move(s), std::move(codes));
     } catch (const std::bad_alloc&) {
         throw OutOfMemory(std::string(op) + ": not enough memory for the codes of " + std::to_string(w) + " x " +
-                          std::to_string(h) + " samples (" + bytes_text(double(w) * double(h)) + ")");
+                          std::to_string(h) + " samples (" + bytes_text(2.0 * double(w) * double(h)) + ")");
     }
     Image& img = *made;
     if (!channel_names.is_none()) img.set_channel_names(channel_names.cast<std::vector<std::string>>());
@@ -145,29 +151,32 @@ py::array_t<float> evaluate_points(const Image& img, const py::object& points_in
 }  // namespace
 
 void bind_image(py::module_& m) {
-    // The code byte's constants (spec section 2), for bixels.codes.
-    m.attr("CODE_V_INTACT") = Code::kVIntact;
-    m.attr("CODE_H_INTACT") = Code::kHIntact;
-    m.attr("CODE_POINT_BITS") = Code::kPointBits;
+    // The code's constants (spec sections 2 and 2a), for bixels.codes.
+    m.attr("PAPER_POINT_BITS") = Code::kPaperPointBits;
+    m.attr("MIN_POINT_BITS") = Code::kMinPointBits;
+    m.attr("MAX_POINT_BITS") = Code::kMaxPointBits;
 
     py::class_<Image>(m, "BixelImage", R"doc(
-A bixel image: W x H samples of C float32 channels, each with one code byte that places
-sharp boundaries between samples (see the spec, section 2).
+A bixel image: W x H samples of C float32 channels, each with one code that places sharp
+boundaries between samples (see the spec, sections 2 and 2a).
 
-BixelImage(samples, codes=None, channel_names=None, model="area")
+BixelImage(samples, codes=None, channel_names=None, model="area", point_bits=3)
 
 samples: array (H, W) or (H, W, C) of real numbers, stored as float32.
-codes: integer array (H, W) of code bytes 0-255; default all 0xC0 (no boundaries).
+codes: integer array (H, W) of codes below 2^(2 point_bits + 2): with the paper's 3 point
+bits, bytes 0-255; default no boundaries (0xC0 for 3 point bits).
 channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1, ...
 model: the display model the samples are for (spec section 6), "area" or "paper"; render
 and warp show the image with it, files store it as bixel:model.
+point_bits: p, 3 to 7 (spec section 2a): boundary points sit on a 2^p grid per sample;
+files store it as bixel:pointBits.
 )doc")
         .def(py::init([](const py::object& samples, const py::object& codes, const py::object& channel_names,
-                         const std::string& model) {
-                 return image_from_arrays(samples, codes, channel_names, model);
+                         const std::string& model, int point_bits) {
+                 return image_from_arrays(samples, codes, channel_names, model, point_bits);
              }),
-             py::arg("samples"), py::arg("codes") = py::none(),
-             py::arg("channel_names") = py::none(), py::arg("model") = model_name(Image().model()))
+             py::arg("samples"), py::arg("codes") = py::none(), py::arg("channel_names") = py::none(),
+             py::arg("model") = model_name(Image().model()), py::arg("point_bits") = Image().point_bits())
         .def_property_readonly("width", &Image::width, "Number of sample columns W.")
         .def_property_readonly("height", &Image::height, "Number of sample rows H.")
         .def_property_readonly("channels", &Image::channels, "Number of channels C.")
@@ -176,7 +185,9 @@ and warp show the image with it, files store it as bixel:model.
             "The samples as a float32 (H, W, C) array viewing the image's memory.")
         .def_property_readonly(
             "codes", [](py::object self) { return codes_view(self.cast<Image&>(), self); },
-            "The code bytes as a uint8 (H, W) array viewing the image's memory.")
+            "The codes as a (H, W) array viewing the image's memory: uint8 with 3 point bits, else uint16.")
+        .def_property_readonly("point_bits", &Image::point_bits,
+                               "Point bits p of the codes (spec section 2a): points on a 2^p grid per sample.")
         .def_property(
             "channel_names", [](const Image& img) { return img.channel_names(); },
             [](Image& img, std::vector<std::string> names) {
@@ -271,7 +282,9 @@ set, point bits zero where no tile uses them. Evaluation is unchanged.
             std::string names;
             for (const auto& n : img.channel_names()) names += (names.empty() ? "" : ",") + n;
             return "<BixelImage " + std::to_string(img.width()) + "x" + std::to_string(img.height()) +
-                   " " + names + (img.has_boundaries() ? " with boundaries>" : " no boundaries>");
+                   " " + names + (img.has_boundaries() ? " with boundaries" : " no boundaries") +
+                   (img.point_bits() != Code::kPaperPointBits ? ", " + std::to_string(img.point_bits()) + " point bits>"
+                                                              : ">");
         });
 }
 

@@ -67,8 +67,8 @@ py::capsule view_base(const Image& img, py::handle owner) {
 
 // A view taken while an operation reads the image itself is read-only: writes through it
 // would race with that operation.
-template <class T>
-py::array_t<T> finish_view(py::array_t<T> view, const Image& img) {
+template <class Array>
+Array finish_view(Array view, const Image& img) {
     auto it = uses().find(&img);
     if (it != uses().end() && it->second.readers > 0)
         py::detail::array_proxy(view.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
@@ -85,7 +85,7 @@ ImageRead::ImageRead(const Image& img, const char* op) : original_(&img) {
             throw OutOfMemory(std::string(op) + ": not enough memory to copy the image (" +
                               std::to_string(img.width()) + " x " + std::to_string(img.height()) + " x " +
                               std::to_string(img.channels()) + " samples, " +
-                              bytes_text(double(img.sample_count()) * (4.0 * img.channels() + 1)) +
+                              bytes_text(double(img.sample_count()) * (4.0 * img.channels() + img.codes().bytes_per_code())) +
                               "), which is read from a copy while numpy views of its samples or codes "
                               "(img.samples, img.codes) live; delete those to work without a copy");
         }
@@ -101,23 +101,18 @@ ImageRead::~ImageRead() {
 CodesRead::CodesRead(const Image& img, const char* op) : original_(&img) {
     if (has_views(img)) {
         try {
-            copy_.assign(img.codes(), img.codes() + img.sample_count());
+            copy_.emplace(img.codes());
         } catch (const std::bad_alloc&) {
             throw OutOfMemory(std::string(op) + ": not enough memory to copy the image's codes (" +
-                              bytes_text(double(img.sample_count())) + ")");
+                              bytes_text(double(img.sample_count() * img.codes().bytes_per_code())) + ")");
         }
-        copied_ = true;
     } else {
         start_reading(img, op);
     }
 }
 
 CodesRead::~CodesRead() {
-    if (!copied_) stop_reading(original_);
-}
-
-CodeGrid CodesRead::grid() const {
-    return copied_ ? CodeGrid(copy_.data(), original_->width(), original_->height()) : original_->code_grid();
+    if (!copy_) stop_reading(original_);
 }
 
 void check_not_being_read(const Image& img, const char* op) {
@@ -135,11 +130,14 @@ py::array_t<float> samples_view(Image& img, py::handle owner) {
                        img);
 }
 
-py::array_t<std::uint8_t> codes_view(Image& img, py::handle owner) {
-    return finish_view(py::array_t<std::uint8_t>({py::ssize_t(img.height()), py::ssize_t(img.width())},
-                                                 {py::ssize_t(img.width()), py::ssize_t(1)}, img.codes(),
-                                                 view_base(img, owner)),
-                       img);
+py::array codes_array(CodeGrid& codes, py::handle owner) {
+    const py::ssize_t h = codes.height(), w = codes.width(), item = py::ssize_t(codes.bytes_per_code());
+    const py::dtype type = codes.narrow() ? py::dtype::of<std::uint8_t>() : py::dtype::of<std::uint16_t>();
+    return py::array(type, {h, w}, {w * item, item}, codes.data(), owner);
+}
+
+py::array codes_view(Image& img, py::handle owner) {
+    return finish_view(codes_array(img.codes(), view_base(img, owner)), img);
 }
 
 }  // namespace bixels::python

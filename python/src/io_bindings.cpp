@@ -66,6 +66,7 @@ py::dict info_dict(const FileInfo& info) {
     d["channel_types"] = types;
     d["has_codes"] = info.has_codes;
     d["version"] = info.version;
+    d["point_bits"] = info.point_bits;
     d["model"] = model_name(info.model);
     d["compression"] = info.compression;
     d["attributes"] = metadata_dict(info.metadata);
@@ -115,7 +116,7 @@ OpenEXR's decompression threads, 0 = all cores.
 Writes a BixelImage as a bixel file: the sample channels (FLOAT, or HALF with half=True:
 finite samples beyond HALF's 65504 are refused, not stored as inf),
 a UINT bixel.code channel with the canonicalized codes, bixel:version 1,
-bixel:pointBits 3 and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
+bixel:pointBits (the image's point_bits) and bixel:model (the image's model). compression: none, rle, zips, zip (default), piz (lossless); pxr24,
 b44, b44a, dwaa, dwab (lossy for samples; codes always exact). attributes: a dict of
 extra header attributes (str, int or float). The file is written beside the destination
 and renamed into place (atomic_write, whose rules the destination must meet), so a failed
@@ -136,8 +137,8 @@ threads, 0 = all cores.
         py::arg("path"), R"doc(
 The header of a bixel (or plain OpenEXR) file, checked as read() checks it, without
 reading the pixels: a dict with width, height, channel_names, channel_types ("half" or
-"float" per sample channel), has_codes, version (0 for a plain EXR), compression and
-attributes (the other str/int/float header attributes).
+"float" per sample channel), has_codes, version (0 for a plain EXR), point_bits
+(bixel:pointBits, 3 when absent), model, compression and attributes (the other str/int/float header attributes).
 )doc");
     m.def(
         "atomic_write",

@@ -33,7 +33,7 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
                        const std::string& method, double tol, const py::object& max_iter, const std::string& filter,
                        int supersample, const std::string& model, double step, int threads,
                        const py::object& progress, long long max_crossings, std::size_t max_points,
-                       std::size_t max_shapes) {
+                       std::size_t max_shapes, std::optional<int> point_bits) {
     std::vector<std::string> given;
     for (const auto& [name, value] : {std::pair<const char*, const py::object*>{"codes", &codes},
                                       {"boundaries", &boundaries}, {"labels", &labels}, {"mask", &mask}})
@@ -46,11 +46,15 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
     const py::array shape_of = as_array(pixels_in, "pixels");
     if (shape_of.ndim() != 2 && shape_of.ndim() != 3)
         throw Error("pixels must have shape (H, W) or (H, W, C), got " + shape_text(shape_of));
-    Image pixels = image_from_arrays(pixels_in, codes, py::none(), model_name(DisplayModel::Area), "make", "pixels");
+    // Codes given as they are have the paper's point bits unless told otherwise, as in
+    // BixelImage; boundaries are rasterised with the rasteriser's default.
+    Image pixels = image_from_arrays(pixels_in, codes, py::none(), model_name(DisplayModel::Area),
+                                     point_bits.value_or(Code::kPaperPointBits), "make", "pixels");
     const int w = pixels.width(), h = pixels.height();
     RasterizeOptions raster_opt;
     raster_opt.threads = threads;
     raster_opt.max_crossings = max_crossings;
+    if (point_bits) raster_opt.point_bits = *point_bits;
     SvgLimits svg_limits;
     svg_limits.max_points = max_points;
     svg_limits.max_shapes = max_shapes;
@@ -62,6 +66,9 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
                 throw Error("boundaries are rasterised for " + std::to_string(raster->width) + " x " +
                             std::to_string(raster->height) + " samples, the pixels are " + std::to_string(w) +
                             " x " + std::to_string(h));
+            if (point_bits && *point_bits != raster->codes.point_bits())
+                throw Error("boundaries are rasterised with " + std::to_string(raster->codes.point_bits()) +
+                            " point bits, point_bits= asks for " + std::to_string(*point_bits));
         } else {
             raster = rasterize_boundaries(boundaries, w, h, std::nullopt, raster_opt, svg_limits);
         }
@@ -70,7 +77,7 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
     } else if (!mask.is_none()) {
         raster = mask_to_codes(mask, map_factor(mask, w, h, "mask"), kMaskLevel, raster_opt);
     }
-    if (raster) std::copy(raster->codes.begin(), raster->codes.end(), pixels.codes());
+    if (raster) pixels.codes() = std::move(raster->codes);
 
     MakeOptions opt;
     opt.model = parse_model(model);
@@ -151,14 +158,14 @@ void bind_make(py::module_& m) {
           py::arg("model") = model_name(defaults.model), py::arg("step") = defaults.step,
           py::arg("threads") = defaults.threads, py::arg("progress") = py::none(),
           py::arg("max_crossings") = RasterizeOptions{}.max_crossings, py::arg("max_points") = SvgLimits{}.max_points,
-          py::arg("max_shapes") = SvgLimits{}.max_shapes, R"doc(
+          py::arg("max_shapes") = SvgLimits{}.max_shapes, py::arg("point_bits") = py::none(), R"doc(
 The bixel image whose display at scale 1 reproduces pixels: D(S) = P, with D the display
 (render at scale 1) under the model and filter that formed the pixels, for the given
 boundaries, so that render(make(P, ...)) (with the same filter) returns P to the solver's
 tolerance, where that is possible (see MakeReport.converged).
 
 pixels: (H, W) or (H, W, C) real numbers. Boundaries, at most one of (none: no boundaries):
-codes, uint8 (H, W) code bytes; boundaries, an SVG file, a list of (N, 2) polylines in
+codes, (H, W) codes (uint8 bytes for 3 point bits); boundaries, an SVG file, a list of (N, 2) polylines in
 sample coordinates (both through rasterize) or a Rasterized; labels, an integer label map of
 shape (H * f, W * f) for an integer factor f (through codes_from_labels); mask, a soft mask
 of that shape, with boundaries at its 0.5 level (through codes_from_mask).
@@ -171,7 +178,8 @@ fewest operator applications), "cg" (conjugate gradients on the normal equations
 (the paper's S <- S - step * (D(S) - P), step in (0, 2)). tol: stop once
 max |D(S) - P| <= tol * (max P - min P). max_iter: None for the method's default.
 supersample, threads: as in render. max_crossings, max_points, max_shapes: the work limits
-of rasterising boundaries (rasterize). progress: called as progress(iteration, residual)
+of rasterising boundaries (rasterize). point_bits: p of the codes, 3 to 7 (spec section
+2a); None: 3 for codes given, DEFAULT_POINT_BITS for boundaries, labels and masks. progress: called as progress(iteration, residual)
 after each iteration.
 
 Returns a BixelImage, or (BixelImage, MakeReport) with return_report=True.

@@ -39,12 +39,22 @@ py::object with_report(Image out, const ResizeReport& report, bool return_report
     return py::cast(std::move(out));
 }
 
-py::object resize_image(const py::object& img_in, const py::object& scale, const py::object& size, int threads,
-                        bool return_report, long long max_crossings) {
-    const Image& img = image_arg(img_in, "resize");
+// The options both take; point_bits None keeps the source's.
+ResampleOptions resample_options(int threads, long long max_crossings, std::optional<int> point_bits) {
     ResampleOptions opt;
     opt.threads = threads;
     opt.raster.max_crossings = max_crossings;
+    if (point_bits) {
+        CodeGrid::check_point_bits(*point_bits, "point_bits");  // 0 means "the source's" in C++ only
+        opt.point_bits = *point_bits;
+    }
+    return opt;
+}
+
+py::object resize_image(const py::object& img_in, const py::object& scale, const py::object& size, int threads,
+                        bool return_report, long long max_crossings, std::optional<int> point_bits) {
+    const Image& img = image_arg(img_in, "resize");
+    const ResampleOptions opt = resample_options(threads, max_crossings, point_bits);
     int width = 0, height = 0;
     const bool sized = size_arg(size, "resize", width, height);
     if (sized == !scale.is_none())
@@ -72,7 +82,8 @@ py::object resize_image(const py::object& img_in, const py::object& scale, const
 }
 
 py::object warp_bixels_image(const py::object& img_in, const py::object& transform, const py::object& size,
-                             int threads, bool return_report, long long max_crossings) {
+                             int threads, bool return_report, long long max_crossings,
+                             std::optional<int> point_bits) {
     const Image& img = image_arg(img_in, "warp_bixels");
     const Transform t = to_transform(transform);
     int width = t.field_width ? t.field_width : img.width(), height = t.field_width ? t.field_height : img.height();
@@ -82,9 +93,7 @@ py::object warp_bixels_image(const py::object& img_in, const py::object& transfo
                     std::to_string(t.field_height) + " samples, so size must be (" + std::to_string(t.field_width) +
                     ", " + std::to_string(t.field_height) + "), got (" + std::to_string(width) + ", " +
                     std::to_string(height) + ")");
-    ResampleOptions opt;
-    opt.threads = threads;
-    opt.raster.max_crossings = max_crossings;
+    const ResampleOptions opt = resample_options(threads, max_crossings, point_bits);
     ResizeReport report;
     Image out;
     const ImageRead read(img, "warp_bixels");
@@ -131,7 +140,7 @@ void bind_resize(py::module_& m) {
     const long long max_crossings = RasterizeOptions{}.max_crossings;
     m.def("resize", &resize_image, py::arg("img"), py::arg("scale") = py::none(), py::kw_only(),
           py::arg("size") = py::none(), py::arg("threads") = 0, py::arg("return_report") = false,
-          py::arg("max_crossings") = max_crossings, R"doc(
+          py::arg("max_crossings") = max_crossings, py::arg("point_bits") = py::none(), R"doc(
 A BixelImage on a new sample grid (paper section 4.2): scale (a number, or (sx, sy)) gives
 round(W * sx) x round(H * sy) samples, halves up; size=(width, height) gives that grid.
 New sample X sits at source (X + 0.5) / s - 0.5 on each axis, as OpenImageIO's resize.
@@ -139,11 +148,12 @@ Enlarging evaluates the source there, region by region; reducing averages each n
 sample's footprint on its own side of the boundaries only. The boundaries are mapped to the
 new grid and rasterised again; islands too small for it are dropped. return_report=True
 returns (BixelImage, ResizeReport). threads: 0 = all cores. max_crossings: the rasteriser's
-work limit (rasterize).
+work limit (rasterize). point_bits: the new codes' (3 to 7); None keeps the source's.
 )doc");
 
     m.def("warp_bixels", &warp_bixels_image, py::arg("img"), py::arg("transform"), py::arg("size") = py::none(),
-          py::arg("threads") = 0, py::arg("return_report") = false, py::arg("max_crossings") = max_crossings, R"doc(
+          py::arg("threads") = 0, py::arg("return_report") = false, py::arg("max_crossings") = max_crossings,
+          py::arg("point_bits") = py::none(), R"doc(
 The bixel image resampled through a transform into a new BixelImage of size=(width,
 height) samples (default: a displacement field's size, else the source's). transform: a
 (2, 3) affine matrix source -> destination, a callable f(x, y) -> (xs, ys) taking
@@ -153,7 +163,7 @@ the source's model. Samples: the source evaluated at the inverse-mapped position
 map enlarges, its region-aware footprint average where it shrinks. Boundaries: mapped forward (recovered by Newton's method when only the inverse is
 given), subdivided to at most 0.25 destination samples per segment under non-affine maps,
 and rasterised again. return_report=True returns (BixelImage, ResizeReport). max_crossings:
-the rasteriser's work limit (rasterize).
+the rasteriser's work limit (rasterize). point_bits: as in resize.
 )doc");
 }
 

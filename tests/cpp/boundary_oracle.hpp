@@ -1,6 +1,7 @@
 // Independent geometry for the C++ boundary tests: which sample edges a set of polylines
 // separates (plain segment intersection and point-in-polygon, not the library's lattice
-// walk), and what code bytes say, read straight from their bits (spec sections 2-3).
+// walk), and what codes say, decoded here from the spec's formula for any number of point
+// bits p (spec sections 2, 2a and 3), not by bixels::Code.
 #pragma once
 
 #include <algorithm>
@@ -9,9 +10,11 @@
 #include <cstdint>
 #include <limits>
 #include <numeric>
+#include <ostream>
 #include <utility>
 #include <vector>
 
+#include "bixels/code_grid.hpp"  // read value by value (CodeGrid::value), never decoded
 #include "bixels/polyline.hpp"
 
 namespace oracle {
@@ -34,14 +37,55 @@ struct Cuts {
     bool operator==(const Cuts& o) const { return w == o.w && h == o.h && v == o.v && hz == o.hz; }
 };
 
-// The cuts code bytes record: V (0x80) clear cuts the edge below, H (0x40) the edge right.
-inline Cuts cuts_of(const std::vector<std::uint8_t>& codes, int w, int h) {
+// Codes as a file holds them (spec sections 2 and 2a): one value per sample, row-major,
+// with p point bits. Read from a CodeGrid value by value (its storage, not its decoding).
+struct Codes {
+    int w = 0, h = 0, p = 3;
+    std::vector<std::uint32_t> values;
+
+    Codes() = default;
+    Codes(int width, int height, int point_bits, std::vector<std::uint32_t> v)
+        : w(width), h(height), p(point_bits), values(std::move(v)) {}
+    // The paper's code bytes (p = 3).
+    Codes(const std::vector<std::uint8_t>& bytes, int width, int height)
+        : w(width), h(height), p(3), values(bytes.begin(), bytes.end()) {}
+    Codes(const bixels::CodeGrid& g)  // NOLINT: implicit, so that tests pass grids as they are
+        : w(g.width()), h(g.height()), p(g.point_bits()), values(g.size()) {
+        for (std::size_t k = 0; k < values.size(); ++k) values[k] = g.value(k);
+    }
+
+    std::uint32_t at(int x, int y) const { return values[std::size_t(y) * w + x]; }
+    std::uint32_t& at(int x, int y) { return values[std::size_t(y) * w + x]; }
+    bool operator==(const Codes& o) const { return w == o.w && h == o.h && p == o.p && values == o.values; }
+    bool operator!=(const Codes& o) const { return !(*this == o); }
+};
+
+inline void PrintTo(const Codes& c, std::ostream* os) {
+    *os << c.w << " x " << c.h << " codes, p = " << c.p << ":";
+    for (std::size_t k = 0; k < c.values.size(); ++k) *os << (k % std::size_t(c.w ? c.w : 1) ? " " : "\n  ") << c.values[k];
+}
+
+// The fields of a code with p point bits, by the spec's formula
+//   code = V * 2^(2p+1) + H * 2^(2p) + i * 2^p + j,   0 <= i, j < 2^p.
+inline std::uint32_t pow2(int e) { return std::uint32_t(1) << e; }
+inline bool field_v(std::uint32_t code, int p) { return code / pow2(2 * p + 1) % 2 == 1; }
+inline bool field_h(std::uint32_t code, int p) { return code / pow2(2 * p) % 2 == 1; }
+inline int field_i(std::uint32_t code, int p) { return int(code / pow2(p) % pow2(p)); }
+inline int field_j(std::uint32_t code, int p) { return int(code % pow2(p)); }
+inline std::uint32_t compose(bool v, bool h, int i, int j, int p) {
+    return std::uint32_t(v) * pow2(2 * p + 1) + std::uint32_t(h) * pow2(2 * p) + std::uint32_t(i) * pow2(p) +
+           std::uint32_t(j);
+}
+
+// The cuts the codes record: V clear cuts the edge below, H clear the edge right.
+inline Cuts cuts_of(const Codes& codes) {
+    const int w = codes.w, h = codes.h;
     Cuts c(w, h);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            const std::uint8_t b = codes[std::size_t(y) * w + x];
-            if (y + 1 < h && !(b & 0x80)) c.v[std::size_t(y) * w + x] = 1;
-            if (x + 1 < w && !(b & 0x40)) c.hz[std::size_t(y) * w + x] = 1;
+            const std::uint32_t b = codes.at(x, y);
+            if (y + 1 < h && !field_v(b, codes.p)) c.v[std::size_t(y) * w + x] = 1;
+            if (x + 1 < w && !field_h(b, codes.p)) c.hz[std::size_t(y) * w + x] = 1;
         }
     return c;
 }
@@ -52,27 +96,30 @@ inline int tile_cut_count(const Cuts& c, int tx, int ty) {
     return c.h_cut(tx, ty) + c.v_cut(tx + 1, ty) + c.h_cut(tx, ty + 1) + c.v_cut(tx, ty);
 }
 
-// Tile (tx, ty)'s boundary point in sample coordinates from the point bits of its A corner.
-inline Point boundary_point(const std::vector<std::uint8_t>& codes, int w, int tx, int ty) {
-    const std::uint8_t b = codes[std::size_t(ty) * w + tx];
-    return {tx + (((b >> 3) & 7) + 0.5) / 8.0, ty + ((b & 7) + 0.5) / 8.0};
+// Tile (tx, ty)'s boundary point in sample coordinates from the point bits of its A corner:
+// (i + 0.5) / 2^p, (j + 0.5) / 2^p.
+inline Point boundary_point(const Codes& codes, int tx, int ty) {
+    const std::uint32_t b = codes.at(tx, ty);
+    const double steps = double(pow2(codes.p));
+    return {tx + (field_i(b, codes.p) + 0.5) / steps, ty + (field_j(b, codes.p) + 0.5) / steps};
 }
 
 // The writers' form of every code (spec section 2): V of the last row and H of the last
 // column set; point bits zero on the last row and column and on tiles with no cut side.
-inline std::vector<std::uint8_t> canonical(const std::vector<std::uint8_t>& codes, int w, int h) {
-    std::vector<std::uint8_t> out = codes;
+inline Codes canonical(const Codes& codes) {
+    const int w = codes.w, h = codes.h, p = codes.p;
+    Codes out = codes;
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
-            std::uint8_t& b = out[std::size_t(y) * w + x];
-            if (y == h - 1) b |= 0x80;
-            if (x == w - 1) b |= 0x40;
+            std::uint32_t& b = out.at(x, y);
+            b = compose(field_v(b, p) || y == h - 1, field_h(b, p) || x == w - 1, field_i(b, p), field_j(b, p), p);
         }
-    const Cuts c = cuts_of(out, w, h);
+    const Cuts c = cuts_of(out);
     for (int y = 0; y < h; ++y)
         for (int x = 0; x < w; ++x) {
             const bool tile = x < w - 1 && y < h - 1;
-            if (!tile || tile_cut_count(c, x, y) == 0) out[std::size_t(y) * w + x] &= 0xC0;
+            std::uint32_t& b = out.at(x, y);
+            if (!tile || tile_cut_count(c, x, y) == 0) b = compose(field_v(b, p), field_h(b, p), 0, 0, p);
         }
     return out;
 }
@@ -141,8 +188,58 @@ inline double distance_to(Point p, const Segments& segs) {
     return d;
 }
 
+// distance_to, the same numbers faster: the segments are listed in every unit cell their
+// bounding box, grown by one, meets; a point's own cell then holds every segment within 1 of
+// it, and farther points are measured against all segments.
+class SegmentIndex {
+public:
+    explicit SegmentIndex(const Segments& segs) : segs_(segs) {
+        if (segs.empty()) return;
+        double x0 = segs[0].first.x, y0 = segs[0].first.y, x1 = x0, y1 = y0;
+        for (const auto& s : segs)
+            for (const Point& q : {s.first, s.second}) {
+                x0 = std::min(x0, q.x), y0 = std::min(y0, q.y), x1 = std::max(x1, q.x), y1 = std::max(y1, q.y);
+            }
+        ox_ = std::floor(x0) - 1, oy_ = std::floor(y0) - 1;
+        nx_ = int(std::floor(x1) - ox_) + 2, ny_ = int(std::floor(y1) - oy_) + 2;
+        if (double(nx_) * ny_ > 1e6) return;  // too spread out to be worth it: brute force
+        cells_.assign(std::size_t(nx_) * ny_, {});
+        for (std::size_t k = 0; k < segs.size(); ++k) {
+            const auto& s = segs[k];
+            const int cx0 = cell(std::min(s.first.x, s.second.x) - 1 - ox_, nx_);
+            const int cx1 = cell(std::max(s.first.x, s.second.x) + 1 - ox_, nx_);
+            const int cy0 = cell(std::min(s.first.y, s.second.y) - 1 - oy_, ny_);
+            const int cy1 = cell(std::max(s.first.y, s.second.y) + 1 - oy_, ny_);
+            for (int cy = cy0; cy <= cy1; ++cy)
+                for (int cx = cx0; cx <= cx1; ++cx) cells_[std::size_t(cy) * nx_ + cx].push_back(k);
+        }
+    }
+
+    double distance(Point p) const {
+        if (!cells_.empty()) {
+            const double fx = p.x - ox_, fy = p.y - oy_;
+            if (fx >= 0 && fy >= 0 && fx < nx_ && fy < ny_) {
+                double d = std::numeric_limits<double>::infinity();
+                for (std::size_t k : cells_[std::size_t(int(fy)) * nx_ + std::size_t(int(fx))])
+                    d = std::min(d, distance_to_segment(p, segs_[k].first, segs_[k].second));
+                if (d <= 1) return d;
+            }
+        }
+        return distance_to(p, segs_);
+    }
+
+private:
+    static int cell(double f, int n) { return std::clamp(int(std::floor(f)), 0, n - 1); }
+
+    const Segments& segs_;
+    double ox_ = 0, oy_ = 0;
+    int nx_ = 0, ny_ = 0;
+    std::vector<std::vector<std::size_t>> cells_;
+};
+
 // Largest distance from points of `from` (at most `step` apart) to the segments `to`.
 inline double directed_distance(const Segments& from, const Segments& to, double step) {
+    const SegmentIndex index(to);
     double worst = 0;
     for (const auto& s : from) {
         const double len = std::hypot(s.second.x - s.first.x, s.second.y - s.first.y);
@@ -150,7 +247,7 @@ inline double directed_distance(const Segments& from, const Segments& to, double
         for (int k = 0; k <= n; ++k) {
             const double t = double(k) / n;
             const Point p{s.first.x + t * (s.second.x - s.first.x), s.first.y + t * (s.second.y - s.first.y)};
-            worst = std::max(worst, distance_to(p, to));
+            worst = std::max(worst, index.distance(p));
         }
     }
     return worst;
@@ -163,18 +260,19 @@ inline double hausdorff(const Segments& a, const Segments& b, double step) {
 // The stored boundary as segments (spec section 3): each cut side joins the points of the
 // tiles on either side; a cut side on the edge of the tile grid leaves its point
 // perpendicular to the side, here drawn to the tile grid's edge.
-inline Segments stored_segments(const std::vector<std::uint8_t>& codes, int w, int h) {
-    const Cuts c = cuts_of(codes, w, h);
+inline Segments stored_segments(const Codes& codes) {
+    const int w = codes.w, h = codes.h;
+    const Cuts c = cuts_of(codes);
     const int tx_n = w - 1, ty_n = h - 1;
     Segments out;
     for (int ty = 0; ty < ty_n; ++ty)
         for (int tx = 0; tx < tx_n; ++tx) {
             if (!tile_cut_count(c, tx, ty)) continue;
-            const Point p = boundary_point(codes, w, tx, ty);
+            const Point p = boundary_point(codes, tx, ty);
             if (c.v_cut(tx + 1, ty))  // BC
-                out.push_back({p, tx + 1 < tx_n ? boundary_point(codes, w, tx + 1, ty) : Point{double(w - 1), p.y}});
+                out.push_back({p, tx + 1 < tx_n ? boundary_point(codes, tx + 1, ty) : Point{double(w - 1), p.y}});
             if (c.h_cut(tx, ty + 1))  // CD
-                out.push_back({p, ty + 1 < ty_n ? boundary_point(codes, w, tx, ty + 1) : Point{p.x, double(h - 1)}});
+                out.push_back({p, ty + 1 < ty_n ? boundary_point(codes, tx, ty + 1) : Point{p.x, double(h - 1)}});
             if (c.h_cut(tx, ty) && ty == 0) out.push_back({p, {p.x, 0.0}});
             if (c.v_cut(tx, ty) && tx == 0) out.push_back({p, {0.0, p.y}});
         }
@@ -239,3 +337,8 @@ inline std::size_t component_count(const std::vector<int>& id) {
 }
 
 }  // namespace oracle
+
+namespace bixels {
+// gtest prints code grids as the oracle does, value by value.
+inline void PrintTo(const CodeGrid& g, std::ostream* os) { oracle::PrintTo(oracle::Codes(g), os); }
+}  // namespace bixels

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 #include <vector>
@@ -21,6 +22,7 @@
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfFrameBuffer.h>
 #include <OpenEXR/ImfHeader.h>
+#include <OpenEXR/ImfInputFile.h>
 #include <OpenEXR/ImfIntAttribute.h>
 #include <OpenEXR/ImfOutputFile.h>
 #include <OpenEXR/ImfStringAttribute.h>
@@ -60,9 +62,8 @@ protected:
     fs::path dir_;
 };
 
-std::vector<std::uint8_t> codes_of(const Image& img) {
-    return std::vector<std::uint8_t>(img.codes(), img.codes() + img.sample_count());
-}
+// The codes as stored, value by value, with their point bits.
+oracle::Codes codes_of(const Image& img) { return oracle::Codes(img.codes()); }
 
 std::vector<std::uint32_t> bits_of(const Image& img) {
     std::vector<std::uint32_t> out(img.sample_count() * std::size_t(img.channels()));
@@ -139,6 +140,49 @@ void write_exr(const std::string& path, int w, int h, const std::vector<Channel>
 const std::vector<Channel> kRgb = {{"R"}, {"G"}, {"B"}};
 const std::vector<Channel> kRgbCodes = {{"R"}, {"G"}, {"B"}, {kCodeChannel, Imf::UINT}};
 
+// A file of one FLOAT channel Y and the UINT codes `values` (row-major), written by OpenEXR
+// itself with bixel:version 1 and, when given, bixel:pointBits point_bits.
+void write_codes_exr(const std::string& path, int w, int h, std::optional<int> point_bits,
+                     std::vector<std::uint32_t> values) {
+    Imf::Header header(w, h);
+    header.channels().insert("Y", Imf::Channel(Imf::FLOAT));
+    header.channels().insert(kCodeChannel, Imf::Channel(Imf::UINT));
+    header.insert(kVersionAttribute, Imf::IntAttribute(1));
+    if (point_bits) header.insert(kPointBitsAttribute, Imf::IntAttribute(*point_bits));
+    header.compression() = Imf::NO_COMPRESSION;
+    std::vector<float> y(std::size_t(w) * h, 0.5f);
+    Imf::OutputFile file(path.c_str(), header);
+    Imf::FrameBuffer fb;
+    fb.insert("Y", Imf::Slice(Imf::FLOAT, reinterpret_cast<char*>(y.data()), sizeof(float), sizeof(float) * w));
+    fb.insert(kCodeChannel, Imf::Slice(Imf::UINT, reinterpret_cast<char*>(values.data()), sizeof(std::uint32_t),
+                                       sizeof(std::uint32_t) * w));
+    file.setFrameBuffer(fb);
+    file.writePixels(h);
+}
+
+// What a file holds, read by OpenEXR itself: its bixel.code channel and bixel:pointBits
+// (0 when absent).
+struct RawCodes {
+    int point_bits = 0;
+    oracle::Codes codes;
+};
+RawCodes raw_codes(const std::string& path) {
+    Imf::InputFile file(path.c_str());
+    const Imath::Box2i dw = file.header().dataWindow();
+    const int w = dw.max.x - dw.min.x + 1, h = dw.max.y - dw.min.y + 1;
+    RawCodes out;
+    if (const auto* a = file.header().findTypedAttribute<Imf::IntAttribute>(kPointBitsAttribute))
+        out.point_bits = a->value();
+    std::vector<std::uint32_t> values(std::size_t(w) * h, 0xDEADBEEF);
+    Imf::FrameBuffer fb;
+    fb.insert(kCodeChannel, Imf::Slice(Imf::UINT, reinterpret_cast<char*>(values.data()), sizeof(std::uint32_t),
+                                       sizeof(std::uint32_t) * w));
+    file.setFrameBuffer(fb);
+    file.readPixels(dw.min.y, dw.max.y);
+    out.codes = oracle::Codes(w, h, out.point_bits ? out.point_bits : 3, std::move(values));
+    return out;
+}
+
 // Ignores SIGXFSZ and limits the size of files this process writes, until destroyed.
 class FileSizeLimit {
 public:
@@ -186,7 +230,7 @@ TEST_F(ExrIo, FloatRoundTripIsBitExactAndKeepsTheHeader) {
         EXPECT_EQ(back.height(), 9);
         EXPECT_EQ(back.channels(), 3);
         EXPECT_EQ(bits_of(back), bits_of(img));
-        EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img), 13, 9));
+        EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img)));
         EXPECT_EQ(back.channel_names(), (std::vector<std::string>{"R", "G", "B"}));
         EXPECT_EQ(back.model(), model);
 
@@ -196,6 +240,7 @@ TEST_F(ExrIo, FloatRoundTripIsBitExactAndKeepsTheHeader) {
         EXPECT_EQ(info.channel_types, std::vector<SampleType>(3, SampleType::Float));
         EXPECT_TRUE(info.has_codes);
         EXPECT_EQ(info.version, kFileVersion);
+        EXPECT_EQ(info.point_bits, 3);
         EXPECT_EQ(info.model, model);
         EXPECT_EQ(info.compression, "zip");
         EXPECT_TRUE(info.metadata.empty());
@@ -225,7 +270,7 @@ TEST_F(ExrIo, HalfRoundTripRoundsEachSampleToTheNearestHalf) {
     EXPECT_EQ(back.samples()[3], 65472.0f);  // a tie to even, down, below the largest half
     EXPECT_EQ(back.samples()[8], 1.0f);          // a tie to even, down
     EXPECT_EQ(back.samples()[9], 1.0f + 2.0f / 1024);  // and up
-    EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img), 11, 7));
+    EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img)));
 }
 
 TEST_F(ExrIo, HalfWriteRefusesSamplesBeyondItsRange) {
@@ -266,7 +311,7 @@ TEST_F(ExrIo, EveryCompressionKeepsTheCodesAndLosslessOnesTheSamples) {
         FileInfo info;
         const Image back = read(p, &info);
         EXPECT_EQ(info.compression, name);
-        EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img), 17, 11));
+        EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img)));
         if (std::find(lossless.begin(), lossless.end(), name) != lossless.end()) EXPECT_EQ(bits_of(back), bits_of(img));
         if (name == "pxr24")  // FLOAT rounded to 24 bits: 15 bits of mantissa
             for (std::size_t i = 0; i < img.sample_count() * 2; ++i)
@@ -371,9 +416,11 @@ TEST_F(ExrIo, PlainExrWithoutCodesReadsWithoutBoundariesAsVersionOne) {
     const Image img = read(p, &info);
     EXPECT_FALSE(info.has_codes);
     EXPECT_EQ(info.version, 0);
+    EXPECT_EQ(info.point_bits, 3);  // no bixel:pointBits: the paper's byte
+    EXPECT_EQ(img.point_bits(), 3);
     EXPECT_EQ(img.model(), DisplayModel::Paper);  // no bixel:model: a version 1 file
     EXPECT_EQ(img.channel_names(), (std::vector<std::string>{"R", "G", "B", "A", "Z"}));
-    EXPECT_EQ(codes_of(img), std::vector<std::uint8_t>(24, Code::kNoBoundary));
+    EXPECT_EQ(codes_of(img), oracle::Codes(std::vector<std::uint8_t>(24, Code::no_boundary(Code::kPaperPointBits)), 6, 4));
     EXPECT_FALSE(img.has_boundaries());
     for (std::size_t s = 0; s < 24; ++s) EXPECT_EQ(img.samples()[s * 5], float(s) / 8);
 }
@@ -405,10 +452,19 @@ TEST_F(ExrIo, MalformedBixelFilesAreRefusedNamingTheFileAndTheProblem) {
              write_exr(p, 4, 4, kRgbCodes, [](Imf::Header& h) { h.insert(kVersionAttribute, Imf::IntAttribute(2)); });
          },
          {"bixel:version 2"}},
-        {"other point bits", [](const std::string& p) {
-             write_exr(p, 4, 4, kRgbCodes, [](Imf::Header& h) { h.insert(kPointBitsAttribute, Imf::IntAttribute(5)); });
+        {"point bits over 7", [](const std::string& p) {
+             write_exr(p, 4, 4, kRgbCodes, [](Imf::Header& h) { h.insert(kPointBitsAttribute, Imf::IntAttribute(8)); });
          },
-         {"bixel:pointBits", "5"}},
+         {"bixel:pointBits", "8"}},
+        {"point bits under 3", [](const std::string& p) {
+             write_exr(p, 4, 4, kRgbCodes, [](Imf::Header& h) { h.insert(kPointBitsAttribute, Imf::IntAttribute(2)); });
+         },
+         {"bixel:pointBits", "2"}},
+        {"point bits not an int", [](const std::string& p) {
+             write_exr(p, 4, 4, kRgbCodes,
+                       [](Imf::Header& h) { h.insert(kPointBitsAttribute, Imf::StringAttribute("5")); });
+         },
+         {"bixel:pointBits", "not an int"}},
         {"unknown model", [](const std::string& p) {
              write_exr(p, 4, 4, kRgbCodes,
                        [](Imf::Header& h) { h.insert(kModelAttribute, Imf::StringAttribute("bogus")); });
@@ -438,7 +494,7 @@ TEST_F(ExrIo, MalformedBixelFilesAreRefusedNamingTheFileAndTheProblem) {
     const Image img = read(good, &info);
     EXPECT_TRUE(info.has_codes);
     EXPECT_EQ(img.model(), DisplayModel::Area);
-    EXPECT_EQ(codes_of(img), std::vector<std::uint8_t>(16, Code::kNoBoundary));
+    EXPECT_EQ(codes_of(img), oracle::Codes(std::vector<std::uint8_t>(16, Code::no_boundary(Code::kPaperPointBits)), 4, 4));
 }
 
 TEST_F(ExrIo, WriteReplacesAnOldFileAndLeavesNoTemporary) {
@@ -528,7 +584,7 @@ TEST_F(ExrIo, FilesOfSeveralStripsRoundTrip) {
     Image img(w, h, 1);
     for (std::size_t k = 0; k < img.sample_count(); ++k) {
         img.samples()[k] = float(k);  // exact below 2^24
-        img.codes()[k] = std::uint8_t(k * 37 % 256);
+        img.set_code(int(k % w), int(k / w), Code(std::uint16_t(k * 37 % 256), Code::kPaperPointBits));
     }
     const std::string p = path("tall.bxl");
     WriteOptions opt;
@@ -537,7 +593,7 @@ TEST_F(ExrIo, FilesOfSeveralStripsRoundTrip) {
     const Image back = read(p);
     ASSERT_EQ(back.height(), h);
     EXPECT_EQ(bits_of(back), bits_of(img));
-    EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img), w, h));
+    EXPECT_EQ(codes_of(back), oracle::canonical(codes_of(img)));
 }
 
 TEST_F(ExrIo, TiledPlainExrReads) {
@@ -562,4 +618,114 @@ TEST_F(ExrIo, TiledPlainExrReads) {
     EXPECT_EQ(info.channel_types, std::vector<SampleType>{SampleType::Half});
     for (std::size_t k = 0; k < data.size(); ++k) EXPECT_EQ(img.samples()[k], float(k) / 4);
     EXPECT_FALSE(img.has_boundaries());
+}
+
+// Spec sections 2a and 8: every p in 3..7 is written with bixel:pointBits p and read back
+// with it, the codes bit for bit (in the writers' form), whatever the compression.
+TEST_F(ExrIo, EveryPointBitCountRoundTripsBitForBit) {
+    for (int p = Code::kMinPointBits; p <= Code::kMaxPointBits; ++p) {
+        SCOPED_TRACE("p = " + std::to_string(p));
+        const Image img = random_bixels(13, 9, 2, 60 + unsigned(p), p);
+        ASSERT_EQ(img.point_bits(), p);
+        const oracle::Codes expected = oracle::canonical(codes_of(img));
+        for (const std::string& compression : p == Code::kMaxPointBits ? compression_names()
+                                                                          : std::vector<std::string>{"zip", "none"}) {
+            SCOPED_TRACE(compression);
+            const std::string f = path("p" + std::to_string(p) + "_" + compression + ".bxl");
+            WriteOptions opt;
+            opt.compression = compression;
+            write(f, img, opt);
+            // The file itself, read by OpenEXR: the attribute and the stored values.
+            const RawCodes raw = raw_codes(f);
+            EXPECT_EQ(raw.point_bits, p);
+            EXPECT_EQ(raw.codes, expected);
+            // And by the bixel reader.
+            FileInfo info;
+            const Image back = read(f, &info);
+            EXPECT_EQ(info.point_bits, p);
+            EXPECT_TRUE(info.has_codes);
+            EXPECT_EQ(back.point_bits(), p);
+            EXPECT_EQ(codes_of(back), expected);
+            EXPECT_EQ(read_info(f).point_bits, p);
+            if (compression == "zip" || compression == "none") EXPECT_EQ(bits_of(back), bits_of(img));
+            // Written again, the same file (lossless compressions).
+            if (compression == "zip" || compression == "none") {
+                const std::string again = path("again.bxl");
+                write(again, back, opt);
+                EXPECT_EQ(bytes_of(again), bytes_of(f));
+                fs::remove(again);
+            }
+            fs::remove(f);
+        }
+    }
+}
+
+// A file OpenEXR wrote with bixel:pointBits p reads with p, its codes kept as stored; a
+// value at or over 2^(2p+2) is no code of p point bits and is refused, naming where it is.
+TEST_F(ExrIo, CodesAboveTheLimitOfTheirPointBitsAreRefusedNamingColumnAndRow) {
+    const int w = 5, h = 4;
+    for (int p = Code::kMinPointBits; p <= Code::kMaxPointBits; ++p) {
+        SCOPED_TRACE("p = " + std::to_string(p));
+        const std::uint32_t limit = std::uint32_t(1) << (2 * p + 2);
+        std::vector<std::uint32_t> values(std::size_t(w) * h, 3u << (2 * p));
+        values[std::size_t(1) * w + 2] = limit - 1;  // the largest code: reads
+        values[std::size_t(3) * w + 4] = std::uint32_t(1) << (2 * p);  // V cut on the last row: kept as stored
+        const std::string good = path("good.exr");
+        write_codes_exr(good, w, h, p, values);
+        FileInfo info;
+        const Image img = read(good, &info);
+        EXPECT_EQ(info.point_bits, p);
+        EXPECT_EQ(read_info(good).point_bits, p);
+        EXPECT_EQ(img.point_bits(), p);
+        EXPECT_EQ(codes_of(img), oracle::Codes(w, h, p, values));
+
+        for (const std::uint32_t bad : {limit, limit + 1, 2 * limit - 1, std::uint32_t(0xFFFFFFFF)}) {
+            values[std::size_t(1) * w + 2] = bad;
+            const std::string f = path("bad.exr");
+            write_codes_exr(f, w, h, p, values);
+            const std::string m = file_error_of([&] { read(f); });
+            EXPECT_TRUE(has(m, f)) << m;
+            EXPECT_TRUE(has(m, "column 2, row 1")) << m;
+            EXPECT_TRUE(has(m, std::to_string(bad))) << m;
+            EXPECT_TRUE(has(m, kPointBitsAttribute)) << m;
+            EXPECT_TRUE(has(m, std::to_string(limit - 1))) << m;
+            fs::remove(f);
+        }
+    }
+    // Without the attribute a file has the paper's bytes: 256 is refused, 255 reads.
+    std::vector<std::uint32_t> values(std::size_t(w) * h, 0xC0);
+    values[7] = 255;
+    write_codes_exr(path("v1.exr"), w, h, std::nullopt, values);
+    EXPECT_EQ(read(path("v1.exr")).point_bits(), 3);
+    values[7] = 256;
+    write_codes_exr(path("v1.exr"), w, h, std::nullopt, values);
+    const std::string m = file_error_of([&] { read(path("v1.exr")); });
+    EXPECT_TRUE(has(m, "column 2, row 1") && has(m, "256")) << m;
+}
+
+// The refusal names the row in the file, past the first strip of 2^20 / width rows too.
+TEST_F(ExrIo, CodesAboveTheLimitAreFoundInAnyStrip) {
+    const int w = 1 << 16, h = 18, p = 7;  // strips of 16 rows
+    std::vector<std::uint32_t> values(std::size_t(w) * h, 0xC000);
+    values[std::size_t(17) * w + 40000] = 1u << 16;
+    const std::string f = path("tall.exr");
+    write_codes_exr(f, w, h, p, values);
+    const std::string m = file_error_of([&] { read(f); });
+    EXPECT_TRUE(has(m, "column 40000, row 17")) << m;
+}
+
+// A file's bixel:pointBits outside 3..7 is refused by read and read_info alike, naming
+// the attribute and its value.
+TEST_F(ExrIo, PointBitsOutsideTheRangeAreRefusedNamingTheAttribute) {
+    for (int p : {-1, 0, 1, 2, 8, 9, 16}) {
+        SCOPED_TRACE("p = " + std::to_string(p));
+        const std::string f = path("bits.exr");
+        write_codes_exr(f, 4, 3, p, std::vector<std::uint32_t>(12, 0));
+        for (const std::string& m : {file_error_of([&] { read(f); }), file_error_of([&] { read_info(f); })}) {
+            EXPECT_TRUE(has(m, f)) << m;
+            EXPECT_TRUE(has(m, kPointBitsAttribute)) << m;
+            EXPECT_TRUE(has(m, " " + std::to_string(p))) << m;
+        }
+        fs::remove(f);
+    }
 }

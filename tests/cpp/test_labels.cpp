@@ -31,7 +31,7 @@ oracle::Cuts cuts_between(const std::vector<T>& map, int w, int h, Differ differ
 }
 
 void expect_cuts(const Rasterized& r, const oracle::Cuts& expected, const std::string& what) {
-    const oracle::Cuts got = oracle::cuts_of(r.codes, r.width, r.height);
+    const oracle::Cuts got = oracle::cuts_of(r.codes);
     for (int y = 0; y < r.height; ++y)
         for (int x = 0; x < r.width; ++x) {
             EXPECT_EQ(got.v_cut(x, y), expected.v_cut(x, y)) << what << ": V edge below sample (" << x << ", " << y << ")";
@@ -68,8 +68,8 @@ TEST(Labels, CodesCutExactlyBetweenDifferentLabels) {
         const oracle::Cuts expected = cuts_between(map, w, h, [](auto a, auto b) { return a != b; });
         expect_cuts(r, expected, std::to_string(labels) + " labels");
         // So the regions of the codes are the label map's 4-connected regions.
-        EXPECT_EQ(oracle::components(oracle::cuts_of(r.codes, w, h)), oracle::components(expected));
-        EXPECT_EQ(r.codes, oracle::canonical(r.codes, w, h));
+        EXPECT_EQ(oracle::components(oracle::cuts_of(r.codes)), oracle::components(expected));
+        EXPECT_EQ(oracle::Codes(r.codes), oracle::canonical(r.codes));
     }
 }
 
@@ -88,10 +88,10 @@ TEST(Labels, StraightBoundaryRunsMidwayBetweenTheLabels) {
     EXPECT_EQ(bottom, h - 0.5);
 
     const Rasterized r = codes_from_labels(map.data(), w, h, 1);
-    const oracle::Cuts c = oracle::cuts_of(r.codes, w, h);
+    const oracle::Cuts c = oracle::cuts_of(r.codes);
     for (int ty = 0; ty + 1 < h; ++ty) {
         EXPECT_EQ(oracle::tile_cut_count(c, 4, ty), 2);
-        EXPECT_LE(std::abs(oracle::boundary_point(r.codes, w, 4, ty).x - 4.5), 1.0 / 16);
+        EXPECT_LE(std::abs(oracle::boundary_point(r.codes, 4, ty).x - 4.5), 1.0 / 16);
     }
     EXPECT_EQ(r.report.tiles_used, h - 1);
 }
@@ -115,7 +115,7 @@ TEST(Labels, FinerMapOfBlocksCutsLikeTheSampleMap) {
         expect_cuts(r, expected, "factor " + std::to_string(factor));
         EXPECT_EQ(r.report.junctions, 2) << "factor " << factor;  // where labels 0, 1 and 2 meet
         // Away from the corners the left side is the straight line x = 2.5.
-        EXPECT_LE(std::abs(oracle::boundary_point(r.codes, w, 2, 3).x - 2.5), 1.0 / 16) << "factor " << factor;
+        EXPECT_LE(std::abs(oracle::boundary_point(r.codes, 2, 3).x - 2.5), 1.0 / 16) << "factor " << factor;
     }
 }
 
@@ -155,7 +155,7 @@ TEST(Labels, MaskContourOfARampIsTheLevelLine) {
         for (int y = 0; y < h; ++y) expected.hz[std::size_t(y) * w + 3] = 1;
         expect_cuts(r, expected, "factor " + std::to_string(factor));
         for (int ty = 0; ty + 1 < h; ++ty)
-            EXPECT_LE(std::abs(oracle::boundary_point(r.codes, w, 3, ty).x - level), 1.0 / 16) << "factor " << factor;
+            EXPECT_LE(std::abs(oracle::boundary_point(r.codes, 3, ty).x - level), 1.0 / 16) << "factor " << factor;
     }
 }
 
@@ -194,5 +194,37 @@ TEST(Labels, RandomBlockMapsCutLikeTheirSampleMaps) {
             const Rasterized r = codes_from_labels(map.data(), w * factor, h * factor, factor);
             expect_cuts(r, expected, "round " + std::to_string(round) + ", factor " + std::to_string(factor));
         }
+    }
+}
+
+// Spec section 2a: the contours go through the rasteriser's options, point bits included; on
+// every grid a straight contour's points lie within half a grid step of it.
+TEST(Labels, PointBitsOptionPlacesPointsOnTheFinerGrid) {
+    const int w = 10, h = 8;
+    std::vector<std::int64_t> labels(std::size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) labels[std::size_t(y) * w + x] = x <= 4 ? 1 : 2;
+    const int mw = 9 * 2, mh = 6 * 2;
+    const double level = 3.3;
+    std::vector<double> alpha(std::size_t(mw) * mh);
+    for (int j = 0; j < mh; ++j)
+        for (int i = 0; i < mw; ++i) alpha[std::size_t(j) * mw + i] = (i + 0.5) / 2 - 0.5;
+    for (int p = bixels::Code::kMinPointBits; p <= bixels::Code::kMaxPointBits; ++p) {
+        SCOPED_TRACE("p = " + std::to_string(p));
+        RasterizeOptions opt;
+        opt.point_bits = p;
+        const double half_step = 0.5 / (1 << p);
+        const Rasterized r = codes_from_labels(labels.data(), w, h, 1, opt);
+        EXPECT_EQ(r.codes.point_bits(), p);
+        const oracle::Cuts expected = cuts_between(labels, w, h, [](auto a, auto b) { return a != b; });
+        expect_cuts(r, expected, "labels");
+        EXPECT_EQ(oracle::Codes(r.codes), oracle::canonical(r.codes));
+        for (int ty = 0; ty + 1 < h; ++ty)
+            EXPECT_LE(std::abs(oracle::boundary_point(r.codes, 4, ty).x - 4.5), half_step) << "tile row " << ty;
+
+        const Rasterized m = codes_from_mask(alpha.data(), mw, mh, 2, level, opt);
+        EXPECT_EQ(m.codes.point_bits(), p);
+        for (int ty = 0; ty + 1 < 6; ++ty)
+            EXPECT_LE(std::abs(oracle::boundary_point(m.codes, 3, ty).x - level), half_step) << "tile row " << ty;
     }
 }

@@ -21,14 +21,16 @@ namespace {
 
 // Random samples in [0, 1) and the codes of a rasterised circle: closed boundaries, no
 // sliver regions.
-Image pixels_with_circle(int w, int h, int c, unsigned seed) {
+Image pixels_with_circle(int w, int h, int c, unsigned seed, int p = Code::kPaperPointBits) {
     std::vector<Point> circle;
     for (int k = 0; k < 64; ++k) {
         const double t = 2 * std::acos(-1.0) * k / 64;
         circle.push_back({w * 0.47 + 0.31 * w * std::cos(t), h * 0.52 + 0.33 * h * std::sin(t)});
     }
     circle.push_back(circle.front());
-    const Rasterized r = rasterize({circle}, w, h);
+    RasterizeOptions raster;
+    raster.point_bits = p;
+    const Rasterized r = rasterize({circle}, w, h, raster);
     std::mt19937 rng(seed);
     std::uniform_real_distribution<float> value(0, 1);
     std::vector<float> samples(std::size_t(w) * h * c);
@@ -79,8 +81,7 @@ std::vector<double> filtered_bilinear(const Image& img, RenderFilter filter) {
 // the returned samples; the solve stops at the first iteration within the tolerance.
 TEST(Make, ReportAgreesWithTheResidualOfTheReturnedSamples) {
     const Image pixels = pixels_with_circle(11, 9, 2, 1);
-    const oracle::Cuts cuts = oracle::cuts_of(
-        std::vector<std::uint8_t>(pixels.codes(), pixels.codes() + pixels.sample_count()), 11, 9);
+    const oracle::Cuts cuts = oracle::cuts_of(pixels.codes());
     // Pixels whose display reads a boundary tile: one of the (up to) four tiles at the sample.
     std::size_t near_boundary = 0;
     for (int y = 0; y < 9; ++y)
@@ -108,7 +109,7 @@ TEST(Make, ReportAgreesWithTheResidualOfTheReturnedSamples) {
 
                 EXPECT_EQ(made.model(), model);
                 EXPECT_EQ(made.channel_names(), pixels.channel_names());
-                EXPECT_TRUE(std::equal(made.codes(), made.codes() + made.sample_count(), pixels.codes()));
+                EXPECT_EQ(made.codes(), pixels.codes());
                 const double mine = shown_residual(made, pixels, model, filter);
                 EXPECT_NEAR(report.final_residual, mine, 2e-6);
                 EXPECT_TRUE(report.converged);
@@ -186,7 +187,7 @@ TEST(Make, RecoversTheSamplesThatFormedThePixels) {
         Image truth = pixels_with_circle(12, 10, 1, 7);
         truth.set_model(model);
         const std::vector<float> shown = render(truth, RenderOptions{});
-        const Image pixels(12, 10, 1, shown, std::vector<std::uint8_t>(truth.codes(), truth.codes() + 120));
+        const Image pixels(12, 10, 1, shown, truth.codes());
         MakeOptions opt;
         opt.model = model;
         opt.tolerance = 1e-8;
@@ -223,10 +224,10 @@ TEST(Make, SampleNoDisplayWeighsKeepsItsPixelValue) {
     Image pixels = pixels_with_circle(w, h, 1, 3);
     for (int yy = 0; yy < h; ++yy)
         for (int xx = 0; xx < w; ++xx) pixels.set_code(xx, yy, Code());
-    pixels.set_code(x - 1, y - 1, Code::make(true, true, 7, 7));
-    pixels.set_code(x, y - 1, Code::make(false, true, 0, 7));  // V cut: (x, y-1)-(x, y)
-    pixels.set_code(x - 1, y, Code::make(true, false, 7, 0));  // H cut: (x-1, y)-(x, y)
-    pixels.set_code(x, y, Code::make(false, false, 0, 0));
+    pixels.set_code(x - 1, y - 1, Code::make(true, true, 7, 7, 3));
+    pixels.set_code(x, y - 1, Code::make(false, true, 0, 7, 3));  // V cut: (x, y-1)-(x, y)
+    pixels.set_code(x - 1, y, Code::make(true, false, 7, 0, 3));  // H cut: (x-1, y)-(x, y)
+    pixels.set_code(x, y, Code::make(false, false, 0, 0, 3));
     MakeReport report;
     const Image made = make(pixels, {}, &report);
     EXPECT_EQ(report.unseen_samples, 1u);
@@ -309,4 +310,26 @@ TEST(Make, BadInputThrowsNamingTheProblem) {
     }
     m = with([](MakeOptions& o) { o.supersample = 0; });
     EXPECT_NE(m, "no error");
+}
+
+// Codes of any p (spec section 2a): make keeps them, and recovers the samples that formed
+// the pixels as it does for the paper's byte.
+TEST(Make, KeepsTheCodesAndRecoversTheSamplesForEveryPointBitCount) {
+    for (int p = Code::kMinPointBits; p <= Code::kMaxPointBits; ++p) {
+        SCOPED_TRACE("p = " + std::to_string(p));
+        const Image truth = pixels_with_circle(12, 10, 1, 7, p);
+        ASSERT_EQ(truth.point_bits(), p);
+        ASSERT_TRUE(truth.has_boundaries());
+        const std::vector<float> shown = render(truth, RenderOptions{});
+        const Image pixels(12, 10, 1, shown, truth.codes());
+        MakeOptions opt;
+        opt.tolerance = 1e-8;
+        MakeReport report;
+        const Image made = make(pixels, opt, &report);
+        EXPECT_TRUE(report.converged);
+        EXPECT_EQ(made.point_bits(), p);
+        EXPECT_EQ(made.codes(), truth.codes());
+        for (std::size_t i = 0; i < truth.sample_count(); ++i)
+            EXPECT_NEAR(made.samples()[i], truth.samples()[i], 1e-4) << "sample " << i;
+    }
 }

@@ -89,7 +89,7 @@ std::vector<unsigned char> expected_native(const Mode& m) {
     out.resize(img.sample_count() * pixel);
     for (std::size_t i = 0; i < img.sample_count(); ++i) {
         std::memcpy(out.data() + i * pixel, img.samples() + i * C, C * sizeof(float));
-        const std::uint32_t code = img.codes()[i];
+        const std::uint32_t code = img.codes().value(i);
         std::memcpy(out.data() + i * pixel + C * sizeof(float), &code, sizeof code);
     }
     return out;

@@ -86,7 +86,8 @@ double bilinear(const Image& img, double x, double y, int c) {
 
 Image boundary_free(int w, int h, int c, unsigned seed) {
     Image img = random_bixels(w, h, c, seed);
-    std::fill(img.codes(), img.codes() + img.sample_count(), Code::kNoBoundary);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) img.set_code(x, y, Code(Code::no_boundary(img.point_bits()), img.point_bits()));
     return img;
 }
 
@@ -166,9 +167,7 @@ TEST(Resize, NoValueMixesAcrossABoundaryAndTheBoundaryMovesWithTheMap) {
         ResizeReport report;
         const Image out = resize(src, s, 0.7, {}, &report);
         const double mapped = s * (line_x + 0.5) - 0.5;
-        const oracle::Cuts cuts =
-            oracle::cuts_of(std::vector<std::uint8_t>(out.codes(), out.codes() + out.sample_count()), out.width(),
-                            out.height());
+        const oracle::Cuts cuts = oracle::cuts_of(out.codes());
         for (int y = 0; y < out.height(); ++y)
             for (int x = 0; x < out.width(); ++x) {
                 EXPECT_FLOAT_EQ(out.sample(x, y)[0], x < mapped ? 0.2f : 0.9f) << x << ", " << y;
@@ -176,8 +175,7 @@ TEST(Resize, NoValueMixesAcrossABoundaryAndTheBoundaryMovesWithTheMap) {
                 EXPECT_EQ(cuts.h_cut(x, y), x + 1 < out.width() && x < mapped && mapped < x + 1) << x << ", " << y;
             }
         for (int ty = 0; ty + 1 < out.height(); ++ty)
-            EXPECT_LE(std::abs(oracle::boundary_point(std::vector<std::uint8_t>(out.codes(), out.codes() + out.sample_count()),
-                                                      out.width(), int(mapped), ty).x - mapped),
+            EXPECT_LE(std::abs(oracle::boundary_point(out.codes(), int(mapped), ty).x - mapped),
                       1.0 / 16 + s / 16);  // the source's own rounding, scaled, and the new one
         if (s < 1) EXPECT_GT(report.region_limited_samples, 0);
         EXPECT_EQ(report.raster.junctions, 0);
@@ -192,7 +190,7 @@ TEST(Resize, ScaleOneKeepsTheImage) {
     const Image out = resize(src, 1, 1);
     ASSERT_EQ(out.width(), 9);
     ASSERT_EQ(out.height(), 7);
-    EXPECT_TRUE(std::equal(out.codes(), out.codes() + out.sample_count(), src.codes()));
+    EXPECT_EQ(out.codes(), src.codes());
     for (std::size_t i = 0; i < src.sample_count() * 2; ++i) EXPECT_NEAR(out.samples()[i], src.samples()[i], 1e-6);
 }
 
@@ -210,5 +208,72 @@ TEST(Resize, EnlargedSamplesAreTheSourceEvaluatedAtTheNewPositions) {
     Image dst(20, 15, 1);
     resize(dst, src);
     EXPECT_TRUE(std::equal(dst.samples(), dst.samples() + 20 * 15 * 2, out.samples()));
-    EXPECT_TRUE(std::equal(dst.codes(), dst.codes() + 20 * 15, out.codes()));
+    EXPECT_EQ(dst.codes(), out.codes());
+}
+
+// Spec section 2a: the new codes keep the source's point bits unless ResampleOptions::point_bits
+// names others; the moved straight boundary is then as close as the source's rounding
+// (scaled) and the new grid's allow.
+TEST(Resize, KeepsTheSourcesPointBitsUnlessToldOtherwise) {
+    const int w = 12, h = 10;
+    const double line_x = 4.7;
+    std::vector<float> samples(std::size_t(w) * h);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) samples[std::size_t(y) * w + x] = x < line_x ? 0.2f : 0.9f;
+    for (int p = Code::kMinPointBits; p <= Code::kMaxPointBits; ++p) {
+        RasterizeOptions raster;
+        raster.point_bits = p;
+        const Rasterized r = rasterize({{{line_x, -1}, {line_x, h + 1.0}}}, w, h, raster);
+        const Image src(w, h, 1, samples, r.codes);
+        ASSERT_EQ(src.point_bits(), p);
+        for (int q : {0, 3, 5, 7}) {
+            SCOPED_TRACE("source p = " + std::to_string(p) + ", point_bits option " + std::to_string(q));
+            const int want = q ? q : p;
+            ResampleOptions opt;
+            opt.point_bits = q;
+            opt.raster.point_bits = 3 + (p + 1) % 5;  // replaced by the above
+            for (double s : {1.5, 0.5}) {
+                const Image out = resize(src, s, 0.7, opt);
+                EXPECT_EQ(out.point_bits(), want) << "scale " << s;
+                EXPECT_EQ(out.codes().point_bits(), want);
+                const double mapped = s * (line_x + 0.5) - 0.5;
+                const oracle::Cuts cuts = oracle::cuts_of(out.codes());
+                for (int y = 0; y < out.height(); ++y)
+                    for (int x = 0; x < out.width(); ++x) {
+                        EXPECT_FALSE(cuts.v_cut(x, y)) << x << ", " << y;
+                        EXPECT_EQ(cuts.h_cut(x, y), x + 1 < out.width() && x < mapped && mapped < x + 1) << x << ", " << y;
+                    }
+                const double tolerance = s * 0.5 / (1 << p) + 0.5 / (1 << want);
+                for (int ty = 0; ty + 1 < out.height(); ++ty)
+                    EXPECT_LE(std::abs(oracle::boundary_point(out.codes(), int(mapped), ty).x - mapped), tolerance + 1e-12)
+                        << "scale " << s << ", tile row " << ty;
+            }
+            // The write-into form too: the destination's own point bits do not matter.
+            Image dst(18, 7, 1, 3 + p % 5);
+            resize(dst, src, opt);
+            EXPECT_EQ(dst.point_bits(), want);
+            EXPECT_EQ(dst.codes(), resize_to(src, 18, 7, opt).codes());
+        }
+    }
+}
+
+// At scale 1 codes of any p come back as they were.
+TEST(Resize, ScaleOneKeepsTheCodesOfEveryPointBitCount) {
+    for (int p = Code::kMinPointBits; p <= Code::kMaxPointBits; ++p) {
+        SCOPED_TRACE("p = " + std::to_string(p));
+        Image src = random_bixels(9, 7, 1, 70 + unsigned(p), p);
+        src.canonicalize_codes();
+        const Image out = resize(src, 1, 1);
+        EXPECT_EQ(oracle::Codes(out.codes()), oracle::Codes(src.codes()));
+    }
+}
+
+TEST(Resize, PointBitsOutsideTheRangeAreRefused) {
+    const Image src = random_bixels(6, 5, 1, 3);
+    for (int p : {-1, 1, 2, 8, 16}) {
+        ResampleOptions opt;
+        opt.point_bits = p;
+        const std::string m = error_of([&] { resize(src, 2, 2, opt); });
+        EXPECT_NE(m.find("point_bits"), std::string::npos) << m;
+    }
 }

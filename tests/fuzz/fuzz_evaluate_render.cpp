@@ -1,5 +1,6 @@
-// The code decoder, evaluation and display on arbitrary code bytes, sample values (NaN,
-// infinities and denormals included) and points: no crash, no undefined behaviour.
+// The code decoder, evaluation and display on arbitrary codes of every point-bit count,
+// sample values (NaN, infinities and denormals included) and points: no crash, no undefined
+// behaviour.
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -12,8 +13,13 @@
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     bixels::fuzz::Input in(data, size);
     const int w = in.range(1, 12), h = in.range(1, 12), c = in.range(1, 4);
-    bixels::Image img(w, h, c);
-    for (std::size_t k = 0; k < img.sample_count(); ++k) img.codes()[k] = in.byte();
+    const int p = in.range(bixels::Code::kMinPointBits, bixels::Code::kMaxPointBits);
+    bixels::Image img(w, h, c, p);
+    for (int y = 0; y < h; ++y)
+        for (int x = 0; x < w; ++x) {
+            const unsigned value = p == bixels::Code::kPaperPointBits ? in.byte() : unsigned(in.raw<std::uint16_t>());
+            img.set_code(x, y, bixels::Code(std::uint16_t(value % bixels::Code::value_limit(p)), p));
+        }
     for (std::size_t k = 0; k < img.sample_count() * std::size_t(c); ++k)
         img.samples()[k] = in.byte() < 200 ? float(in.byte()) / 64.0f : in.raw<float>();
     float out[4];

@@ -27,10 +27,12 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         }
         if (in.byte() & 1) line.push_back(line.front());  // closed
     }
+    bixels::RasterizeOptions options;
+    options.point_bits = in.range(bixels::Code::kMinPointBits, bixels::Code::kMaxPointBits);
     try {
-        const bixels::Rasterized r = bixels::rasterize(lines, w, h);
+        const bixels::Rasterized r = bixels::rasterize(lines, w, h, options);
         bixels::Image img(w, h, 1, std::vector<float>(std::size_t(w) * h, 0.0f), r.codes);
-        bixels::rasterize(bixels::chain_polylines(bixels::boundary_graph(img)), w, h);
+        bixels::rasterize(bixels::chain_polylines(bixels::boundary_graph(img)), w, h, options);
     } catch (const bixels::Error&) {
     }
     return 0;

@@ -69,9 +69,9 @@ def separated_edges(polylines, w: int, h: int):
     return v_cut, h_cut
 
 
-def cut_edges(codes: np.ndarray):
-    """(v_cut, h_cut) from code bytes, leaving out edges that would leave the image."""
-    f = bixels.decode_codes(codes)
+def cut_edges(codes: np.ndarray, point_bits: int = 3):
+    """(v_cut, h_cut) from codes, leaving out edges that would leave the image."""
+    f = bixels.decode_codes(codes, point_bits)
     v_cut = ~f["v_intact"]
     h_cut = ~f["h_intact"]
     v_cut[-1, :] = False
@@ -79,21 +79,74 @@ def cut_edges(codes: np.ndarray):
     return v_cut, h_cut
 
 
-def tile_cut_counts(codes: np.ndarray) -> np.ndarray:
+def tile_cut_counts(codes: np.ndarray, point_bits: int = 3) -> np.ndarray:
     """Cut sides of each tile, (h - 1, w - 1)."""
-    v_cut, h_cut = cut_edges(codes)
+    v_cut, h_cut = cut_edges(codes, point_bits)
     return (h_cut[:-1, :-1].astype(int) + h_cut[1:, :-1] + v_cut[:-1, :-1] + v_cut[:-1, 1:])
 
 
-def boundary_points(codes: np.ndarray) -> dict[tuple[int, int], tuple[float, float]]:
+def boundary_points(codes: np.ndarray, point_bits: int = 3) -> dict[tuple[int, int], tuple[float, float]]:
     """Tile (tx, ty) -> its boundary point in sample coordinates, for tiles with a cut side."""
-    f = bixels.decode_codes(codes)
-    counts = tile_cut_counts(codes)
+    f = bixels.decode_codes(codes, point_bits)
+    counts = tile_cut_counts(codes, point_bits)
     return {(tx, ty): (tx + f["xp"][ty, tx], ty + f["yp"][ty, tx])
             for ty, tx in zip(*np.nonzero(counts))}
 
 
-def canonical(codes: np.ndarray) -> np.ndarray:
-    img = bixels.BixelImage(np.zeros(codes.shape, dtype=np.float32), codes)
+def stored_segments(codes: np.ndarray, point_bits: int = 3) -> list[np.ndarray]:
+    """The stored boundary inside the tile grid, from the spec's rules alone (section 3):
+    for each cut sample edge between two tiles, the segment joining their points; a cut
+    edge on the grid's rim, the segment from its tile's point straight out to the rim."""
+    h, w = codes.shape
+    v_cut, h_cut = cut_edges(codes, point_bits)
+    points = boundary_points(codes, point_bits)
+    segments = []
+    # H edge (x, y)-(x+1, y) is side AB of tile (x, y) and CD of tile (x, y-1).
+    for y, x in zip(*np.nonzero(h_cut)):
+        ends = [points[t] for t in ((x, y - 1), (x, y)) if t in points and 0 <= t[1] < h - 1]
+        if len(ends) == 2:
+            segments.append(np.array(ends))
+        else:
+            (px, py), = ends
+            segments.append(np.array([(px, py), (px, 0.0 if y == 0 else float(h - 1))]))
+    # V edge (x, y)-(x, y+1) is side DA of tile (x, y) and BC of tile (x-1, y).
+    for y, x in zip(*np.nonzero(v_cut)):
+        ends = [points[t] for t in ((x - 1, y), (x, y)) if t in points and 0 <= t[0] < w - 1]
+        if len(ends) == 2:
+            segments.append(np.array(ends))
+        else:
+            (px, py), = ends
+            segments.append(np.array([(px, py), (0.0 if x == 0 else float(w - 1), py)]))
+    return segments
+
+
+def canonical(codes: np.ndarray, point_bits: int = 3) -> np.ndarray:
+    img = bixels.BixelImage(np.zeros(codes.shape, dtype=np.float32), codes, point_bits=point_bits)
     img.canonicalize_codes()
     return img.codes.copy()
+
+
+def dense_points(lines, step):
+    out = []
+    for line in lines:
+        for p, q in zip(line[:-1], line[1:]):
+            n = max(1, int(np.ceil(np.hypot(*(q - p)) / step)))
+            out.append(p + (q - p) * np.linspace(0, 1, n + 1)[:, None])
+    return np.vstack(out)
+
+
+def directed_distance(points, lines):
+    """Largest distance from the points to the nearest segment of the polylines."""
+    best = np.full(len(points), np.inf)
+    for line in lines:
+        for p, q in zip(line[:-1], line[1:]):
+            d = q - p
+            t = np.clip(((points - p) @ d) / max(d @ d, 1e-300), 0, 1)
+            best = np.minimum(best, np.hypot(*(points - (p + t[:, None] * d)).T))
+    return best.max()
+
+
+def hausdorff(a_lines, b_lines, step=0.004):
+    """Symmetric distance between two sets of polylines, by brute force on dense points."""
+    return max(directed_distance(dense_points(a_lines, step), b_lines),
+               directed_distance(dense_points(b_lines, step), a_lines))

@@ -30,11 +30,15 @@ class Evaluation:
 
 
 class SpecModel:
-    def __init__(self, samples: np.ndarray, codes: np.ndarray):
+    def __init__(self, samples: np.ndarray, codes: np.ndarray, point_bits: int = 3):
         s = np.asarray(samples, dtype=np.float64)
         self.s = s[:, :, None] if s.ndim == 2 else s
         self.codes = np.asarray(codes, dtype=np.int64)
         self.H, self.W = self.codes.shape
+        # Section 2a: code = V 2^(2p+1) + H 2^(2p) + i 2^p + j; p = 3 is the paper's byte.
+        self.p = point_bits
+        self.v_bit = 1 << (2 * point_bits + 1)
+        self.h_bit = 1 << (2 * point_bits)
 
     # --- code byte -------------------------------------------------------------------
     def inside(self, x: int, y: int) -> bool:
@@ -44,12 +48,12 @@ class SpecModel:
         """The sample edge between 4-neighbours p and q (both in the image)."""
         (x0, y0), (x1, y1) = sorted([p, q])
         if y0 == y1:  # horizontal edge: H bit of the left sample; last column reads 1
-            return x0 + 1 >= self.W or bool(self.codes[y0, x0] & 0x40)
-        return y0 + 1 >= self.H or bool(self.codes[y0, x0] & 0x80)
+            return x0 + 1 >= self.W or bool(self.codes[y0, x0] & self.h_bit)
+        return y0 + 1 >= self.H or bool(self.codes[y0, x0] & self.v_bit)
 
     def point(self, tx: int, ty: int) -> tuple[float, float]:
-        c = int(self.codes[ty, tx])
-        return tx + (((c >> 3) & 7) + 0.5) / 8, ty + ((c & 7) + 0.5) / 8
+        c, steps = int(self.codes[ty, tx]), 1 << self.p
+        return tx + (((c >> self.p) % steps) + 0.5) / steps, ty + ((c % steps) + 0.5) / steps
 
     def is_tile(self, tx: int, ty: int) -> bool:
         return 0 <= tx < self.W - 1 and 0 <= ty < self.H - 1
@@ -409,14 +413,14 @@ def filtered_residue(model: SpecModel, scale: float, filt: str, q: int):
 
 
 def display(samples: np.ndarray, codes: np.ndarray, scale: float, model: str = "area",
-            filt: str = "box", q: int = 4, with_spread: bool = False):
+            filt: str = "box", q: int = 4, with_spread: bool = False, point_bits: int = 3):
     """The display as section 6 computes it, float64 (H', W', C): under "area" the exact
     filtered L, under "paper" L at the pixel centre; plus R filtered from q x q supersamples.
     with_spread: (display, spread), see filtered_residue."""
     from support.display_model import pixel_centres
     from support.strategies import bilinear
 
-    m = SpecModel(samples, codes)
+    m = SpecModel(samples, codes, point_bits)
     wo, ho = output_grid(m.W, m.H, scale)
     if model == "area":
         base = filtered_bilinear(m.s, scale, filt)

@@ -20,6 +20,24 @@ def bixel_arrays(draw, min_size: int = 2, max_size: int = 7, max_channels: int =
     return samples, code_bytes
 
 
+POINT_BITS = st.integers(3, 7)  # spec section 2a
+
+
+@st.composite
+def bixel_arrays_any_point_bits(draw, min_size: int = 2, max_size: int = 7, max_channels: int = 3,
+                                boundary_free: bool = False):
+    """(samples, codes, p) for p drawn from 3 to 7: codes of any value below 2^(2p+2), uint8
+    for p = 3 and uint16 otherwise; boundary_free sets every V and H bit."""
+    p = draw(POINT_BITS)
+    samples, _ = draw(bixel_arrays(min_size, max_size, max_channels, codes=st.just(0)))
+    h, w = samples.shape[:2]
+    dtype = np.uint8 if p == 3 else np.uint16
+    codes = draw(hnp.arrays(dtype, (h, w), elements=st.integers(0, (1 << (2 * p + 2)) - 1)))
+    if boundary_free:
+        codes |= dtype(3 << (2 * p))
+    return samples, codes, p
+
+
 def points_in(draw, w: int, h: int, n: int, margin: float = 0.0) -> np.ndarray:
     """n uniform random points over the sample rectangle grown by margin. They come from a
     seeded generator rather than hypothesis' floats, which favour round numbers: points

@@ -1,14 +1,16 @@
 // Bixel files (spec section 8): single-part scanline OpenEXR files holding the sample
-// channels (HALF or FLOAT) plus a UINT channel `bixel.code` with the code bytes, and the
-// attributes bixel:version (1), bixel:pointBits (3) and bixel:model (the display model the
-// samples were made for; a file without it reads as the model Paper).
+// channels (HALF or FLOAT) plus a UINT channel `bixel.code` with the codes, and the
+// attributes bixel:version (1), bixel:pointBits (the codes' point bits, 3 to 7; 3 when
+// absent) and bixel:model (the display model the samples were made for; a file without it
+// reads as the model Paper).
 //
 // Every failure throws bixels::FileError whose message names the file and the problem:
 // a missing or unreadable file, one that is not a regular file (a folder, FIFO or device:
 // refused before it is opened), one that is not OpenEXR, truncated or corrupt data (a
 // header implying more chunks than the file can hold, or chunk offsets outside it, are
 // refused from the header and offset table, before the pixels are allocated), a
-// bixel.code channel that is not UINT, is sub-sampled or holds values over 255, sample
+// bixel:pointBits outside 3 to 7, a bixel.code channel that is not UINT, is sub-sampled or
+// holds values with bits above those bixel:pointBits allows (over 255 for 3), sample
 // channels that are not HALF or FLOAT, a data window that does not start at (0, 0)
 // (refused rather than shifted, so that sample coordinates always mean what the file
 // says; `oiiotool in.exr --origin +0+0 -o out.exr` moves it), and dimensions over the
@@ -50,6 +52,7 @@ struct FileInfo {
     std::vector<SampleType> channel_types;
     bool has_codes = false;  // false for a plain EXR: read() gives no boundaries
     int version = 0;         // bixel:version, 0 when absent
+    int point_bits = Code::kPaperPointBits;  // bixel:pointBits (spec section 2a), 3 when absent
     DisplayModel model = DisplayModel::Paper;  // bixel:model; Paper when absent (version 1)
     std::string compression; // one of compression_names()
     Metadata metadata;

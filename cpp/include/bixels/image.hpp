@@ -1,4 +1,4 @@
-// The bixel image: W x H samples of C float channels, each with one code byte.
+// The bixel image: W x H samples of C float channels, each with one code (spec section 2).
 #pragma once
 
 #include <cstddef>
@@ -15,12 +15,13 @@ namespace bixels {
 class Image {
 public:
     Image() = default;
-    // Samples zero, every code 0xC0 (no boundaries). Channel names default by count:
-    // Y; Y,A; R,G,B; R,G,B,A; otherwise c0, c1, ...
-    Image(int width, int height, int channels);
-    // Takes ownership of row-major (y, x, c) samples and (y, x) codes; sizes are checked.
-    Image(int width, int height, int channels, std::vector<float> samples,
-          std::vector<std::uint8_t> codes);
+    // Samples zero, no boundaries, codes with p point bits. Channel names default by
+    // count: Y; Y,A; R,G,B; R,G,B,A; otherwise c0, c1, ...
+    Image(int width, int height, int channels, int point_bits = Code::kPaperPointBits);
+    // Takes ownership of row-major (y, x, c) samples and the codes; sizes are checked.
+    Image(int width, int height, int channels, std::vector<float> samples, CodeGrid codes);
+    // The paper's code bytes (p = 3), row-major (y, x); empty: no boundaries.
+    Image(int width, int height, int channels, std::vector<float> samples, std::vector<std::uint8_t> codes);
 
     int width() const { return width_; }
     int height() const { return height_; }
@@ -29,8 +30,10 @@ public:
 
     float* samples() { return samples_.data(); }
     const float* samples() const { return samples_.data(); }
-    std::uint8_t* codes() { return codes_.data(); }
-    const std::uint8_t* codes() const { return codes_.data(); }
+    // The codes and their point bits (spec section 2a).
+    CodeGrid& codes() { return codes_; }
+    const CodeGrid& codes() const { return codes_; }
+    int point_bits() const { return codes_.point_bits(); }
 
     const float* sample(int x, int y) const {
         return samples_.data() + (std::size_t(y) * width_ + x) * channels_;
@@ -38,16 +41,16 @@ public:
     float* sample(int x, int y) {
         return samples_.data() + (std::size_t(y) * width_ + x) * channels_;
     }
-    Code code(int x, int y) const { return Code(codes_[std::size_t(y) * width_ + x]); }
-    void set_code(int x, int y, Code c) { codes_[std::size_t(y) * width_ + x] = c.bits; }
+    Code code(int x, int y) const { return codes_.code(x, y); }
+    void set_code(int x, int y, Code c) { codes_.set_code(x, y, c); }
 
     bool contains(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
 
     // The codes alone, for the boundary topology (code_grid.hpp).
-    CodeGrid code_grid() const { return CodeGrid(codes_.data(), width_, height_); }
+    const CodeGrid& code_grid() const { return codes_; }
     // Is the sample edge (x,y)-(x+1,y), or (x,y)-(x,y+1), intact? As CodeGrid says.
-    bool h_intact(int x, int y) const { return code_grid().h_intact(x, y); }
-    bool v_intact(int x, int y) const { return code_grid().v_intact(x, y); }
+    bool h_intact(int x, int y) const { return codes_.h_intact(x, y); }
+    bool v_intact(int x, int y) const { return codes_.v_intact(x, y); }
 
     // The display model the samples were made for (spec sections 6 and 8): render and
     // warp show the image with it unless told otherwise. New images: Area.
@@ -70,7 +73,7 @@ public:
 private:
     int width_ = 0, height_ = 0, channels_ = 0;
     std::vector<float> samples_;
-    std::vector<std::uint8_t> codes_;
+    CodeGrid codes_;
     std::vector<std::string> channel_names_;
     DisplayModel model_ = DisplayModel::Area;
 };

@@ -1,4 +1,4 @@
-// Rasterising vector boundaries into code bytes (spec sections 2-3, paper rules 1-3).
+// Rasterising vector boundaries into codes (spec sections 2-3, paper rules 1-3).
 //
 // Cuts. A sample edge is cut exactly when the input boundaries separate its two samples:
 // an open polyline separates every edge it crosses, however many times; a closed loop
@@ -16,23 +16,29 @@
 // Points. Each tile with a cut side holds one point, chosen from what passes through it,
 // first match wins: where pieces meet or cross (a junction), where a polyline ends, the
 // sharpest corner (a vertex turning by more than corner_angle); these are rounded to the
-// nearest point of the 8 x 8 grid. Otherwise the target is the middle of the (longest)
+// nearest point of the tile's 2^p x 2^p grid. Otherwise the target is the middle of the (longest)
 // piece or, where the boundary leaves the tile grid, its exit (the stored boundary can only
 // leave perpendicular to the grid's edge), moved to the polyline vertex inside the tile
 // nearest it if there is one; the point is the grid point near the target lying closest
-// to the pieces, so a polyline through grid points comes back exactly. A second
-// pass moves such free points by a grid step or two where that brings the stored segments
-// around the tile closer to the input (chords of a curve otherwise all cut inside it).
+// to the pieces (searched in a few grid steps around the target's nearest point on them,
+// however fine the grid), so a polyline through grid points comes back exactly. A second
+// pass moves such free points by up to a quarter sample where that brings the stored
+// segments around the tile closer to the input (chords of a curve otherwise all cut
+// inside it).
 #pragma once
 
 #include <cstdint>
 #include <vector>
 
+#include "bixels/code_grid.hpp"
 #include "bixels/polyline.hpp"
 
 namespace bixels {
 
 struct RasterizeOptions {
+    // Point bits of the codes (spec section 2a, 3 to 7): boundary points on a 2^p grid per
+    // sample. 3 is the paper's byte.
+    int point_bits = Code::kPaperPointBits;
     // Vertices turning by more than this (radians) are corners: the tile keeps them.
     double corner_angle = 0.5235987755982988;  // 30 degrees
     // Threads to work on (0: all cores); the output is the same for any number.
@@ -60,7 +66,7 @@ struct RasterReport {
 
 struct Rasterized {
     int width = 0, height = 0;
-    std::vector<std::uint8_t> codes;  // row-major (height, width), in the writers' canonical form
+    CodeGrid codes;  // in the writers' canonical form
     RasterReport report;
 };
 

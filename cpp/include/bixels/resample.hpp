@@ -42,7 +42,9 @@ struct ResampleOptions {
     int footprint_density = 2;
     // Largest mapped length, in destination samples, of a boundary segment (non-affine maps).
     double densify_step = 0.25;
-    RasterizeOptions raster;  // its threads are replaced by `threads`
+    // Point bits of the new codes (spec section 2a): 0 keeps the source's.
+    int point_bits = 0;
+    RasterizeOptions raster;  // its threads and point bits are replaced by those above
 };
 
 // What resampling did to the boundaries and samples.

@@ -35,14 +35,14 @@ bool intersect(Point a, Point b, Point c, Point d, Point& out) {
     return true;
 }
 
-// The grid point (i, j) of tile (tx, ty) nearest a point.
-void round_to_grid(Point target, int tx, int ty, int& i, int& j) {
-    i = Code::point_index(target.x - tx);
-    j = Code::point_index(target.y - ty);
+// The grid point (i, j) of tile (tx, ty) nearest a point, on the grid of p point bits.
+void round_to_grid(Point target, int tx, int ty, int p, int& i, int& j) {
+    i = Code::point_index(target.x - tx, p);
+    j = Code::point_index(target.y - ty, p);
 }
 
-Point grid_point(int tx, int ty, int i, int j) {
-    return {tx + Code::point_offset(i), ty + Code::point_offset(j)};
+Point grid_point(int tx, int ty, int i, int j, int p) {
+    return {tx + Code::point_offset(i, p), ty + Code::point_offset(j, p)};
 }
 
 struct Segment {
@@ -55,6 +55,7 @@ struct Segment {
 bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<std::size_t>& piece_ids,
                   const std::vector<Piece>& pieces, const std::vector<PiecePoint>& pts,
                   const RasterizeOptions& options, int& i, int& j) {
+    const int p = options.point_bits;
     std::vector<Segment> segs;
     for (std::size_t k : piece_ids)
         for (std::size_t m = pieces[k].begin; m + 1 < pieces[k].end; ++m)
@@ -63,7 +64,7 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
     auto mean_rounded = [&](const std::vector<Point>& ps) {
         Point c{0, 0};
         for (const Point& p : ps) { c.x += p.x; c.y += p.y; }
-        round_to_grid({c.x / ps.size(), c.y / ps.size()}, tx, ty, i, j);
+        round_to_grid({c.x / ps.size(), c.y / ps.size()}, tx, ty, p, i, j);
     };
 
     // 1. Junctions: pieces meeting or crossing.
@@ -103,7 +104,7 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
                 corner = &pts[m].p;
             }
     if (corner) {
-        round_to_grid(*corner, tx, ty, i, j);
+        round_to_grid(*corner, tx, ty, p, i, j);
         return false;
     }
 
@@ -146,22 +147,24 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
         }
     }
 
+    // The target lies on the pieces, so the grid points a couple of steps around its
+    // nearest one hold the best: the search costs the same on every grid.
     int i0, j0;
-    round_to_grid(target, tx, ty, i0, j0);
+    round_to_grid(target, tx, ty, p, i0, j0);
     i = i0;
     j = j0;
     double best = std::numeric_limits<double>::infinity();
     for (int di = -2; di <= 2; ++di)
         for (int dj = -2; dj <= 2; ++dj) {
             const int ci = i0 + di, cj = j0 + dj;
-            if (ci < 0 || cj < 0 || ci >= Code::kPointSteps || cj >= Code::kPointSteps) continue;
-            const Point g = grid_point(tx, ty, ci, cj);
+            if (ci < 0 || cj < 0 || ci >= Code::steps(p) || cj >= Code::steps(p)) continue;
+            const Point g = grid_point(tx, ty, ci, cj, p);
             double d = std::numeric_limits<double>::infinity();
             for (const Segment& s : segs) d = std::min(d, dist_to_segment(g, s.a, s.b));
             if (segs.empty()) d = 0;
             const double score = d + kTargetWeight * dist(g, target);
             // Ties go to the grid point nearest the target, so exact input comes back.
-            if (score < best || (score == best && dist(g, target) < dist(grid_point(tx, ty, i, j), target))) {
+            if (score < best || (score == best && dist(g, target) < dist(grid_point(tx, ty, i, j, p), target))) {
                 best = score;
                 i = ci;
                 j = cj;
@@ -183,10 +186,10 @@ namespace {
 // single thread's.
 class PointRefiner {
 public:
-    PointRefiner(int width, int height, std::vector<std::uint8_t>& codes, const std::vector<TilePieces>& tiles,
-                 const std::vector<std::size_t>& order, const std::vector<Piece>& pieces,
-                 const std::vector<PiecePoint>& points)
-        : w_(width), h_(height), codes_(codes), tiles_(tiles), order_(order), pieces_(pieces), points_(points) {
+    PointRefiner(CodeGrid& codes, const std::vector<TilePieces>& tiles, const std::vector<std::size_t>& order,
+                 const std::vector<Piece>& pieces, const std::vector<PiecePoint>& points)
+        : w_(codes.width()), h_(codes.height()), codes_(codes), tiles_(tiles), order_(order), pieces_(pieces),
+          points_(points) {
         // tiles_ is sorted by tile, so each tile row is one range of it.
         row_begin_.assign(std::size_t(h_ - 1) + 1, 0);
         for (const TilePieces& t : tiles_) ++row_begin_[std::size_t(t.tile / (w_ - 1)) + 1];
@@ -221,7 +224,9 @@ public:
     }
 
 private:
-    static constexpr double kGoodEnough = 0.07;
+    // Tiles whose stored boundary is this close to the input, in grid steps, stay as they
+    // are (0.07 sample on the paper's 1/8 grid).
+    static constexpr double kGoodEnoughSteps = 0.56;
     static constexpr double kMaxOffset = 0.1;
     static constexpr std::size_t kMaxPieces = 3;
     static constexpr double kStep = 1.0 / 16.0;
@@ -252,18 +257,17 @@ private:
     };
 
     int w_, h_;
-    std::vector<std::uint8_t>& codes_;
+    CodeGrid& codes_;
     const std::vector<TilePieces>& tiles_;
     const std::vector<std::size_t>& order_;
     const std::vector<Piece>& pieces_;
     const std::vector<PiecePoint>& points_;
     std::vector<std::size_t> row_begin_;
 
-    std::uint8_t code_at(int x, int y) const { return codes_[std::size_t(y) * w_ + x]; }
-    bool cut_h(int x, int y) const { return !(code_at(x, y) & Code::kHIntact); }
-    bool cut_v(int x, int y) const { return !(code_at(x, y) & Code::kVIntact); }
+    bool cut_h(int x, int y) const { return !codes_.code(x, y).h_intact(); }
+    bool cut_v(int x, int y) const { return !codes_.code(x, y).v_intact(); }
     Point point_of(int tx, int ty) const {
-        const Code c(code_at(tx, ty));
+        const Code c = codes_.code(tx, ty);
         return {tx + c.xp(), ty + c.yp()};
     }
 
@@ -420,36 +424,48 @@ private:
 
     void refine_tile(const TilePieces& t, Scratch& sc) {
         const int tx = int(t.tile % (w_ - 1)), ty = int(t.tile / (w_ - 1));
-        std::uint8_t& code = codes_[std::size_t(ty) * w_ + tx];
-        const int i0 = (code >> 3) & 7, j0 = code & 7;
+        const Code code = codes_.code(tx, ty);
+        const int p = code.point_bits, i0 = code.i(), j0 = code.j();
+        // Moves of up to a quarter sample, in eighths of a sample on every grid, then on a
+        // finer grid halving steps down to one grid step around the best: the search costs
+        // about the same however fine the grid.
+        const int stride = Code::steps(p) / Code::steps(Code::kPaperPointBits);
         prepare(t.tile, sc);
-        const double now = cost(sc, grid_point(tx, ty, i0, j0), kInf);
-        if (now <= kGoodEnough) return;
+        const double now = cost(sc, grid_point(tx, ty, i0, j0, p), kInf);
+        if (now <= kGoodEnoughSteps / Code::steps(p)) return;
         double best = now - 1e-9;
         int bi = i0, bj = j0;
-        for (int di = -2; di <= 2; ++di)
-            for (int dj = -2; dj <= 2; ++dj) {
-                const int ci = i0 + di, cj = j0 + dj;
-                if ((!di && !dj) || ci < 0 || cj < 0 || ci > 7 || cj > 7) continue;
-                const Point g = grid_point(tx, ty, ci, cj);
-                if (std::sqrt(nearest2(g, sc.input, kInf)) > kMaxOffset) continue;  // stays on the curve
-                const double c = cost(sc, g, best);
-                if (c < best) {
-                    best = c;
-                    bi = ci;
-                    bj = cj;
-                }
+        auto consider = [&](int ci, int cj) {
+            if (ci < 0 || cj < 0 || ci >= Code::steps(p) || cj >= Code::steps(p)) return;
+            const Point g = grid_point(tx, ty, ci, cj, p);
+            if (std::sqrt(nearest2(g, sc.input, kInf)) > kMaxOffset) return;  // stays on the curve
+            const double c = cost(sc, g, best);
+            if (c < best) {
+                best = c;
+                bi = ci;
+                bj = cj;
             }
-        code = static_cast<std::uint8_t>((code & 0xC0) | (bi << 3) | bj);
+        };
+        if (now > kGoodEnoughSteps / Code::steps(Code::kPaperPointBits))
+            for (int di = -2; di <= 2; ++di)
+                for (int dj = -2; dj <= 2; ++dj)
+                    if (di || dj) consider(i0 + di * stride, j0 + dj * stride);
+        for (int step = stride / 2; step >= 1; step /= 2) {
+            const int ci = bi, cj = bj;
+            for (int di = -1; di <= 1; ++di)
+                for (int dj = -1; dj <= 1; ++dj)
+                    if (di || dj) consider(ci + di * step, cj + dj * step);
+        }
+        codes_.set_code(tx, ty, code.with_point(bi, bj));
     }
 };
 
 }  // namespace
 
-void refine_points(int width, int height, std::vector<std::uint8_t>& codes, const std::vector<TilePieces>& tiles,
-                   const std::vector<std::size_t>& order, const std::vector<Piece>& pieces,
-                   const std::vector<PiecePoint>& points, int sweeps, int threads) {
-    PointRefiner(width, height, codes, tiles, order, pieces, points).run(sweeps, threads);
+void refine_points(CodeGrid& codes, const std::vector<TilePieces>& tiles, const std::vector<std::size_t>& order,
+                   const std::vector<Piece>& pieces, const std::vector<PiecePoint>& points, int sweeps,
+                   int threads) {
+    PointRefiner(codes, tiles, order, pieces, points).run(sweeps, threads);
 }
 
 }  // namespace bixels::raster

@@ -265,9 +265,12 @@ private:
 
 // A curve that bulges over an edge without cutting it (or out of the image and back)
 // visits its tile once, not twice: join the visits, bulge included.
-void join_bulges(std::vector<Piece>& pieces, const std::vector<std::uint8_t>& codes) {
+void join_bulges(std::vector<Piece>& pieces, const CodeGrid& codes) {
     auto uncut = [&](std::uint64_t e) {
-        return e != kNoEdge && (codes[e / 2] & (e % 2 ? Code::kHIntact : Code::kVIntact));
+        if (e == kNoEdge) return false;
+        const int x = int(e / 2 % std::uint64_t(codes.width())), y = int(e / 2 / std::uint64_t(codes.width()));
+        const Code c = codes.code(x, y);
+        return e % 2 ? c.h_intact() : c.v_intact();
     };
     auto follows = [&](std::size_t a, std::size_t b) {
         return b < pieces.size() && pieces[a].end == pieces[b].begin && pieces[a].line == pieces[b].line;
@@ -394,11 +397,9 @@ private:
 
 // The report's counts of the codes (those BoundaryStats gives), and its distance between
 // the stored segments and the input.
-void measure(const std::vector<std::uint8_t>& codes, int width, int height, const std::vector<Piece>& pieces,
-             const std::vector<PiecePoint>& points, const std::vector<std::size_t>& order, int threads,
-             RasterReport& report) {
-    const int tiles_x = width - 1, tiles_y = height - 1;
-    const CodeGrid grid(codes.data(), width, height);
+void measure(const CodeGrid& grid, const std::vector<Piece>& pieces, const std::vector<PiecePoint>& points,
+             const std::vector<std::size_t>& order, int threads, RasterReport& report) {
+    const int tiles_x = grid.width() - 1, tiles_y = grid.height() - 1;
     const PointGraph graph = boundary_graph(grid);
     const BoundaryStats stats = boundary_stats(graph, grid);
     report.tiles_used = stats.points;
@@ -453,6 +454,7 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
                     " is too large to rasterise boundaries into");
     if (options.threads < 0)
         throw Error("threads must be 0 (all cores) or positive, got " + std::to_string(options.threads));
+    CodeGrid::check_point_bits(options.point_bits, "point_bits");
     if (options.max_crossings < 0)
         throw Error("max_crossings must be 0 or positive, got " + std::to_string(options.max_crossings));
 
@@ -491,8 +493,8 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
     report.merged_pieces = walker.merged;
 
     // Cuts: every edge crossed, once; further crossings of it merge into its segment.
-    std::vector<std::uint8_t>& codes = out.codes;
-    codes.assign(std::size_t(width) * std::size_t(height), Code::kNoBoundary);
+    out.codes = CodeGrid(width, height, options.point_bits);
+    CodeGrid& codes = out.codes;
     std::sort(walker.crossed.begin(), walker.crossed.end());
     for (std::size_t k = 0; k < walker.crossed.size(); ++k) {
         const std::uint64_t key = walker.crossed[k];
@@ -500,9 +502,10 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
             ++report.merged_pieces;
             continue;
         }
-        codes[key / 2] &= static_cast<std::uint8_t>(key % 2 ? ~Code::kHIntact : ~Code::kVIntact);
+        const int x = int(key / 2 % std::uint64_t(width)), y = int(key / 2 / std::uint64_t(width));
+        const Code c = codes.code(x, y);
+        codes.set_code(x, y, key % 2 ? c.with_sides(c.v_intact(), false) : c.with_sides(false, c.h_intact()));
     }
-    auto at = [&](int x, int y) -> std::uint8_t& { return codes[std::size_t(y) * width + x]; };
 
     join_bulges(walker.pieces, codes);
 
@@ -521,15 +524,15 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
         group.clear();
         while (k < order.size() && walker.pieces[order[k]].tile == tile) group.push_back(order[k++]);
         const int tx = int(tile % tiles_x), ty = int(tile / tiles_x);
-        if (!tile_has_cut(CodeGrid(codes.data(), width, height), tx, ty)) continue;
+        if (!tile_has_cut(codes, tx, ty)) continue;
         int i, j;
         const bool free = choose_point(tx, ty, tiles_x, tiles_y, group, walker.pieces, walker.points, options, i, j);
-        at(tx, ty) = static_cast<std::uint8_t>((at(tx, ty) & 0xC0) | (i << 3) | j);
+        codes.set_code(tx, ty, codes.code(tx, ty).with_point(i, j));
         tiles.push_back({tile, begin, k, free});
     }
-    refine_points(width, height, codes, tiles, order, walker.pieces, walker.points, 2, options.threads);
+    refine_points(codes, tiles, order, walker.pieces, walker.points, 2, options.threads);
 
-    measure(codes, width, height, walker.pieces, walker.points, order, options.threads, report);
+    measure(codes, walker.pieces, walker.points, order, options.threads, report);
     return out;
 }
 

@@ -374,10 +374,13 @@ FileInfo check_header(const std::string& path, const Imf::Header& header) {
                                                                                        : SampleType::Float);
 
     info.version = file_version(path, header);
-    const int point_bits = int_attribute(path, header, kPointBitsAttribute);
-    if (point_bits != 0 && point_bits != Code::kPointBits)
-        throw read_error(path, "bixel:pointBits is " + std::to_string(point_bits) + ", this reader knows " +
-                                   std::to_string(Code::kPointBits));
+    if (header.find(kPointBitsAttribute) != header.end()) {
+        info.point_bits = int_attribute(path, header, kPointBitsAttribute);
+        if (!Code::valid_point_bits(info.point_bits))
+            throw read_error(path, std::string(kPointBitsAttribute) + " is " + std::to_string(info.point_bits) +
+                                       "; point bits are " + std::to_string(Code::kMinPointBits) + " to " +
+                                       std::to_string(Code::kMaxPointBits) + " (spec section 2a)");
+    }
     if (const auto* model = header.findTypedAttribute<Imf::StringAttribute>(kModelAttribute)) {
         try {
             info.model = parse_model(model->value(), kModelAttribute);
@@ -434,7 +437,7 @@ Image read(const std::string& path, FileInfo* info_out, const ReadOptions& optio
     Opened o = open_checked(path);
     const FileInfo& info = o.info;
     const int W = info.width, H = info.height, C = int(info.channel_names.size());
-    Image img(W, H, C);
+    Image img(W, H, C, info.point_bits);
     img.set_channel_names(info.channel_names);
     img.set_model(info.model);
     try {
@@ -457,13 +460,16 @@ Image read(const std::string& path, FileInfo* info_out, const ReadOptions& optio
             }
             file.setFrameBuffer(fb);
             file.readPixels(y0, y1 - 1);
+            const std::uint32_t limit = Code::value_limit(info.point_bits);
             for (std::size_t k = 0; k < codes.size(); ++k) {
-                if (codes[k] > 255)
+                const int x = int(k % std::size_t(W)), y = y0 + int(k / std::size_t(W));
+                if (codes[k] >= limit)
                     throw read_error(path, std::string(kCodeChannel) + " holds " + std::to_string(codes[k]) +
-                                               " at column " + std::to_string(k % std::size_t(W)) + ", row " +
-                                               std::to_string(y0 + int(k / std::size_t(W))) +
-                                               "; codes are bytes, 0-255");
-                img.codes()[std::size_t(y0) * W + k] = std::uint8_t(codes[k]);
+                                               " at column " + std::to_string(x) + ", row " + std::to_string(y) +
+                                               "; with " + kPointBitsAttribute + " " +
+                                               std::to_string(info.point_bits) + " codes are 0-" +
+                                               std::to_string(limit - 1));
+                img.set_code(x, y, Code(std::uint16_t(codes[k]), info.point_bits));
             }
         }
     } catch (...) {

@@ -109,7 +109,7 @@ Imf::Header make_header(const Image& img, const WriteOptions& options) {
         header.channels().insert(n, Imf::Channel(options.half ? Imf::HALF : Imf::FLOAT));
     header.channels().insert(kCodeChannel, Imf::Channel(Imf::UINT));
     header.insert(kVersionAttribute, Imf::IntAttribute(kFileVersion));
-    header.insert(kPointBitsAttribute, Imf::IntAttribute(Code::kPointBits));
+    header.insert(kPointBitsAttribute, Imf::IntAttribute(img.point_bits()));
     header.insert(kModelAttribute, Imf::StringAttribute(model_name(img.model())));
     for (const auto& [name, value] : options.metadata) {
         if (auto* i = std::get_if<int>(&value)) header.insert(name, Imf::IntAttribute(*i));

@@ -17,25 +17,24 @@ void check_size(int width, int height, int channels) {
                     " is empty");
     if (channels < 1) throw Error("bixel image needs at least one channel");
     const double floats = double(width) * double(height) * double(channels);
-    check_fits_in_memory(floats * sizeof(float) + double(width) * double(height),
+    check_fits_in_memory(floats * sizeof(float) + 2.0 * double(width) * double(height),
                          "bixel image " + std::to_string(width) + " x " + std::to_string(height) + " x " +
                              std::to_string(channels));
 }
 
 }  // namespace
 
-Image::Image(int width, int height, int channels) {
+Image::Image(int width, int height, int channels, int point_bits) {
     check_size(width, height, channels);
     width_ = width;
     height_ = height;
     channels_ = channels;
     samples_.assign(sample_count() * std::size_t(channels), 0.0f);
-    codes_.assign(sample_count(), Code::kNoBoundary);
+    codes_ = CodeGrid(width, height, point_bits);
     channel_names_ = default_channel_names(channels);
 }
 
-Image::Image(int width, int height, int channels, std::vector<float> samples,
-             std::vector<std::uint8_t> codes) {
+Image::Image(int width, int height, int channels, std::vector<float> samples, CodeGrid codes) {
     check_size(width, height, channels);
     width_ = width;
     height_ = height;
@@ -43,14 +42,18 @@ Image::Image(int width, int height, int channels, std::vector<float> samples,
     if (samples.size() != sample_count() * std::size_t(channels))
         throw Error("bixel image samples hold " + std::to_string(samples.size()) +
                     " values, expected " + std::to_string(sample_count() * channels));
-    if (codes.empty()) codes.assign(sample_count(), Code::kNoBoundary);
-    if (codes.size() != sample_count())
-        throw Error("bixel image codes hold " + std::to_string(codes.size()) +
-                    " values, expected " + std::to_string(sample_count()));
+    if (codes.width() != width || codes.height() != height)
+        throw Error("bixel image codes are " + std::to_string(codes.width()) + " x " +
+                    std::to_string(codes.height()) + ", expected " + std::to_string(width) + " x " +
+                    std::to_string(height));
     samples_ = std::move(samples);
     codes_ = std::move(codes);
     channel_names_ = default_channel_names(channels);
 }
+
+Image::Image(int width, int height, int channels, std::vector<float> samples, std::vector<std::uint8_t> codes)
+    : Image(width, height, channels, std::move(samples),
+            codes.empty() ? CodeGrid(width, height) : CodeGrid(width, height, std::move(codes))) {}
 
 bool Image::has_boundaries() const {
     for (int y = 0; y < height_; ++y)
@@ -86,13 +89,13 @@ Code Image::canonical_code(int x, int y) const {
     // cut side.
     const bool has_point = x + 1 < width_ && y + 1 < height_ && tile_has_cut(code_grid(), x, y);
     const Code c = code(x, y);
-    return Code::make(v, h, has_point ? c.i() : 0, has_point ? c.j() : 0);
+    return Code::make(v, h, has_point ? c.i() : 0, has_point ? c.j() : 0, c.point_bits);
 }
 
 void Image::canonicalize_codes() {
-    std::vector<std::uint8_t> out(codes_.size());
+    CodeGrid out(width_, height_, point_bits());
     for (int y = 0; y < height_; ++y)
-        for (int x = 0; x < width_; ++x) out[std::size_t(y) * width_ + x] = canonical_code(x, y).bits;
+        for (int x = 0; x < width_; ++x) out.set_code(x, y, canonical_code(x, y));
     codes_ = std::move(out);
 }
 

@@ -50,6 +50,7 @@ void check_arguments(const Image& src, int width, int height, const ResampleOpti
     if (!(opt.densify_step > 0) || !std::isfinite(opt.densify_step))
         throw Error("resampling densify_step must be positive and finite, got " + std::to_string(opt.densify_step));
     if (opt.threads < 0) throw Error("threads must be 0 (all cores) or positive, got " + std::to_string(opt.threads));
+    if (opt.point_bits) CodeGrid::check_point_bits(opt.point_bits, "point_bits");
 }
 
 // inverse(X) for every destination sample X, row-major (x, y) pairs.
@@ -322,6 +323,7 @@ Rasterized resample_boundaries(const Image& src, PointGraph graph, const Coordin
     report.unmapped_points = split_unmapped(mapped);
     RasterizeOptions raster = opt.raster;
     raster.threads = opt.threads;  // one thread count for the whole resample
+    raster.point_bits = opt.point_bits ? opt.point_bits : src.point_bits();
     Rasterized r = rasterize(mapped, width, height, raster);
     report.raster = r.report;
     return r;
