@@ -36,7 +36,7 @@ def outlined_disks(size: int, seed: int = 2) -> tuple[np.ndarray, np.ndarray]:
         shapes.append(scenes.Shape((scenes.disk(cx, cy, r),), gradient(cx - r, cy - r, cx + r, cy + r)))
     scene = scenes.Scene("disks", size, size, gradient(0, 0, size, size), tuple(shapes))
     pixels = scenes.render_truth(scene, supersample=8)
-    return pixels, bixels.rasterize(scenes.boundaries(scene), size, size).codes
+    return pixels, bixels.rasterize(scenes.boundaries(scene), size, size)
 
 
 def made(pixels: np.ndarray, codes: np.ndarray, label: str, **options) -> bixels.MakeReport:
@@ -60,12 +60,12 @@ def main() -> None:
     pixels = scene.samples.copy()  # the scene's samples serve as the pixels to reproduce
     print(f"{args.size} x {args.size} RGB, boundaries in {100 * boundary_tile_share(scene):.1f}% of tiles; "
           f"cores: {os.cpu_count()}, load average {os.getloadavg()[0]:.2f}")
-    outlined, outlined_codes = outlined_disks(args.size)
+    outlined, outlined_raster = outlined_disks(args.size)
     print("defaults (filter box, gmres, tol 1e-6), all cores:")
     print(f"  disks area-sampled, outlines rasterised (boundaries in "
-          f"{100 * boundary_tile_share(bixels.BixelImage(outlined, outlined_codes)):.1f}% of tiles):")
-    area = made(outlined, outlined_codes, "model area (the default)")
-    made(outlined, outlined_codes, "model paper", model="paper")
+          f"{100 * outlined_raster.report.tiles_used / (args.size - 1) ** 2:.1f}% of tiles):")
+    area = made(outlined, None, "model area (the default)", boundaries=outlined_raster)
+    made(outlined, None, "model paper", boundaries=outlined_raster, model="paper")
     print("  random codes, the samples as pixels:")
     random_area = made(pixels, scene.codes, "model area (the default)")
     made(pixels, scene.codes, "model paper", model="paper")

@@ -34,24 +34,30 @@ SCENES = ("shapes", "text", "wedges", "spokes")
 
 def scene_image(name: str) -> bixels.BixelImage:
     scene = scenes.scene(name)
-    codes = bixels.rasterize(scenes.boundaries(scene), scene.width, scene.height).codes
-    return bixels.BixelImage(scenes.render_truth(scene), codes)
+    r = bixels.rasterize(scenes.boundaries(scene), scene.width, scene.height)
+    return bixels.BixelImage(scenes.render_truth(scene), r.codes, point_bits=r.point_bits)
 
 
-def cut_sides(codes: np.ndarray) -> np.ndarray:
-    c = codes.astype(np.int64)
-    h, v = (c & 0x40) == 0, (c & 0x80) == 0
+def cut_sides(img: bixels.BixelImage) -> np.ndarray:
+    f = bixels.decode_codes(img.codes, img.point_bits)
+    h, v = ~f["h_intact"], ~f["v_intact"]
     h[:, -1] = False
     v[-1, :] = False
     return h[:-1, :-1] | h[1:, :-1] << 1 | v[:-1, :-1] << 2 | v[:-1, 1:] << 3
 
 
+def point_index(img: bixels.BixelImage) -> np.ndarray:
+    """Each tile's boundary point as one number (i, j)."""
+    f = bixels.decode_codes(img.codes[:-1, :-1], img.point_bits)
+    return f["i"] << img.point_bits | f["j"]
+
+
 def agreement(a: bixels.BixelImage, b: bixels.BixelImage) -> tuple[float, float, float]:
     """Shares of equal canonical codes over all tiles, and of equal cut sides and equal
     codes over the tiles holding a boundary in either."""
-    sa, sb = cut_sides(a.codes), cut_sides(b.codes)
-    pa = np.where(sa > 0, a.codes[:-1, :-1] & 0x3F, 0)
-    pb = np.where(sb > 0, b.codes[:-1, :-1] & 0x3F, 0)
+    sa, sb = cut_sides(a), cut_sides(b)
+    pa = np.where(sa > 0, point_index(a), 0)
+    pb = np.where(sb > 0, point_index(b), 0)
     same = (sa == sb) & (pa == pb)
     boundary = (sa > 0) | (sb > 0)
     return float(same.mean()), float((sa == sb)[boundary].mean()), float(same[boundary].mean())
@@ -66,7 +72,7 @@ def speed(args) -> None:
     img = scene_with_share(args.size, 0.15)
     pixels = np.ascontiguousarray(img.samples)
     n = args.size
-    print(f"speed: {n} x {n} RGB bixel image, boundaries in {100 * np.mean(cut_sides(img.codes) > 0):.1f}% "
+    print(f"speed: {n} x {n} RGB bixel image, boundaries in {100 * np.mean(cut_sides(img) > 0):.1f}% "
           f"of tiles; cores: {os.cpu_count()}, load average {os.getloadavg()[0]:.2f}")
     for scale in (2.0, 0.5):
         m = round(n * scale)

@@ -31,11 +31,7 @@ def codes_cutting_labels(labels: np.ndarray, rng: np.random.Generator) -> np.nda
 
 
 def boundary_tile_share(img: bixels.BixelImage) -> float:
-    c = img.codes.astype(np.int64)
-    h_cut = (c & 0x40) == 0
-    v_cut = (c & 0x80) == 0
-    tiles = h_cut[:-1, :-1] | h_cut[1:, :-1] | v_cut[:-1, :-1] | v_cut[:-1, 1:]
-    return float(tiles.mean())
+    return float(img.boundary_stats()["tile_share"])
 
 
 def disk_scene(size: int, channels: int, tile_share: float, seed: int = 1) -> bixels.BixelImage:

@@ -128,12 +128,15 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
             make_options_.filter = parse_filter(
                 spec.get_string_attribute(kFilterAttribute, filter_name(make_options_.filter)), kFilterAttribute);
         // Codes written as they are keep the point bits a raw read gave them (3 where none
-        // is said, as in files); boundaries are rasterised as the library's default.
+        // is said, as in files); boundaries are rasterised as the library's default; pixels
+        // without boundaries need no finer grid than the paper's.
+        const std::string svg = spec.get_string_attribute(kBoundariesAttribute);
         const int point_bits = spec.get_int_attribute(
-            kPointBitsAttribute, code_channel_ >= 0 ? Code::kPaperPointBits : RasterizeOptions{}.point_bits);
+            kPointBitsAttribute,
+            code_channel_ < 0 && !svg.empty() ? RasterizeOptions{}.point_bits : Code::kPaperPointBits);
         CodeGrid::check_point_bits(point_bits, kPointBitsAttribute);
         boundary_codes_.reset();
-        if (const std::string svg = spec.get_string_attribute(kBoundariesAttribute); !svg.empty()) {
+        if (!svg.empty()) {
             if (code_channel_ >= 0) {
                 errorfmt("cannot write {}: the image has a {} channel and {} too; give the boundaries one way",
                          name, kCodeChannel, kBoundariesAttribute);

@@ -8,7 +8,7 @@ from hypothesis import given, settings
 
 import bixels
 from support.boundary_oracle import boundary_points, cut_edges, tile_cut_counts
-from support.strategies import bixel_arrays
+from support.strategies import bixel_arrays, bixel_arrays_any_point_bits
 
 
 def image_with_cuts(w, h, v_cuts=(), h_cuts=(), points=None):
@@ -77,8 +77,8 @@ def graph_facts(img):
     """Segments and vertices of the extracted polylines against the codes."""
     lines = bixels.boundaries(img)
     segments = sum(len(line) - 1 for line in lines)
-    v_cut, h_cut = cut_edges(img.codes)
-    points = set(boundary_points(img.codes).values())
+    v_cut, h_cut = cut_edges(img)
+    points = set(boundary_points(img).values())
     w, h = img.width, img.height
     for line in lines:
         for p in map(tuple, line):
@@ -87,33 +87,33 @@ def graph_facts(img):
     return lines, segments, np.count_nonzero(v_cut) + np.count_nonzero(h_cut)
 
 
-@given(bixel_arrays(min_size=2, max_size=9, max_channels=1))
+@given(bixel_arrays_any_point_bits(min_size=2, max_size=9, max_channels=1))
 def test_any_code_image_round_trips_through_its_boundaries(arrays):
-    samples, codes = arrays
-    img = bixels.BixelImage(samples, codes)
+    samples, codes, p = arrays
+    img = bixels.BixelImage(samples, codes, point_bits=p)
     img.canonicalize_codes()
     h, w = codes.shape
     lines, segments, cuts = graph_facts(img)
     assert segments == cuts  # one polyline segment per cut side
     for line in lines:
         assert line.dtype == np.float64 and line.ndim == 2 and line.shape[1] == 2
-    again = bixels.rasterize(lines, w, h)
+    again = bixels.rasterize(lines, w, h, point_bits=p)
     np.testing.assert_array_equal(again.codes, img.codes)
     assert again.report.max_distance < 1e-12
     assert again.report.merged_pieces == 0
 
 
 @settings(max_examples=25)
-@given(bixel_arrays(min_size=2, max_size=9, max_channels=1))
+@given(bixel_arrays_any_point_bits(min_size=2, max_size=9, max_channels=1))
 def test_any_code_image_round_trips_through_an_svg_file(tmp_path_factory, arrays):
-    samples, codes = arrays
-    img = bixels.BixelImage(samples, codes)
+    samples, codes, p = arrays
+    img = bixels.BixelImage(samples, codes, point_bits=p)
     img.canonicalize_codes()
     if not img.has_boundaries():
         return
     path = tmp_path_factory.mktemp("svg") / "b.svg"
     bixels.boundaries_to_svg(img, path)
-    np.testing.assert_array_equal(bixels.rasterize(path, img.width, img.height).codes, img.codes)
+    np.testing.assert_array_equal(bixels.rasterize(path, img.width, img.height, point_bits=p).codes, img.codes)
 
 
 def test_svg_output_is_plain_pixel_units(tmp_path):
@@ -142,7 +142,7 @@ def test_overlay_draws_segments_and_points(tmp_path):
     samples = np.zeros((6, 7, 3), np.float32)
     samples[:, 4:] = 0.2
     r = bixels.rasterize([np.array([[3.6, -1.0], [3.6, 7.0]])], 7, 6)
-    img = bixels.BixelImage(samples, r.codes)
+    img = bixels.BixelImage(samples, r.codes, point_bits=r.point_bits)
     path = tmp_path / "overlay.png"
     pixels = bixels.overlay(img, path, scale=8)
     assert pixels.shape == (48, 56, 3) and pixels.dtype == np.uint8
@@ -157,7 +157,7 @@ def test_overlay_draws_segments_and_points(tmp_path):
     assert red.sum() > 20 and yellow.any()
     # Away from the boundary: the samples, enlarged.
     assert pixels[24, 4].tolist() == [0, 0, 0] and pixels[24, 52].tolist() == [51, 51, 51]
-    assert tile_cut_counts(img.codes).any()
+    assert tile_cut_counts(img).any()
 
 
 def test_overlay_errors():

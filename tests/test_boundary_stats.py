@@ -53,7 +53,7 @@ def test_boundary_free():
                 min_size=1, max_size=4))
 def test_rasteriser_report_counts_what_boundary_stats_counts(w, h, lines):
     raster = bixels.rasterize([np.array(line) for line in lines], w, h)
-    s = bixels.BixelImage(np.zeros((h, w)), raster.codes).boundary_stats()
+    s = bixels.BixelImage(np.zeros((h, w)), raster.codes, point_bits=raster.point_bits).boundary_stats()
     r = raster.report
     assert (r.tiles_used, r.junctions, r.cut_edges) == (s["points"], s["junctions"], s["segments"])
 

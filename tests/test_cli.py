@@ -80,7 +80,8 @@ def test_make_render_info_boundaries_overlay(scene: Path):
 def test_make_with_the_area_model(scene: Path):
     run("make", "pixels.png", "-b", "disk.svg", "--model", "area", "-o", "area.bxl", cwd=scene)
     img = bixels.read(scene / "area.bxl")
-    want = bixels.make(bixels.read_pixels(scene / "pixels.png"), img.codes, filter="box", model="area")
+    want = bixels.make(bixels.read_pixels(scene / "pixels.png"), img.codes, filter="box", model="area",
+                       point_bits=img.point_bits)
     np.testing.assert_allclose(img.samples, want.samples, atol=1e-5)
 
 

@@ -315,9 +315,9 @@ def demo_scene(tmp_path_factory):
 def test_made_from_the_bundled_example_displays_its_pixels(demo_scene, model, filt):
     pixels, svg = demo_scene
     img, report = bixels.make(pixels, boundaries=svg, model=model, filter=filt, return_report=True)
-    codes = bixels.rasterize(svg, pixels.shape[1], pixels.shape[0]).codes
-    assert (codes != 0xC0).sum() > 100
-    check_round_trip(pixels, img, report, model, filt, codes)
+    raster = bixels.rasterize(svg, pixels.shape[1], pixels.shape[0])
+    assert raster.report.tiles_used > 100
+    check_round_trip(pixels, img, report, model, filt, raster.codes)
     if model == "area":  # every sample is an unknown
         assert report.unknowns == pixels.shape[0] * pixels.shape[1]
     else:  # only samples whose display reads a boundary tile

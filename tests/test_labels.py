@@ -25,10 +25,10 @@ def label_edges(labels):
 
 def assert_cuts_are_label_changes(result, labels):
     v_exp, h_exp = label_edges(labels)
-    v_got, h_got = cut_edges(result.codes)
+    v_got, h_got = cut_edges(result)
     np.testing.assert_array_equal(v_got, v_exp)
     np.testing.assert_array_equal(h_got, h_exp)
-    np.testing.assert_array_equal(canonical(result.codes), result.codes)
+    np.testing.assert_array_equal(canonical(result), result.codes)
 
 
 def label_maps(max_labels):
@@ -46,7 +46,7 @@ def test_many_labels_cut_every_edge_between_them_and_no_other(labels):
     r = bixels.codes_from_labels(labels)
     assert_cuts_are_label_changes(r, labels)
     # Three or four labels around a tile meet at one point: a junction.
-    counts = tile_cut_counts(r.codes)
+    counts = tile_cut_counts(r)
     assert r.report.junctions == np.count_nonzero(counts >= 3)
 
 
@@ -56,12 +56,12 @@ def test_points_sit_between_the_labels():
     labels[:, 4:] = 7
     r = bixels.codes_from_labels(labels)
     assert_cuts_are_label_changes(r, labels)
-    for (tx, ty), (x, y) in boundary_points(r.codes).items():
+    for (tx, ty), (x, y) in boundary_points(r).items():
         assert tx == 3 and abs(x - 3.5) <= 1 / 16
     # A diagonal corner between labels: the point cuts the corner, not the tile centre.
     labels = np.zeros((4, 4), np.int64)
     labels[0, 0] = 1
-    (tile, (x, y)), = boundary_points(bixels.codes_from_labels(labels).codes).items()
+    (tile, (x, y)), = boundary_points(bixels.codes_from_labels(labels)).items()
     assert tile == (0, 0) and x + y < 0.7
 
 
@@ -76,7 +76,7 @@ def test_a_finer_label_map_places_a_disc_accurately(factor):
     r = bixels.codes_from_labels(fine, factor=factor)
     samples = fine[factor // 2::factor, factor // 2::factor]
     assert_cuts_are_label_changes(r, samples)
-    worst = max(abs(math.dist(p, (cx, cy)) - radius) for p in boundary_points(r.codes).values())
+    worst = max(abs(math.dist(p, (cx, cy)) - radius) for p in boundary_points(r).values())
     # The finer the map, the nearer the points come to the true circle.
     assert worst <= {1: 0.6, 3: 0.2, 5: 0.15}[factor]
 
@@ -93,7 +93,7 @@ def test_a_soft_mask_follows_its_half_level_contour():
     alpha = np.clip(radius - np.hypot(x - cx, y - cy) + 0.5, 0, 1)  # an anti-aliased disc
     r = bixels.codes_from_mask(alpha)
     assert_cuts_are_label_changes(r, (alpha >= 0.5).astype(int))
-    for p in boundary_points(r.codes).values():
+    for p in boundary_points(r).values():
         assert abs(math.dist(p, (cx, cy)) - radius) <= 0.15
     assert r.report.max_distance <= 0.15
     # The contours themselves are closed and lie on the circle.
@@ -109,7 +109,7 @@ def test_a_mask_at_higher_resolution_and_its_level():
     alpha = np.clip((x - 4.3) * 0.5 + 0.5, 0, 1)  # crosses 0.5 at x = 4.3, 0.8 at x = 4.9
     for level, edge in [(0.5, 4.3), (0.8, 4.9)]:
         r = bixels.codes_from_mask(alpha, factor=factor, level=level)
-        points = boundary_points(r.codes)
+        points = boundary_points(r)
         assert {t[0] for t in points} == {4}
         assert all(abs(px - edge) <= 0.07 for px, _ in points.values())
 
@@ -119,7 +119,7 @@ def test_a_contour_leaving_the_map_cuts_its_edge_edges():
     labels[:, :2] = 1  # boundary from top to bottom between columns 1 and 2
     r = bixels.codes_from_labels(labels)
     assert_cuts_are_label_changes(r, labels)
-    img = bixels.BixelImage(np.zeros((5, 6), np.float32), r.codes)
+    img = bixels.BixelImage(np.zeros((5, 6), np.float32), r.codes, point_bits=r.point_bits)
     (line,) = bixels.boundaries(img)
     assert sorted([line[0][1], line[-1][1]]) == [-0.5, 4.5]
 

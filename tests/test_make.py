@@ -90,9 +90,9 @@ def test_codes_boundaries_and_labels_give_the_same_bixels():
     pixels, _ = disk_scene(size=24, channels=1)
     labels = (pixels[:, :, 0] > 0.5).astype(np.int32)
     via_labels = bixels.make(pixels, labels=labels)
-    codes = bixels.codes_from_labels(labels).codes
-    np.testing.assert_array_equal(bixels.make(pixels, codes).samples, via_labels.samples)
-    np.testing.assert_array_equal(via_labels.codes, codes)
+    r = bixels.codes_from_labels(labels)
+    np.testing.assert_array_equal(bixels.make(pixels, r.codes, point_bits=r.point_bits).samples, via_labels.samples)
+    np.testing.assert_array_equal(via_labels.codes, r.codes)
 
 
 @settings(max_examples=30)
@@ -213,7 +213,8 @@ def test_boundaries_labels_and_mask_are_rasterised_as_their_own_functions_do():
         img, report = bixels.make(pixels, **boundaries_given, return_report=True)
         np.testing.assert_array_equal(img.codes, raster.codes)
         assert report.raster.as_dict() == raster.report.as_dict()
-        np.testing.assert_array_equal(img.samples, bixels.make(pixels, raster.codes).samples)
+        np.testing.assert_array_equal(img.samples, bixels.make(pixels, raster.codes,
+                                                                  point_bits=raster.point_bits).samples)
     _, report = bixels.make(pixels, return_report=True)
     assert report.raster is None and report.as_dict()["raster"] is None
 

@@ -95,8 +95,9 @@ RACE = """
     n = 96
     ys, xs = np.mgrid[0:2 * n, 0:2 * n]
     mask = (((xs - n) ** 2 + (ys - n) ** 2) < (0.6 * n) ** 2).astype(np.float32)
-    good = bixels.codes_from_mask(mask, factor=2).codes
-    img = bixels.BixelImage(np.random.default_rng(0).random((n, n, 3), dtype=np.float32), good)
+    good = bixels.codes_from_mask(mask, factor=2)
+    img = bixels.BixelImage(np.random.default_rng(0).random((n, n, 3), dtype=np.float32), good.codes,
+                            point_bits=good.point_bits)
     stop = False
 
     def writer():
@@ -148,8 +149,9 @@ def test_writing_views_while_another_thread_reads_the_image_does_not_crash(op):
 def disk_image(n: int = 24) -> bixels.BixelImage:
     ys, xs = np.mgrid[0:n, 0:n]
     mask = (((xs - n / 2) ** 2 + (ys - n / 2) ** 2) < (n / 3) ** 2).astype(np.float32)
-    return bixels.BixelImage(np.random.default_rng(0).random((n, n, 3), dtype=np.float32),
-                             bixels.codes_from_mask(mask).codes)
+    r = bixels.codes_from_mask(mask)
+    return bixels.BixelImage(np.random.default_rng(0).random((n, n, 3), dtype=np.float32), r.codes,
+                             point_bits=r.point_bits)
 
 
 def test_results_are_the_same_with_views_held():

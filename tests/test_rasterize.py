@@ -18,19 +18,19 @@ from support.boundary_oracle import (boundary_points, canonical, cut_edges, dire
 def assert_cuts_follow(polylines, result, w, h):
     """Every cut edge is separated by the input, and every separated edge is cut."""
     expected_v, expected_h = separated_edges(polylines, w, h)
-    got_v, got_h = cut_edges(result.codes)
+    got_v, got_h = cut_edges(result)
     np.testing.assert_array_equal(got_v, expected_v)
     np.testing.assert_array_equal(got_h, expected_h)
 
 
 def assert_report_counts(result):
-    counts = tile_cut_counts(result.codes)
+    counts = tile_cut_counts(result)
     r = result.report
     assert r.tiles_used == np.count_nonzero(counts)
     assert r.junctions == np.count_nonzero(counts >= 3)
-    v_cut, h_cut = cut_edges(result.codes)
+    v_cut, h_cut = cut_edges(result)
     assert r.cut_edges == np.count_nonzero(v_cut) + np.count_nonzero(h_cut)
-    assert np.array_equal(canonical(result.codes), result.codes)
+    assert np.array_equal(canonical(result), result.codes)
 
 
 def circle(cx, cy, r, tol=0.02):
@@ -47,8 +47,8 @@ def write(tmp_path, name, text):
     return p
 
 
-def nearest_point_distance(codes, p):
-    return min(math.dist(p, q) for q in boundary_points(codes).values())
+def nearest_point_distance(r, p):
+    return min(math.dist(p, q) for q in boundary_points(r).values())
 
 
 # -- hand-made shapes -------------------------------------------------------------------
@@ -61,11 +61,11 @@ def test_square_with_subpixel_corners_keeps_its_corners():
     assert_report_counts(r)
     # Each corner stays a boundary point, at the grid point nearest it (1/16 per axis).
     for c in corners:
-        assert nearest_point_distance(r.codes, c) <= math.hypot(1 / 16, 1 / 16) + 1e-12
+        assert nearest_point_distance(r, c) <= math.hypot(1 / 16, 1 / 16) + 1e-12
     assert r.report.max_distance <= 0.15
     assert (r.report.junctions, r.report.merged_pieces, r.report.dropped_loops) == (0, 0, 0)
     # The reported distance, measured here independently on the stored polylines.
-    stored = bixels.boundaries(bixels.BixelImage(np.zeros((11, 12), np.float32), r.codes))
+    stored = bixels.boundaries(bixels.BixelImage(np.zeros((11, 12), np.float32), r.codes, point_bits=r.point_bits))
     assert abs(hausdorff([square], stored) - r.report.max_distance) <= 0.01
 
 
@@ -75,7 +75,7 @@ def test_triangle_with_an_acute_corner():
     r = bixels.rasterize([tri], 13, 11)
     assert_cuts_follow([tri], r, 13, 11)
     assert_report_counts(r)
-    assert nearest_point_distance(r.codes, apex) <= math.hypot(1 / 16, 1 / 16) + 1e-12
+    assert nearest_point_distance(r, apex) <= math.hypot(1 / 16, 1 / 16) + 1e-12
     assert r.report.max_distance <= 0.15
 
 
@@ -92,15 +92,15 @@ def test_circle_in_an_svg_file(tmp_path, radius):
     d = np.hypot(xs - cx, ys - cy)
     assert np.min(np.abs(d - radius)) > 0.03
     ins = d < radius
-    got_v, got_h = cut_edges(r.codes)
+    got_v, got_h = cut_edges(r)
     np.testing.assert_array_equal(got_v[:-1], ins[:-1] != ins[1:])
     np.testing.assert_array_equal(got_h[:, :-1], ins[:, :-1] != ins[:, 1:])
     assert_report_counts(r)
     assert 0 < r.report.max_distance <= 0.15
-    stored = bixels.boundaries(bixels.BixelImage(np.zeros((20, 21), np.float32), r.codes))
+    stored = bixels.boundaries(bixels.BixelImage(np.zeros((20, 21), np.float32), r.codes, point_bits=r.point_bits))
     assert abs(hausdorff([circle(cx, cy, radius, 0.001)], stored) - r.report.max_distance) <= 0.01
     # The stored points lie on the circle as closely as the report says.
-    for p in boundary_points(r.codes).values():
+    for p in boundary_points(r).values():
         assert abs(math.dist(p, (cx, cy)) - radius) <= r.report.max_distance + 1e-9
 
 
@@ -116,10 +116,10 @@ def test_two_crossing_lines_share_a_junction():
     cross = d[0] * e[1] - d[1] * e[0]
     t = ((b[0, 0] - a[0, 0]) * e[1] - (b[0, 1] - a[0, 1]) * e[0]) / cross
     x = a[0] + t * d
-    counts = tile_cut_counts(r.codes)
+    counts = tile_cut_counts(r)
     ty, tx = np.argwhere(counts == 4)[0]
     assert (tx, ty) == (int(x[0]), int(x[1]))
-    assert math.dist(boundary_points(r.codes)[(tx, ty)], x) <= math.hypot(1 / 16, 1 / 16)
+    assert math.dist(boundary_points(r)[(tx, ty)], x) <= math.hypot(1 / 16, 1 / 16)
     assert r.report.max_distance <= 0.15
 
 
@@ -144,7 +144,7 @@ def test_shapes_touching_and_leaving_the_image_edge():
     assert_cuts_follow(lines, r, w, h)
     assert_report_counts(r)
     assert r.report.max_distance <= 0.15
-    img = bixels.BixelImage(np.zeros((h, w), np.float32), r.codes)
+    img = bixels.BixelImage(np.zeros((h, w), np.float32), r.codes, point_bits=r.point_bits)
     ends = [p for line in bixels.boundaries(img) for p in (line[0], line[-1])]
     # Exits run to the image's outer edge, half a sample beyond the samples.
     assert any(p[0] == -0.5 for p in ends) and any(p[0] == w - 0.5 for p in ends)
@@ -159,20 +159,20 @@ def test_tiny_loops_and_strokes_inside_one_tile_are_dropped_and_counted():
     r = bixels.rasterize([loop, over_edge, stroke, dot, empty], 9, 9)
     assert (r.report.dropped_loops, r.report.uncut_polylines, r.report.cut_edges) == (2, 3, 0)
     assert r.report.merged_pieces == 2  # the loop's two crossings of one edge
-    assert np.all(r.codes == canonical(np.full((9, 9), 0xC0, np.uint8)))
+    assert np.all(r.codes == bixels.encode_codes(True, True, 0, 0, r.point_bits))
 
 
 def test_a_line_passing_near_a_tile_corner_goes_through_the_tile_it_crosses_first():
     # Just above-left of sample (2, 2): the line crosses y = 2 (at x = 1.976) before x = 2.
     line = np.array([[0.6, 0.55], [3.4, 3.5]])
     r = bixels.rasterize([line], 5, 5)
-    counts = tile_cut_counts(r.codes)
+    counts = tile_cut_counts(r)
     assert counts[2, 1] == 2 and counts[1, 2] == 0  # through tile (1, 2), not (2, 1)
-    v_cut, h_cut = cut_edges(r.codes)
+    v_cut, h_cut = cut_edges(r)
     assert h_cut[2, 1] and v_cut[2, 2] and not h_cut[2, 2] and not v_cut[1, 2]
     # Mirrored about the diagonal, it goes the other way.
     r = bixels.rasterize([line[:, ::-1]], 5, 5)
-    counts = tile_cut_counts(r.codes)
+    counts = tile_cut_counts(r)
     assert counts[1, 2] == 2 and counts[2, 1] == 0
 
 
@@ -180,7 +180,7 @@ def test_a_boundary_exactly_through_a_sample_passes_just_below_right_of_it():
     # y = 3 exactly: counted as lying infinitesimally below row 3.
     line = np.array([[0.5, 3.0], [6.5, 3.0]])
     r = bixels.rasterize([line], 8, 8)
-    v_cut, h_cut = cut_edges(r.codes)
+    v_cut, h_cut = cut_edges(r)
     assert np.array_equal(np.argwhere(v_cut), [[3, x] for x in range(1, 7)])
     assert not h_cut.any()
 
@@ -191,7 +191,7 @@ def test_round_trip_through_svg(tmp_path):
     lines = [np.array([[2.3, 2.2], [9.7, 2.4], [9.6, 8.3], [2.1, 7.8], [2.3, 2.2]]),
              np.array([[-1.0, 5.1], [12.0, 4.4]]), circle(6.1, 5.2, 2.2)]
     first = bixels.rasterize(lines, 12, 11)
-    img = bixels.BixelImage(np.zeros((11, 12), np.float32), first.codes)
+    img = bixels.BixelImage(np.zeros((11, 12), np.float32), first.codes, point_bits=first.point_bits)
     out = tmp_path / "boundaries.svg"
     bixels.boundaries_to_svg(img, out)
     again = bixels.rasterize(out, 12, 11)
@@ -223,7 +223,7 @@ def test_random_polylines_cut_exactly_the_separated_edges_and_round_trip(case):
     assert_cuts_follow(lines, r, w, h)
     assert_report_counts(r)
     assert r.report.merged_pieces >= 0 and math.isfinite(r.report.max_distance)
-    img = bixels.BixelImage(np.zeros((h, w), np.float32), r.codes)
+    img = bixels.BixelImage(np.zeros((h, w), np.float32), r.codes, point_bits=r.point_bits)
     np.testing.assert_array_equal(bixels.rasterize(bixels.boundaries(img), w, h).codes, r.codes)
 
 
@@ -278,14 +278,14 @@ def test_svg_elements_groups_transforms_and_viewbox(tmp_path):
     shapes = [s - 0.5 for s in exact.values()]
     # Exact shapes: their cuts match the oracle in the part of the image they have alone.
     v_exp, h_exp = separated_edges(shapes, 20, 10)
-    v_got, h_got = cut_edges(r.codes)
+    v_got, h_got = cut_edges(r)
     np.testing.assert_array_equal(v_got[:5, :15], v_exp[:5, :15])
     np.testing.assert_array_equal(h_got[:5, :15], h_exp[:5, :15])
-    # Every stored point lies on one of the shapes.
-    dense = np.vstack([np.vstack([a + (b - a) * t for a, b in zip(s[:-1], s[1:])]) for s in shapes] +
-                      [c - 0.5 for c in curves])
-    for p in boundary_points(r.codes).values():
-        assert np.min(np.hypot(*(dense - p).T)) <= 0.1
+    # Every stored point lies on one of the shapes, within the 0.1 sample a free point may
+    # move off its curve (as flattened by the SVG reader, a little off these).
+    outlines = shapes + [c - 0.5 for c in curves]
+    for p in boundary_points(r).values():
+        assert directed_distance(np.array([p]), outlines) <= 0.11
 
 
 def test_svg_curves_are_flattened_within_the_chord_tolerance(tmp_path):
@@ -352,7 +352,7 @@ def test_svg_written_by_matplotlib(tmp_path):
     v_exp, h_exp = separated_edges([line], w, h)
     v_exp[:-1] |= ins[:-1] != ins[1:]
     h_exp[:, :-1] |= ins[:, :-1] != ins[:, 1:]
-    v_got, h_got = cut_edges(r.codes)
+    v_got, h_got = cut_edges(r)
     np.testing.assert_array_equal(v_got, v_exp)
     np.testing.assert_array_equal(h_got, h_exp)
     assert r.report.junctions >= 2  # the line crosses the circle twice

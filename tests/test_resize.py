@@ -15,6 +15,7 @@ from hypothesis import strategies as st
 
 import bixels
 from bixels import quality, scenes
+from support.boundary_oracle import cut_edges
 from support.spec_model import SpecModel
 from support.strategies import bixel_arrays
 
@@ -27,29 +28,26 @@ def new_positions(n_in: int, n_out: int, scale: float) -> np.ndarray:
 
 
 def canonical(img: bixels.BixelImage) -> np.ndarray:
+    p = img.point_bits
+    v_bit, h_bit = 1 << (2 * p + 1), 1 << (2 * p)
     c = img.codes.astype(np.int64)
-    c[-1, :] |= 0x80
-    c[:, -1] |= 0x40
-    cut = ((c & 0xC0) != 0xC0)
-    tiles = cut_sides(img.codes) > 0
-    keep_point = np.zeros_like(cut)
-    keep_point[:-1, :-1] = tiles
-    return np.where(keep_point, c, c & 0xC0)
+    c[-1, :] |= v_bit
+    c[:, -1] |= h_bit
+    keep_point = np.zeros(c.shape, bool)
+    keep_point[:-1, :-1] = cut_sides(img) > 0
+    return np.where(keep_point, c, c & (v_bit | h_bit))
 
 
-def cut_sides(codes: np.ndarray) -> np.ndarray:
+def cut_sides(img) -> np.ndarray:
     """Per tile, a 4-bit mask of its cut sides (AB, CD, DA, BC)."""
-    c = codes.astype(np.int64)
-    h = (c & 0x40) == 0
-    v = (c & 0x80) == 0
-    h[:, -1] = False
-    v[-1, :] = False
+    v, h = cut_edges(img)
     return h[:-1, :-1] | h[1:, :-1] << 1 | v[:-1, :-1] << 2 | v[:-1, 1:] << 3
 
 
-def regions_bfs(codes: np.ndarray) -> np.ndarray:
+def regions_bfs(img) -> np.ndarray:
     """Connected components of samples over intact sample edges, by breadth-first search."""
-    h, w = codes.shape
+    v_cut, h_cut = cut_edges(img)
+    h, w = v_cut.shape
     label = -np.ones((h, w), np.int64)
     n = 0
     for y0 in range(h):
@@ -61,13 +59,13 @@ def regions_bfs(codes: np.ndarray) -> np.ndarray:
             while queue:
                 x, y = queue.pop()
                 steps = []
-                if x + 1 < w and codes[y, x] & 0x40:
+                if x + 1 < w and not h_cut[y, x]:
                     steps.append((x + 1, y))
-                if x > 0 and codes[y, x - 1] & 0x40:
+                if x > 0 and not h_cut[y, x - 1]:
                     steps.append((x - 1, y))
-                if y + 1 < h and codes[y, x] & 0x80:
+                if y + 1 < h and not v_cut[y, x]:
                     steps.append((x, y + 1))
-                if y > 0 and codes[y - 1, x] & 0x80:
+                if y > 0 and not v_cut[y - 1, x]:
                     steps.append((x, y - 1))
                 for q in steps:
                     if label[q[1], q[0]] < 0:
@@ -80,8 +78,8 @@ def regions_bfs(codes: np.ndarray) -> np.ndarray:
 def scene_image(name: str) -> bixels.BixelImage:
     """A scene's area-sampled pixels as samples, with its exact boundaries rasterised."""
     scene = scenes.scene(name)
-    codes = bixels.rasterize(scenes.boundaries(scene), scene.width, scene.height).codes
-    return bixels.BixelImage(scenes.render_truth(scene), codes)
+    r = bixels.rasterize(scenes.boundaries(scene), scene.width, scene.height)
+    return bixels.BixelImage(scenes.render_truth(scene), r.codes, point_bits=r.point_bits)
 
 
 # --- enlarging ----------------------------------------------------------------------------
@@ -188,7 +186,7 @@ def test_region_aware_average_matches_brute_force(arrays, scale):
     img = bixels.BixelImage(samples, codes)
     out = bixels.resize(img, scale)
     model = SpecModel(samples, codes)
-    label = regions_bfs(img.codes)
+    label = regions_bfs(img)
     h, w = samples.shape[:2]
 
     def region(px, py):
@@ -221,8 +219,8 @@ def test_region_aware_average_does_not_mix_across_a_boundary():
     # Two constant halves: every reduced sample keeps its own half's value exactly.
     samples = np.zeros((32, 32), np.float32)
     samples[:, 15:] = 1
-    codes = bixels.rasterize([np.array([[14.3, -1.0], [14.6, 33.0]])], 32, 32).codes
-    img = bixels.BixelImage(samples, codes)
+    r = bixels.rasterize([np.array([[14.3, -1.0], [14.6, 33.0]])], 32, 32)
+    img = bixels.BixelImage(samples, r.codes, point_bits=r.point_bits)
     out, report = bixels.resize(img, 0.25, return_report=True)
     assert set(np.unique(out.samples)) == {0.0, 1.0}
     assert report.region_limited_samples > 0
@@ -231,12 +229,13 @@ def test_region_aware_average_does_not_mix_across_a_boundary():
 
 def test_islands_too_small_for_the_new_grid_are_dropped():
     scene_loops = [scenes.disk(10.3, 10.6, 1.2), scenes.disk(40.2, 40.4, 14.0)]
-    img = bixels.BixelImage(np.zeros((64, 64), np.float32), bixels.rasterize(scene_loops, 64, 64).codes)
+    r = bixels.rasterize(scene_loops, 64, 64)
+    img = bixels.BixelImage(np.zeros((64, 64), np.float32), r.codes, point_bits=r.point_bits)
     out, report = bixels.resize(img, 0.125, return_report=True)
     assert report.vanished_regions == 1 and report.dropped_regions == 1
     assert report.dropped_segments > 0
     assert report.merged_points > 0
-    tiles = cut_sides(out.codes) > 0
+    tiles = cut_sides(out) > 0
     assert not tiles[:3, :3].any()  # the small disk is gone
     assert tiles[3:, 3:].any()  # the large one stays
 
@@ -248,7 +247,7 @@ def test_enlarging_then_reducing_returns_the_codes(name):
     assert (back.width, back.height) == (img.width, img.height)
     assert np.mean(canonical(back) == canonical(img)) >= 0.95
     # Boundary tiles alone: the cut sides come back; the points of most of them too.
-    s0, s1 = cut_sides(img.codes), cut_sides(back.codes)
+    s0, s1 = cut_sides(img), cut_sides(back)
     boundary = (s0 > 0) | (s1 > 0)
     assert np.mean(s0[boundary] == s1[boundary]) >= 0.98
     same_point = canonical(back)[:-1, :-1] == canonical(img)[:-1, :-1]

@@ -32,7 +32,8 @@ def planar_regions() -> bixels.BixelImage:
     in1 = (xs - 30.3) ** 2 + (ys - 28.6) ** 2 < 12.2**2
     in2 = (xs - 46.1) ** 2 + (ys - 45.4) ** 2 < 8.7**2
     samples = np.where(in1, 0.2 + 0.01 * xs, np.where(in2, 0.9 - SLOPE * ys, 0.5 + 0.005 * (xs + ys)))
-    return bixels.BixelImage(samples.astype(np.float32), bixels.rasterize(loops, W, H).codes)
+    r = bixels.rasterize(loops, W, H)
+    return bixels.BixelImage(samples.astype(np.float32), r.codes, point_bits=r.point_bits)
 
 
 def rotation_about_centre(angle: float, scale: float, size: int, source: tuple[int, int] = (W, H)) -> np.ndarray:
@@ -96,7 +97,7 @@ def test_affine_warp_and_back_returns_the_image():
     assert report.averaged_samples == W * H
     err = np.abs(back.samples - img.samples)[..., 0]
     boundary = np.zeros((H, W), bool)
-    boundary[:-1, :-1] = cut_sides(img.codes) > 0
+    boundary[:-1, :-1] = cut_sides(img) > 0
     near = boundary.copy()
     for _ in range(2):
         near[1:] |= near[:-1]
@@ -108,7 +109,7 @@ def test_affine_warp_and_back_returns_the_image():
     clear[:, :3] = clear[:, -3:] = False
     assert err[clear].max() < 1e-5
     assert err.max() < SLOPE
-    s0, s1 = cut_sides(img.codes), cut_sides(back.codes)
+    s0, s1 = cut_sides(img), cut_sides(back)
     np.testing.assert_array_equal(s0, s1)
     assert np.mean(canonical(back) == canonical(img)) >= 0.98
 
@@ -129,7 +130,7 @@ def test_inverse_only_callable_matches_the_affine_matrix():
     np.testing.assert_allclose(by_callable.samples, by_matrix.samples, atol=1e-5)
     assert report.max_inverse_residual < 1e-8 and report.unmapped_points == 0
     # The densified, numerically mapped boundaries cut the same sides.
-    np.testing.assert_array_equal(cut_sides(by_callable.codes), cut_sides(by_matrix.codes))
+    np.testing.assert_array_equal(cut_sides(by_callable), cut_sides(by_matrix))
     assert threads == {threading.get_ident()}  # not thread-safe: called from this thread only
     assert len(calls) <= 60 and max(calls) >= 120 * 120  # in large batches
 
@@ -143,7 +144,7 @@ def test_callable_zooming_into_part_of_the_source_matches_the_matrix():
     by_callable, report = _core.warp_bixels(img, affine_callable(m), (256, 256), return_report=True)
     assert report.max_inverse_residual < 1e-8
     np.testing.assert_allclose(by_callable.samples, by_matrix.samples, atol=1e-5)
-    sides_matrix, sides_callable = cut_sides(by_matrix.codes), cut_sides(by_callable.codes)
+    sides_matrix, sides_callable = cut_sides(by_matrix), cut_sides(by_callable)
     assert np.count_nonzero(sides_matrix) > 200
     assert np.mean(sides_callable == sides_matrix) >= 0.99
 
@@ -156,8 +157,8 @@ def test_displacement_field_shift():
     assert (out.width, out.height) == (W, H)
     np.testing.assert_allclose(out.samples[2:, :-3], img.samples[:-2, 3:], atol=1e-6)
     inner = (slice(4, -1), slice(1, -5))
-    shifted = cut_sides(img.codes)[:-2, 3:]
-    np.testing.assert_array_equal(cut_sides(out.codes)[2:, :-3][inner], shifted[inner])
+    shifted = cut_sides(img)[:-2, 3:]
+    np.testing.assert_array_equal(cut_sides(out)[2:, :-3][inner], shifted[inner])
 
 
 def test_swirl_boundaries_follow_the_exact_forward_map():
@@ -181,7 +182,7 @@ def test_swirl_boundaries_follow_the_exact_forward_map():
         dense = np.vstack([a + (b - a) * t[:, None] for a, b in zip(line[:-1], line[1:])] + [line[-1:]])
         exact.append(np.column_stack(turned(dense[:, 0], dense[:, 1], -1)))
     reference = bixels.rasterize(exact, img.width, img.height)
-    mine, theirs = cut_sides(out.codes), cut_sides(reference.codes)
+    mine, theirs = cut_sides(out), cut_sides(reference)
     boundary = (mine > 0) | (theirs > 0)
     assert np.mean(mine[boundary] == theirs[boundary]) >= 0.97
     assert abs(report.raster.max_distance - reference.report.max_distance) < 0.25

@@ -21,7 +21,7 @@ class BixelImage:
     A bixel image: W x H samples of C float32 channels, each with one code that places sharp
     boundaries between samples (see the spec, sections 2 and 2a).
     
-    BixelImage(samples, codes=None, channel_names=None, model="area", point_bits=3)
+    BixelImage(samples, codes=None, channel_names=None, model="area", point_bits=None)
     
     samples: array (H, W) or (H, W, C) of real numbers, stored as float32.
     codes: integer array (H, W) of codes below 2^(2 point_bits + 2): with the paper's 3 point
@@ -30,13 +30,13 @@ class BixelImage:
     model: the display model the samples are for (spec section 6), "area" or "paper"; render
     and warp show the image with it, files store it as bixel:model.
     point_bits: p, 3 to 7 (spec section 2a): boundary points sit on a 2^p grid per sample;
-    files store it as bixel:pointBits.
+    files store it as bixel:pointBits. None: the paper's 3 (uint16 codes must say theirs).
     """
     def __copy__(self) -> BixelImage:
         ...
     def __deepcopy__(self, memo: dict) -> BixelImage:
         ...
-    def __init__(self, samples: typing.Any, codes: typing.Any = None, channel_names: typing.Any = None, model: str = 'area', point_bits: typing.SupportsInt | typing.SupportsIndex = 3) -> None:
+    def __init__(self, samples: typing.Any, codes: typing.Any = None, channel_names: typing.Any = None, model: str = 'area', point_bits: typing.SupportsInt | typing.SupportsIndex | None = None) -> None:
         ...
     def __repr__(self) -> str:
         ...
@@ -536,7 +536,7 @@ def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, 
     """
 COMPRESSIONS: tuple = ('none', 'rle', 'zips', 'zip', 'piz', 'pxr24', 'b44', 'b44a', 'dwaa', 'dwab')
 DEFAULTS: dict = {'render': {'scale': 1.0, 'supersample': 4, 'filter': 'box', 'threads': 0, 'antialias': True}, 'make': {'method': 'gmres', 'tol': 1e-06, 'filter': 'box', 'model': 'area', 'supersample': 4, 'step': 1.0, 'threads': 0}}
-DEFAULT_POINT_BITS: int = 3
+DEFAULT_POINT_BITS: int = 6
 DISPLAY_MODELS: tuple = ('area', 'paper')
 FILTERS: tuple = ('box', 'tent')
 MAKE_METHODS: tuple = ('gmres', 'cg', 'paper')

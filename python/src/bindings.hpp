@@ -161,6 +161,9 @@ py::array codes_view(Image& img, py::handle owner);
 
 // A (H, W) array of codes viewing a grid `owner` keeps alive, uint8 or uint16 as above.
 py::array codes_array(CodeGrid& codes, py::handle owner);
+// The point bits of codes given as an array: point_bits, else the paper's 3; uint16 codes
+// (which only more point bits need) without point_bits are refused rather than guessed.
+int given_point_bits(const py::object& codes, std::optional<int> point_bits);
 // Codes from an integer array of shape (h, w), checked against p point bits (spec section
 // 2a): a value with bits above 2p+1 is refused naming its row and column.
 CodeGrid codes_from_array(const py::array& raw, py::ssize_t h, py::ssize_t w, int point_bits, const char* op);

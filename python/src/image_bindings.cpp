@@ -53,6 +53,14 @@ std::vector<T> copied_as(const py::array& raw, const char* op, const char* what)
 
 }  // namespace
 
+int given_point_bits(const py::object& codes, std::optional<int> point_bits) {
+    if (point_bits) return *point_bits;
+    if (!codes.is_none() && as_array(codes, "codes").dtype().is(py::dtype::of<std::uint16_t>()))
+        throw Error("codes of dtype uint16 have more than the paper's 3 point bits: say how many with "
+                    "point_bits= (4 to 7; a Rasterized's or BixelImage's .point_bits)");
+    return Code::kPaperPointBits;
+}
+
 CodeGrid codes_from_array(const py::array& raw, py::ssize_t h, py::ssize_t w, int point_bits, const char* op) {
     require_kind(raw, "iu", "codes", "integers (uint8 for 3 point bits, uint16 for more, preferred)");
     if (raw.ndim() != 2 || raw.shape(0) != h || raw.shape(1) != w)
@@ -160,7 +168,7 @@ void bind_image(py::module_& m) {
 A bixel image: W x H samples of C float32 channels, each with one code that places sharp
 boundaries between samples (see the spec, sections 2 and 2a).
 
-BixelImage(samples, codes=None, channel_names=None, model="area", point_bits=3)
+BixelImage(samples, codes=None, channel_names=None, model="area", point_bits=None)
 
 samples: array (H, W) or (H, W, C) of real numbers, stored as float32.
 codes: integer array (H, W) of codes below 2^(2 point_bits + 2): with the paper's 3 point
@@ -169,14 +177,14 @@ channel_names: one name per channel; default Y / Y,A / R,G,B / R,G,B,A / c0, c1,
 model: the display model the samples are for (spec section 6), "area" or "paper"; render
 and warp show the image with it, files store it as bixel:model.
 point_bits: p, 3 to 7 (spec section 2a): boundary points sit on a 2^p grid per sample;
-files store it as bixel:pointBits.
+files store it as bixel:pointBits. None: the paper's 3 (uint16 codes must say theirs).
 )doc")
         .def(py::init([](const py::object& samples, const py::object& codes, const py::object& channel_names,
-                         const std::string& model, int point_bits) {
-                 return image_from_arrays(samples, codes, channel_names, model, point_bits);
+                         const std::string& model, std::optional<int> point_bits) {
+                 return image_from_arrays(samples, codes, channel_names, model, given_point_bits(codes, point_bits));
              }),
              py::arg("samples"), py::arg("codes") = py::none(), py::arg("channel_names") = py::none(),
-             py::arg("model") = model_name(Image().model()), py::arg("point_bits") = Image().point_bits())
+             py::arg("model") = model_name(Image().model()), py::arg("point_bits") = py::none())
         .def_property_readonly("width", &Image::width, "Number of sample columns W.")
         .def_property_readonly("height", &Image::height, "Number of sample rows H.")
         .def_property_readonly("channels", &Image::channels, "Number of channels C.")

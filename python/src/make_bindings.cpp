@@ -46,10 +46,10 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
     const py::array shape_of = as_array(pixels_in, "pixels");
     if (shape_of.ndim() != 2 && shape_of.ndim() != 3)
         throw Error("pixels must have shape (H, W) or (H, W, C), got " + shape_text(shape_of));
-    // Codes given as they are have the paper's point bits unless told otherwise, as in
-    // BixelImage; boundaries are rasterised with the rasteriser's default.
+    // Codes given as they are have point bits as in BixelImage; boundaries are rasterised
+    // with the rasteriser's default.
     Image pixels = image_from_arrays(pixels_in, codes, py::none(), model_name(DisplayModel::Area),
-                                     point_bits.value_or(Code::kPaperPointBits), "make", "pixels");
+                                     given_point_bits(codes, point_bits), "make", "pixels");
     const int w = pixels.width(), h = pixels.height();
     RasterizeOptions raster_opt;
     raster_opt.threads = threads;

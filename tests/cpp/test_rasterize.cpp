@@ -43,8 +43,9 @@ void expect_cuts(const Rasterized& r, const oracle::Cuts& expected) {
         }
 }
 
-// The grid point (spec sections 2 and 2a: (k + 0.5) / 2^p) nearest a tile-local coordinate.
-double nearest_grid(double local, int p = 3) {
+// The grid point (spec sections 2 and 2a: (k + 0.5) / 2^p) nearest a tile-local coordinate,
+// by default on the grid rasterize uses by default.
+double nearest_grid(double local, int p = RasterizeOptions{}.point_bits) {
     const double n = std::ldexp(1.0, p);
     const double k = std::clamp(std::round(local * n - 0.5), 0.0, n - 1);
     return (k + 0.5) / n;
@@ -149,7 +150,7 @@ TEST(Rasterize, BoundariesOutsideTheImageCutNothing) {
     const Polyline past_corner = {{-2, 1.8}, {1.8, -2}};  // x + y = -0.2: outside, near sample (0, 0)
     const Polyline around_all = loop({{-1, -1}, {8, -1}, {8, 7}, {-1, 7}});  // encloses every sample
     const Rasterized r = rasterize({above, past_corner, around_all}, w, h);
-    EXPECT_EQ(oracle::Codes(r.codes), oracle::Codes(std::vector<std::uint8_t>(std::size_t(w) * h, 0xC0), w, h));
+    EXPECT_EQ(oracle::Codes(r.codes), oracle::Codes(CodeGrid(w, h, RasterizeOptions{}.point_bits)));
     EXPECT_EQ(r.report.cut_edges, 0);
     EXPECT_EQ(r.report.tiles_used, 0);
     EXPECT_EQ(r.report.uncut_polylines, 2);
@@ -246,7 +247,9 @@ TEST(Rasterize, BoundaryPolylinesOfAnyCodesRasteriseBackToThem) {
         Image img = random_bixels(9, 7, 1, seed);
         img.canonicalize_codes();
         const CodeGrid codes = img.codes();
-        const Rasterized r = rasterize(boundary_polylines(img), img.width(), img.height());
+        RasterizeOptions options;
+        options.point_bits = img.point_bits();
+        const Rasterized r = rasterize(boundary_polylines(img), img.width(), img.height(), options);
         EXPECT_EQ(oracle::Codes(r.codes), oracle::Codes(codes)) << "seed " << seed;
     }
 }

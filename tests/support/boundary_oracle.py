@@ -69,8 +69,17 @@ def separated_edges(polylines, w: int, h: int):
     return v_cut, h_cut
 
 
-def cut_edges(codes: np.ndarray, point_bits: int = 3):
-    """(v_cut, h_cut) from codes, leaving out edges that would leave the image."""
+def codes_of(codes, point_bits: int | None = None) -> tuple[np.ndarray, int]:
+    """(codes, p) of a BixelImage or Rasterized (its own point bits), or of a code array
+    (point_bits, else the paper's 3)."""
+    if hasattr(codes, "point_bits"):
+        return np.asarray(codes.codes), codes.point_bits
+    return np.asarray(codes), 3 if point_bits is None else point_bits
+
+
+def cut_edges(codes, point_bits: int | None = None):
+    """(v_cut, h_cut) from codes (see codes_of), leaving out edges that would leave the image."""
+    codes, point_bits = codes_of(codes, point_bits)
     f = bixels.decode_codes(codes, point_bits)
     v_cut = ~f["v_intact"]
     h_cut = ~f["h_intact"]
@@ -79,24 +88,26 @@ def cut_edges(codes: np.ndarray, point_bits: int = 3):
     return v_cut, h_cut
 
 
-def tile_cut_counts(codes: np.ndarray, point_bits: int = 3) -> np.ndarray:
+def tile_cut_counts(codes, point_bits: int | None = None) -> np.ndarray:
     """Cut sides of each tile, (h - 1, w - 1)."""
     v_cut, h_cut = cut_edges(codes, point_bits)
     return (h_cut[:-1, :-1].astype(int) + h_cut[1:, :-1] + v_cut[:-1, :-1] + v_cut[:-1, 1:])
 
 
-def boundary_points(codes: np.ndarray, point_bits: int = 3) -> dict[tuple[int, int], tuple[float, float]]:
+def boundary_points(codes, point_bits: int | None = None) -> dict[tuple[int, int], tuple[float, float]]:
     """Tile (tx, ty) -> its boundary point in sample coordinates, for tiles with a cut side."""
+    codes, point_bits = codes_of(codes, point_bits)
     f = bixels.decode_codes(codes, point_bits)
     counts = tile_cut_counts(codes, point_bits)
     return {(tx, ty): (tx + f["xp"][ty, tx], ty + f["yp"][ty, tx])
             for ty, tx in zip(*np.nonzero(counts))}
 
 
-def stored_segments(codes: np.ndarray, point_bits: int = 3) -> list[np.ndarray]:
+def stored_segments(codes, point_bits: int | None = None) -> list[np.ndarray]:
     """The stored boundary inside the tile grid, from the spec's rules alone (section 3):
     for each cut sample edge between two tiles, the segment joining their points; a cut
     edge on the grid's rim, the segment from its tile's point straight out to the rim."""
+    codes, point_bits = codes_of(codes, point_bits)
     h, w = codes.shape
     v_cut, h_cut = cut_edges(codes, point_bits)
     points = boundary_points(codes, point_bits)
@@ -120,7 +131,8 @@ def stored_segments(codes: np.ndarray, point_bits: int = 3) -> list[np.ndarray]:
     return segments
 
 
-def canonical(codes: np.ndarray, point_bits: int = 3) -> np.ndarray:
+def canonical(codes, point_bits: int | None = None) -> np.ndarray:
+    codes, point_bits = codes_of(codes, point_bits)
     img = bixels.BixelImage(np.zeros(codes.shape, dtype=np.float32), codes, point_bits=point_bits)
     img.canonicalize_codes()
     return img.codes.copy()

@@ -284,7 +284,8 @@ def bixel_values(model: SpecModel, points: np.ndarray, with_spread: bool = False
     rectangle; images one sample wide or high by SpecModel.evaluate). with_spread: (values,
     spread), where a point exactly on a boundary half-segment (bp to a crossing) belongs to
     either side (README, Known limits): it takes the mean of the values just either side of
-    it, and spread half their difference (0 elsewhere)."""
+    it, and spread half their difference (0 elsewhere); a point exactly at bp, where every
+    region of the tile meets, the middle and half the range of the values just around it."""
     points = np.asarray(points, np.float64).reshape(-1, 2)
     if model.W < 2 or model.H < 2:
         values = model.evaluate_many(points)
@@ -296,6 +297,7 @@ def bixel_values(model: SpecModel, points: np.ndarray, with_spread: bool = False
     tile = ty * (model.W - 1) + tx
     out = np.empty((len(points), model.s.shape[2]))
     normal = np.zeros((len(points), 2))
+    at_point = np.zeros(len(points), bool)
     for key in np.unique(tile):
         at = np.flatnonzero(tile == key)
         i, j = int(key % (model.W - 1)), int(key // (model.W - 1))
@@ -311,9 +313,17 @@ def bixel_values(model: SpecModel, points: np.ndarray, with_spread: bool = False
             across = ((x[at] - bx) * uy - (y[at] - by) * ux) / length
             on = (np.abs(across) <= 1e-9) & (along >= -1e-9) & (along <= 1 + 1e-9)
             normal[at[on]] = (-uy / length, ux / length)
+        if model.cut_sides(i, j):
+            at_point[at[np.hypot(x[at] - bx, y[at] - by) <= 1e-9]] = True
     if not with_spread:
         return out
     spread = np.zeros_like(out)
+    normal[at_point] = 0
+    for k in np.flatnonzero(at_point):
+        turns = 2 * np.pi * (np.arange(16) + 0.5) / 16
+        around = bixel_values(model, np.column_stack([x[k] + 1e-7 * np.cos(turns), y[k] + 1e-7 * np.sin(turns)]))
+        high, low = around.max(axis=0), around.min(axis=0)
+        out[k], spread[k] = (high + low) / 2, (high - low) / 2
     tie = np.flatnonzero(normal.any(axis=1))
     if tie.size:
         base = np.column_stack([x[tie], y[tie]])
