@@ -5,8 +5,9 @@ tiles) mapped as resizing by 2 maps them, rasterised into 2048 x 2048 samples; (
 same image's boundaries kept at 1x, and a 4x label map (bixels.codes_from_labels). Each on
 1 and 2 threads, in seconds, polylines per second and boundary tiles (tiles_used) per
 second; (c) (a)'s boundaries on 2 threads for every point_bits 3-7 (spec section 2a), with
-the time as a ratio to point_bits 3 measured in the same run. Prints figures; asserts
-nothing."""
+the time as a ratio to point_bits 3 measured in the same run; (d) a soft mask that is a
+one-pixel checkerboard (every tile a tangle the refinement pass cannot mend), microseconds
+per pixel on 1 thread. Prints figures; asserts nothing."""
 
 from __future__ import annotations
 
@@ -70,6 +71,13 @@ def main() -> None:
         baseline = baseline or seconds
         print(f"      point_bits {p}: {seconds:8.3f} s, {seconds / baseline:5.2f}x point_bits "
               f"{bixels.MIN_POINT_BITS}, max_distance {result.report.max_distance:.4f}")
+
+    side = n // 2
+    checkerboard = (np.indices((side, side)).sum(0) % 2).astype(np.float32)
+    for p in (bixels.PAPER_POINT_BITS, bixels.DEFAULT_POINT_BITS):
+        seconds = best_of(args.repeats, lambda: bixels.codes_from_mask(checkerboard, threads=1, point_bits=p))
+        print(f"  (d) checkerboard mask {side} x {side}, point_bits {p}, 1 thread: {seconds:8.3f} s, "
+              f"{seconds / side ** 2 * 1e6:6.1f} us per pixel")
 
 
 if __name__ == "__main__":

@@ -199,7 +199,12 @@ public:
     void run(int sweeps, int threads) {
         const std::size_t rows = std::size_t(h_ - 1);
         const std::size_t workers = std::max<std::size_t>(1, std::min<std::size_t>(resolve_threads(threads), rows));
+        moved_before_.assign(tiles_.size(), 0);
+        moved_now_.assign(tiles_.size(), 0);
         for (int sweep = 0; sweep < sweeps; ++sweep) {
+            sweep_ = sweep;
+            std::swap(moved_before_, moved_now_);
+            std::fill(moved_now_.begin(), moved_now_.end(), 0);
             // progress[y]: row y is done left of this column and has seen row y - 1 past it.
             std::vector<std::atomic<int>> progress(rows);
             for (auto& p : progress) p.store(-1, std::memory_order_relaxed);
@@ -247,6 +252,10 @@ private:
                                        // stored segments that do not end at the moving point
     };
 
+    // The cost's first checks per tile (Scratch::witnesses), and "none" for an index.
+    static constexpr int kWitnesses = 4;
+    static constexpr std::size_t kNoWitness = std::numeric_limits<std::size_t>::max();
+
     // Buffers for one tile, reused from tile to tile.
     struct Scratch {
         std::vector<Segment> input;   // the tile's own input segments
@@ -254,6 +263,14 @@ private:
         Side sides[4];
         int side_count = 0;
         std::vector<Segment> across_stored;
+        // Where the largest distances of the last costs were found: a neighbour's input
+        // sample (side, index) or one of the tile's own (side -1, index).
+        struct Witness {
+            int side;
+            std::size_t index;
+        };
+        Witness witnesses[kWitnesses];
+        int witness_count = 0, next_witness = 0;
     };
 
     int w_, h_;
@@ -263,6 +280,9 @@ private:
     const std::vector<Piece>& pieces_;
     const std::vector<PiecePoint>& points_;
     std::vector<std::size_t> row_begin_;
+    // Per tile of tiles_: whether its point moved in the last sweep and in this one.
+    std::vector<std::uint8_t> moved_before_, moved_now_;
+    int sweep_ = 0;
 
     bool cut_h(int x, int y) const { return !codes_.code(x, y).h_intact(); }
     bool cut_v(int x, int y) const { return !codes_.code(x, y).v_intact(); }
@@ -291,10 +311,36 @@ private:
             const int tx = int(t.tile % (w_ - 1));
             if (!wait_until_past(above, tx + 1, abandoned)) return false;
             progress[y].store(tx, std::memory_order_release);
-            refine_tile(t, scratch);
+            if (sweep_ == 0 || !settled(k)) moved_now_[k] = refine_tile(t, scratch);
         }
         if (!wait_until_past(above, kRowDone - 1, abandoned)) return false;
         progress[y].store(kRowDone, std::memory_order_release);
+        return true;
+    }
+
+    // Where tile (tx, ty) is in tiles_, or npos.
+    std::size_t index_of(int tx, int ty) const {
+        if (tx < 0 || ty < 0 || tx >= w_ - 1 || ty >= h_ - 1) return kNoWitness;
+        const long long tile = static_cast<long long>(ty) * (w_ - 1) + tx;
+        const auto first = tiles_.begin() + std::ptrdiff_t(row_begin_[std::size_t(ty)]);
+        const auto last = tiles_.begin() + std::ptrdiff_t(row_begin_[std::size_t(ty) + 1]);
+        const auto it =
+            std::lower_bound(first, last, tile, [](const TilePieces& t, long long v) { return t.tile < v; });
+        return it != last && it->tile == tile ? std::size_t(it - tiles_.begin()) : kNoWitness;
+    }
+
+    // True when refining tile k again would give what its last visit gave: it did not move
+    // then, and no point its cost reads (tiles up to 2 steps away) has moved since: those
+    // after it in the last sweep, those before it in this one (done, by the wavefront).
+    bool settled(std::size_t k) const {
+        if (moved_before_[k]) return false;
+        const int tx = int(tiles_[k].tile % (w_ - 1)), ty = int(tiles_[k].tile / (w_ - 1));
+        for (int dy = -2; dy <= 2; ++dy)
+            for (int dx = std::abs(dy) - 2; dx <= 2 - std::abs(dy); ++dx) {
+                if (!dx && !dy) continue;
+                const std::size_t n = index_of(tx + dx, ty + dy);
+                if (n != kNoWitness && (n > k ? moved_before_[n] : moved_now_[n])) return false;
+            }
         return true;
     }
 
@@ -335,6 +381,7 @@ private:
     void prepare(long long tile, Scratch& sc) const {
         const int tx = int(tile % (w_ - 1)), ty = int(tile / (w_ - 1));
         const long long tiles_x = w_ - 1;
+        sc.witness_count = sc.next_witness = 0;
         sc.input.clear();
         input_of(tile, sc.input);
         sample(sc.input, sc.samples);
@@ -386,27 +433,54 @@ private:
     // point at g: its input against its stored segments, each stored segment against the
     // input on both its tiles, and each neighbour's input against its stored segments.
     // Stops early once that reaches `limit`, returning a value at least `limit`.
-    double cost(const Scratch& sc, Point g, double limit) const {
+    double cost(Scratch& sc, Point g, double limit) const {
+        // The input samples' distances, which a moving point changes.
+        auto across2 = [&](int k, std::size_t i) {
+            const Side& s = sc.sides[k];
+            return std::min(s.fixed2[i], dist2_to_segment(s.samples[i], s.to, g));
+        };
+        auto own2 = [&](std::size_t i, double floor2) {
+            double d2 = kInf;
+            for (int k = 0; k < sc.side_count && d2 > floor2; ++k)
+                d2 = std::min(d2, dist2_to_segment(sc.samples[i], g, far_end(sc.sides[k], g)));
+            return d2;
+        };
+        // The samples that set the last costs first: where the point cannot mend the error
+        // (a tangle, a checkerboard) the candidates fail there at once. Each is a lower
+        // bound, so the result is what the full search gives.
+        if (limit < kInf)
+            for (int w = 0; w < sc.witness_count; ++w) {
+                const Scratch::Witness& at = sc.witnesses[w];
+                const double d2 = at.side >= 0 ? across2(at.side, at.index) : own2(at.index, -1);
+                if (std::sqrt(d2) >= limit) return std::sqrt(d2);
+            }
         double worst2 = 0;
-        // Takes in one more squared distance; true once the largest reaches the limit.
-        auto reached = [&](double d2) {
+        Scratch::Witness worst{-1, kNoWitness};
+        // Takes in one more squared distance (of input sample `index` beside `side`, -1 the
+        // tile's own, npos a stored segment's); true once the largest reaches the limit.
+        auto reached = [&](double d2, int side, std::size_t index) {
             if (!(d2 > worst2)) return false;
             worst2 = d2;
+            worst = {side, index};
             return std::sqrt(worst2) >= limit;
+        };
+        // Keeps where this cost was set among the witnesses, replacing the oldest.
+        auto witness = [&] {
+            if (worst.index == kNoWitness) return;
+            for (int w = 0; w < sc.witness_count; ++w)
+                if (sc.witnesses[w].side == worst.side && sc.witnesses[w].index == worst.index) return;
+            sc.witnesses[sc.next_witness] = worst;
+            sc.next_witness = (sc.next_witness + 1) % kWitnesses;
+            sc.witness_count = std::min(sc.witness_count + 1, kWitnesses);
         };
         // Cheapest first: the neighbours' input, then the tile's own, then the stored segments.
         for (int k = 0; k < sc.side_count; ++k) {
-            const Side& s = sc.sides[k];
-            if (s.exit) continue;
-            for (std::size_t i = 0; i < s.samples.size(); ++i)
-                if (reached(std::min(s.fixed2[i], dist2_to_segment(s.samples[i], s.to, g)))) return std::sqrt(worst2);
+            if (sc.sides[k].exit) continue;
+            for (std::size_t i = 0; i < sc.sides[k].samples.size(); ++i)
+                if (reached(across2(k, i), k, i)) return witness(), std::sqrt(worst2);
         }
-        for (const Point& p : sc.samples) {
-            double d2 = kInf;
-            for (int k = 0; k < sc.side_count && d2 > worst2; ++k)
-                d2 = std::min(d2, dist2_to_segment(p, g, far_end(sc.sides[k], g)));
-            if (reached(d2)) return std::sqrt(worst2);
-        }
+        for (std::size_t i = 0; i < sc.samples.size(); ++i)
+            if (reached(own2(i, worst2), -1, i)) return witness(), std::sqrt(worst2);
         for (int k = 0; k < sc.side_count; ++k) {
             const Side& s = sc.sides[k];
             const Point to = far_end(s, g);
@@ -416,13 +490,14 @@ private:
                 // A point no farther than the largest so far cannot change it.
                 double d2 = nearest2(p, sc.input, kInf, worst2);
                 if (!s.exit) d2 = nearest2(p, s.input, d2, worst2);
-                if (reached(d2)) return std::sqrt(worst2);
+                if (reached(d2, -1, kNoWitness)) return witness(), std::sqrt(worst2);
             }
         }
-        return std::sqrt(worst2);
+        return witness(), std::sqrt(worst2);
     }
 
-    void refine_tile(const TilePieces& t, Scratch& sc) {
+    // Returns whether the point moved.
+    bool refine_tile(const TilePieces& t, Scratch& sc) {
         const int tx = int(t.tile % (w_ - 1)), ty = int(t.tile / (w_ - 1));
         const Code code = codes_.code(tx, ty);
         const int p = code.point_bits, i0 = code.i(), j0 = code.j();
@@ -432,7 +507,7 @@ private:
         const int stride = Code::steps(p) / Code::steps(Code::kPaperPointBits);
         prepare(t.tile, sc);
         const double now = cost(sc, grid_point(tx, ty, i0, j0, p), kInf);
-        if (now <= kGoodEnoughSteps / Code::steps(p)) return;
+        if (now <= kGoodEnoughSteps / Code::steps(p)) return false;
         double best = now - 1e-9;
         int bi = i0, bj = j0;
         auto consider = [&](int ci, int cj) {
@@ -457,6 +532,7 @@ private:
                     if (di || dj) consider(ci + di * step, cj + dj * step);
         }
         codes_.set_code(tx, ty, code.with_point(bi, bj));
+        return bi != i0 || bj != j0;
     }
 };
 
