@@ -376,10 +376,11 @@ FileInfo check_header(const std::string& path, const Imf::Header& header) {
     info.version = file_version(path, header);
     if (header.find(kPointBitsAttribute) != header.end()) {
         info.point_bits = int_attribute(path, header, kPointBitsAttribute);
-        if (!Code::valid_point_bits(info.point_bits))
-            throw read_error(path, std::string(kPointBitsAttribute) + " is " + std::to_string(info.point_bits) +
-                                       "; point bits are " + std::to_string(Code::kMinPointBits) + " to " +
-                                       std::to_string(Code::kMaxPointBits) + " (spec section 2a)");
+        try {
+            CodeGrid::check_point_bits(info.point_bits, kPointBitsAttribute);
+        } catch (const Error& e) {
+            throw read_error(path, e.what());
+        }
     }
     if (const auto* model = header.findTypedAttribute<Imf::StringAttribute>(kModelAttribute)) {
         try {
