@@ -79,3 +79,19 @@ def test_disk_and_memory_checks_accept_what_fits(tmp_path):
     bixels._core.check_fits_in_memory(1e6, "a small output")
     with pytest.raises(bixels.BixelsFileError, match=r"x\.tif: a huge TIFF needs up to 888\.2 PiB"):
         bixels._core.check_fits_on_disk(str(tmp_path / "x.tif"), 1e18, "a huge TIFF")
+
+
+def test_a_render_larger_than_its_format_stores_is_refused_before_rendering(tmp_path):
+    """JPEG stores at most 65535 pixels a side: a 2 x 40 image at scale 1700 (3400 x 68000)
+    is refused at once, in one line, and nothing is written."""
+    path = tmp_path / "thin.bxl"
+    bixels.write(path, bixels.BixelImage(np.zeros((40, 2), np.float32)))
+    done = subprocess.run([sys.executable, "-m", "bixels", "render", str(path), "--scale", "1700",
+                           "-o", str(tmp_path / "tall.jpg")], capture_output=True, text=True, env=ENV,
+                          timeout=60)
+    assert done.returncode == 1
+    assert done.stderr.strip() == (f"bixels: error: '{tmp_path / 'tall.jpg'}': JPEG stores at most 65535 "
+                                   "pixels a side, not 3400 x 68000; write a TIFF or EXR"), done.stderr
+    assert not (tmp_path / "tall.jpg").exists()
+    with pytest.raises(bixels.BixelsError, match="JPEG stores at most 65535 pixels a side"):
+        bixels.write_pixels(tmp_path / "wide.jpg", np.zeros((1, 70000), np.float32))

@@ -180,6 +180,8 @@ def cmd_render(args: argparse.Namespace) -> None:
     """
     img = bixels.read(args.input)
     out_w, out_h = bixels._core.render_size(img, args.scale)
+    if args.roi is None:
+        bixels.pixels.check_pixel_size(args.output, out_w, out_h)  # before the render, which may take long
     suffix = Path(args.output).suffix.lower()
     if args.roi is None and out_w * out_h > STRIP_THRESHOLD:
         if suffix not in STREAMED_FORMATS:
@@ -467,8 +469,8 @@ def build_parser() -> argparse.ArgumentParser:
     given.add_argument("-b", "--boundaries", metavar="SVG", help="boundaries as SVG, in pixel units")
     given.add_argument("--labels", metavar="IMAGE", help="a label image: each colour one region "
                        "(at the pixels' size or a whole multiple of it)")
-    given.add_argument("--mask", metavar="IMAGE", help="a soft mask: boundaries at its 0.5 level "
-                       "(the alpha channel if it has one)")
+    given.add_argument("--mask", metavar="IMAGE", help=f"a soft mask: boundaries at its "
+                       f"{bixels._core.MASK_LEVEL:g} level (the alpha channel if it has one)")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
     p.add_argument("--solver", choices=list(bixels._core.MAKE_METHODS), default=MAKE_DEFAULTS["method"],
                    help="gmres (fastest), cg (normal equations) or the paper's iteration "

@@ -47,6 +47,19 @@ def _format(path: PathLike) -> str:
     return _FORMATS[suffix]
 
 
+# The largest side each format stores: JPEG's frame header holds 16-bit sizes, PNG's 31-bit.
+_MAX_SIDE = {_JPEG: 65535, _PNG: 2**31 - 1}
+
+
+def check_pixel_size(path: PathLike, width: int, height: int) -> None:
+    """Refuses, before any work, a width x height the output's format cannot store."""
+    fmt = _format(path)
+    limit = _MAX_SIDE.get(fmt)
+    if limit is not None and max(width, height) > limit:
+        raise BixelsError(f"'{os.fspath(path)}': {fmt.upper()} stores at most {limit} pixels a side, not "
+                          f"{width} x {height}; write a TIFF or EXR")
+
+
 def read_pixels(path: PathLike) -> np.ndarray:
     """Reads a PNG, JPEG, TIFF or OpenEXR file as float32 (H, W, C).
 
@@ -120,6 +133,7 @@ def write_pixels(path: PathLike, pixels: np.ndarray, depth: Optional[str] = None
     if _CHANNELS[fmt] and a.shape[2] not in _CHANNELS[fmt]:
         counts = ", ".join(map(str, _CHANNELS[fmt]))
         raise BixelsError(f"{fmt.upper()} stores {counts} channels, not {a.shape[2]}")
+    check_pixel_size(path, a.shape[1], a.shape[0])
     a = a.astype(np.float32)
     if fmt == _EXR:
         atomic_write(name, lambda tmp: _write_exr(tmp, a, depth), "pixel file")

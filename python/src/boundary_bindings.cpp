@@ -169,6 +169,7 @@ void bind_boundaries(py::module_& m) {
     const RasterizeOptions defaults;
     const SvgLimits svg_defaults;
     m.attr("DEFAULT_POINT_BITS") = defaults.point_bits;  // for new boundaries (spec section 2a)
+    m.attr("MASK_LEVEL") = kMaskLevel;  // where a soft mask's boundaries run unless told otherwise
     m.def(
         "rasterize",
         [](const py::object& boundaries, int width, int height, std::optional<double> scale, double corner_angle,

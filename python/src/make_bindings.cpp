@@ -43,12 +43,12 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
         for (const std::string& n : given) names += (names.empty() ? "" : ", ") + n;
         throw Error("make takes at most one of codes, boundaries, labels or mask, got " + names);
     }
-    const py::array shape_of = as_array(pixels_in, "pixels");
-    if (shape_of.ndim() != 2 && shape_of.ndim() != 3)
-        throw Error("pixels must have shape (H, W) or (H, W, C), got " + shape_text(shape_of));
+    const py::array pixels_array = as_array(pixels_in, "pixels");  // converted once, a list too
+    if (pixels_array.ndim() != 2 && pixels_array.ndim() != 3)
+        throw Error("pixels must have shape (H, W) or (H, W, C), got " + shape_text(pixels_array));
     // Codes given as they are have point bits as in BixelImage; boundaries are rasterised
     // with the rasteriser's default.
-    Image pixels = image_from_arrays(pixels_in, codes, py::none(), model_name(DisplayModel::Area),
+    Image pixels = image_from_arrays(pixels_array, codes, py::none(), model_name(DisplayModel::Area),
                                      given_point_bits(codes, point_bits), "make", "pixels");
     const int w = pixels.width(), h = pixels.height();
     RasterizeOptions raster_opt;

@@ -24,7 +24,8 @@
 // however fine the grid), so a polyline through grid points comes back exactly. A second
 // pass moves such free points by up to a quarter sample where that brings the stored
 // segments around the tile closer to the input (chords of a curve otherwise all cut
-// inside it).
+// inside it); not those of tiles where two or more boundaries cut all four sides, whose
+// shared point no move mends.
 #pragma once
 
 #include <cstdint>

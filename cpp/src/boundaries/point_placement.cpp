@@ -8,6 +8,7 @@
 
 #include "bixels/code.hpp"
 #include "bixels/parallel.hpp"
+#include "bixels/tile.hpp"
 
 namespace bixels::raster {
 
@@ -307,7 +308,7 @@ private:
         const std::atomic<int>& above = y > 0 ? progress[y - 1] : kAbove;
         for (std::size_t k = row_begin_[y]; k < row_begin_[y + 1]; ++k) {
             const TilePieces& t = tiles_[k];
-            if (!t.free || t.end - t.begin > kMaxPieces) continue;  // curves, not tangles
+            if (!refinable(t)) continue;
             const int tx = int(t.tile % (w_ - 1));
             if (!wait_until_past(above, tx + 1, abandoned)) return false;
             progress[y].store(tx, std::memory_order_release);
@@ -316,6 +317,15 @@ private:
         if (!wait_until_past(above, kRowDone - 1, abandoned)) return false;
         progress[y].store(kRowDone, std::memory_order_release);
         return true;
+    }
+
+    // Free points of curves, not of tangles: at most kMaxPieces pieces, and not two or more
+    // boundaries crossing the tile on all four sides, whose one shared point no move mends
+    // (a checkerboard mask has them everywhere, at several times the cost).
+    bool refinable(const TilePieces& t) const {
+        if (!t.free || t.end - t.begin > kMaxPieces) return false;
+        const int tx = int(t.tile % (w_ - 1)), ty = int(t.tile / (w_ - 1));
+        return t.end - t.begin < 2 || tile_cut_sides(codes_, tx, ty) != 0xFu;
     }
 
     // Where tile (tx, ty) is in tiles_, or npos.
