@@ -39,8 +39,9 @@ namespace bixels {
 struct RasterizeOptions {
     // Point bits of the codes (spec section 2a, 3 to 7): boundary points on a 2^p grid per
     // sample; 3 is the paper's byte. The default for every new boundary (SVG, polylines,
-    // labels, masks), chosen by benchmarks/bench_quality.py: at 40x, 6 bits put edges 4.4 dB
-    // or more closer (edge-band PSNR) than 3 on every scene measured, for files 5% larger.
+    // labels, masks), chosen by benchmarks/bench_quality.py: at 40x, 6 bits put edges more
+    // than 4 dB closer (edge-band PSNR) than 3 on every scene measured, for files about 5%
+    // larger.
     int point_bits = 6;
     // Vertices turning by more than this (radians) are corners: the tile keeps them.
     double corner_angle = 0.5235987755982988;  // 30 degrees
