@@ -4,7 +4,8 @@
 // sample channels' names, under the file's model and render's default filter. Config
 // hints: "bixel:scale" (int or float) renders enlarged; "bixel:model" ("area", "paper")
 // and "bixel:filter" ("box", "tent") choose the display; "bixel:raw" 1 gives the stored
-// samples plus bixel.code as UINT. The spec's "bixel:model" is the file's. open() reads only the
+// samples plus bixel.code as UINT. The spec's "bixel:model" and "bixel:pointBits" are the
+// file's. open() reads only the
 // header (except for a scale other than 1, whose output size needs the image); the samples
 // are loaded on the first read. read_native_scanline(s) may be called from several threads:
 // the loaded image is immutable, and reads of fewer rows than a strip (single rows,

@@ -8,11 +8,14 @@
 // as `bixels make PIXELS [--boundaries SVG]` does. The SVG is read and rasterised in open()
 // (so that a missing or bad SVG fails before any pixel is written). The attributes
 // "bixel:model" and "bixel:filter" choose make's model and filter, with the library's
-// defaults (MakeOptions). None of these attributes is stored but the model, as
-// bixel:model. Samples are stored HALF when every sample channel asks for
-// HALF, else FLOAT (lossless for 8- and 16-bit input). The code channel arrives in
-// OpenImageIO's usual way (UINT, or normalized like any integer channel) and must hold
-// 0-255. The data window's origin is not stored: bixel files start at (0, 0).
+// defaults (MakeOptions), and "bixel:pointBits" (an int, 3 to 7) the point bits: of the
+// code channel's codes (3 when not given, as in files), or of the rasterised boundaries
+// (the library's default when not given); pixels without boundaries keep the paper's 3.
+// None of these attributes is stored but the model and the point bits. Samples are stored
+// HALF when every sample channel asks for HALF, else FLOAT (lossless for 8- and 16-bit
+// input). The code channel arrives in OpenImageIO's usual way (UINT, or normalized like any
+// integer channel) and must hold codes of those point bits (0-255 for 3). The data
+// window's origin is not stored: bixel files start at (0, 0).
 // The rows are gathered in memory and the file is written, atomically, on close().
 #include <algorithm>
 #include <cstring>
@@ -31,6 +34,17 @@ namespace {
 
 constexpr const char* kBoundariesAttribute = "bixel:boundaries";
 constexpr const char* kFilterAttribute = "bixel:filter";
+
+// The spec's bixel:pointBits, checked (OpenImageIO's getters would take `fallback` for a
+// float or a string without a word).
+int point_bits_of(const OIIO::ImageSpec& spec, int fallback) {
+    const OIIO::ParamValue* p = spec.find_attribute(kPointBitsAttribute);
+    if (!p) return fallback;
+    if (p->type() != OIIO::TypeInt) throw Error(std::string(kPointBitsAttribute) + " must be an int");
+    const int point_bits = p->get_int();
+    CodeGrid::check_point_bits(point_bits, kPointBitsAttribute);
+    return point_bits;
+}
 
 // The codes for a width x height image from the SVG file at svg_path, as `bixels make -b` has them.
 CodeGrid codes_from_svg(const std::string& svg_path, int width, int height, int point_bits) {
@@ -131,10 +145,9 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
         // is said, as in files); boundaries are rasterised as the library's default; pixels
         // without boundaries need no finer grid than the paper's.
         const std::string svg = spec.get_string_attribute(kBoundariesAttribute);
-        const int point_bits = spec.get_int_attribute(
-            kPointBitsAttribute,
-            code_channel_ < 0 && !svg.empty() ? RasterizeOptions{}.point_bits : Code::kPaperPointBits);
-        CodeGrid::check_point_bits(point_bits, kPointBitsAttribute);
+        const int point_bits = code_channel_ >= 0 ? point_bits_of(spec, Code::kPaperPointBits)
+                               : !svg.empty()     ? point_bits_of(spec, RasterizeOptions{}.point_bits)
+                                                  : Code::kPaperPointBits;
         boundary_codes_.reset();
         if (!svg.empty()) {
             if (code_channel_ >= 0) {

@@ -30,15 +30,19 @@ trap 'rm -rf "$work"' EXIT
 mkdir -p "$work/exr_read" "$work/evaluate_render" "$work/rasterize" "$work/svg"
 # The SVG harnesses start from the seed drawing and every SVG that once broke the reader.
 cp tests/fuzz/seeds/svg/*.svg tests/fuzz/regressions/svg/*.svg "$work/svg/"
-# The EXR reader starts from valid files: every compression, HALF and FLOAT, with codes.
+# The EXR reader starts from valid files: every compression, HALF and FLOAT, with codes of
+# every point-bit count.
 .venv/bin/python - "$work/exr_read" <<'PY'
 import sys
 import numpy as np
 import bixels
 rng = np.random.default_rng(0)
+bits = range(bixels.MIN_POINT_BITS, bixels.MAX_POINT_BITS + 1)
 for k, compression in enumerate(bixels.COMPRESSIONS):
     h, w, c = 3 + k % 5, 2 + k % 7, 1 + k % 4
-    img = bixels.BixelImage(rng.random((h, w, c), np.float32), rng.integers(0, 256, (h, w)).astype(np.uint8))
+    p = bits[k % len(bits)]
+    codes = rng.integers(0, 1 << (2 * p + 2), (h, w)).astype(bixels.code_dtype(p))
+    img = bixels.BixelImage(rng.random((h, w, c), np.float32), codes, point_bits=p)
     bixels.write(f"{sys.argv[1]}/seed-{compression}.bxl", img, half=bool(k % 2), compression=compression)
 PY
 # ... and from every file that once broke it (a header bomb among them).

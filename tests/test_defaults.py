@@ -52,7 +52,7 @@ def test_made_with_no_options_python_command_line_and_plugin_agree(env, inputs):
     assert format_of(env, inputs / "c.bxl") == "bixel"
 
     made = {name: bixels.read(inputs / f"{name}.bxl") for name in "abc"}
-    assert (made["a"].codes != 0xC0).sum() > 20  # the boundaries are there
+    assert made["a"].boundary_stats()["points"] > 20  # the boundaries are there
     for name in "bc":
         np.testing.assert_array_equal(made[name].codes, made["a"].codes, err_msg=name)
         np.testing.assert_allclose(made[name].samples, made["a"].samples, rtol=0, atol=1e-5, err_msg=name)

@@ -152,6 +152,9 @@ def test_raw_writes_refuse_codes_beyond_their_point_bits(env, tmp_path):
     r = run(env, OIIOTOOL, "--iconfig", "bixel:raw", "1", tmp_path / "x.bxl", "-d", "bixel.code=uint",
             "--attrib", "bixel:pointBits", "9", "-o", tmp_path / "r.bxl", ok=False)
     assert r.returncode == 1 and "bixel:pointBits is 9" in r.stderr, r.stderr
+    r = run(env, OIIOTOOL, "--iconfig", "bixel:raw", "1", tmp_path / "x.bxl", "-d", "bixel.code=uint",
+            "--attrib:type=float", "bixel:pointBits", "5", "-o", tmp_path / "r.bxl", ok=False)
+    assert r.returncode == 1 and "bixel:pointBits must be an int" in r.stderr, r.stderr
     assert not (tmp_path / "r.bxl").exists()
 
 

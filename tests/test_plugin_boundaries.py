@@ -59,7 +59,7 @@ def test_oiiotool_with_bixel_boundaries_writes_what_bixels_make_writes(env, tmp_
     assert format_of(env, tmp_path / "plugin.bxl") == "bixel"
     ours, theirs = bixels.read(tmp_path / "plugin.bxl"), bixels.read(tmp_path / "cli.bxl")
     np.testing.assert_array_equal(ours.codes, theirs.codes)
-    assert (ours.codes != 0xC0).any()  # the boundaries are there
+    assert ours.has_boundaries()
     np.testing.assert_allclose(ours.samples, theirs.samples, rtol=0, atol=1e-5)
     assert ours.channel_names == theirs.channel_names
     stored = bixels.read_info(str(tmp_path / "plugin.bxl"))["attributes"]

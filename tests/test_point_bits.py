@@ -251,3 +251,14 @@ def test_point_bits_on_the_command_line(tmp_path):
     assert "--point-bits applies to bixel outputs" in refused.stderr and not (tmp_path / "w.png").exists()
     refused = bixels_command("make", "px.png", "--point-bits", "8", "-o", "x.bxl", cwd=tmp_path, ok=False)
     assert "--point-bits" in refused.stderr and "invalid choice" in refused.stderr
+
+
+@pytest.mark.parametrize("p", [3, 6])
+def test_canonicalizing_keeps_the_codes_view(p):
+    """The codes are rewritten in place: a view taken before sees the canonical codes."""
+    rng = np.random.default_rng(40 + p)
+    img = bixels.BixelImage(np.zeros((6, 7), np.float32), random_codes(rng, (6, 7), p), point_bits=p)
+    view = img.codes
+    img.canonicalize_codes()
+    np.testing.assert_array_equal(view, img.codes)
+    assert (view[-1, :] >> (2 * p + 1) & 1).all() and (view[:, -1] >> (2 * p) & 1).all()

@@ -351,7 +351,8 @@ def cmd_boundaries(args: argparse.Namespace) -> None:
     """Export the boundary graph as SVG.
 
     Writes the boundaries as SVG polylines in pixel units (pixel (i, j) covers
-    [i, i+1] x [j, j+1]); `bixels make -b` reads them back to the same codes.
+    [i, i+1] x [j, j+1]); `bixels make -b` (with the file's --point-bits) reads them
+    back to the same codes.
     """
     img = bixels.read(args.input)
     bixels.boundaries_to_svg(img, args.output)
@@ -488,7 +489,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--supersample", type=int, default=MAKE_DEFAULTS["supersample"],
                    help="q x q samples per pixel near boundaries, as in render")
     p.add_argument("--half", action="store_true", help="store samples as HALF")
-    point_bits_argument(p, f"default: {bixels._core.DEFAULT_POINT_BITS}")
+    point_bits_argument(p, f"default: {bixels._core.DEFAULT_POINT_BITS} for boundaries")
 
     p = command("render", cmd_render)
     p.add_argument("--scale", type=positive_float, default=RENDER_DEFAULTS["scale"])

@@ -56,8 +56,9 @@ std::vector<T> copied_as(const py::array& raw, const char* op, const char* what)
 int given_point_bits(const py::object& codes, std::optional<int> point_bits) {
     if (point_bits) return *point_bits;
     if (!codes.is_none() && as_array(codes, "codes").dtype().is(py::dtype::of<std::uint16_t>()))
-        throw Error("codes of dtype uint16 have more than the paper's 3 point bits: say how many with "
-                    "point_bits= (4 to 7; a Rasterized's or BixelImage's .point_bits)");
+        throw Error("codes of dtype uint16 have more than the paper's " + std::to_string(Code::kPaperPointBits) +
+                    " point bits: say how many with point_bits= (" + std::to_string(Code::kPaperPointBits + 1) +
+                    " to " + std::to_string(Code::kMaxPointBits) + "; a Rasterized's or BixelImage's .point_bits)");
     return Code::kPaperPointBits;
 }
 
@@ -80,7 +81,7 @@ CodeGrid codes_from_array(const py::array& raw, py::ssize_t h, py::ssize_t w, in
         }
         const std::vector<long long> wide = copied_as<long long>(raw, op, "codes");
         for (std::size_t k = 0; k < wide.size(); ++k)
-            if (wide[k] < 0 || wide[k] > 0xFFFF)
+            if (wide[k] < 0 || wide[k] >= std::int64_t(Code::value_limit(Code::kMaxPointBits)))
                 throw Error("codes must lie in 0-" + std::to_string(Code::value_limit(point_bits) - 1) + " with " +
                             std::to_string(point_bits) + " point bits, found " + std::to_string(wide[k]) +
                             " at column " + std::to_string(k % std::size_t(w)) + ", row " +
@@ -281,7 +282,7 @@ offset (ox, oy) from the tile origin, so the value is the sum of sample * (coeff
              },
              R"doc(
 Rewrites the codes in the form writers store: V of the last row and H of the last column
-set, point bits zero where no tile uses them. Evaluation is unchanged.
+set, i and j zero where no tile uses them. Evaluation is unchanged.
 )doc")
         .def("copy", [](const Image& img) { return Image(img); }, "A deep copy.")
         .def("__copy__", [](const Image& img) { return Image(img); })

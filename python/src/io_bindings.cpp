@@ -93,7 +93,8 @@ void bind_io(py::module_& m) {
 Reads a bixel file (spec section 8) into a BixelImage. A plain OpenEXR file without a
 bixel.code channel gives an image with no boundaries. Samples come back as float32 (HALF
 values exactly), codes as stored. Raises BixelsFileError naming the file and the problem:
-missing, not OpenEXR, truncated or corrupt, bixel.code not UINT or over 255, sub-sampled
+missing, not OpenEXR, truncated or corrupt, bixel:pointBits outside 3-7, bixel.code not
+UINT or holding codes above what bixel:pointBits allows (255 for 3), sub-sampled
 channels, a data window not starting at (0, 0), more than 2**28 samples. threads:
 OpenEXR's decompression threads, 0 = all cores.
 )doc");

@@ -1,8 +1,8 @@
 // A grid of codes (spec sections 2 and 2a) with its point bits p: all the boundary topology
 // (cut sides, boundary points, the boundary graph and its counts) needs the codes alone, so
 // the rasteriser can describe codes it has not yet paired with samples by the same rules
-// as an Image. Stored as files and numpy hold them: one byte per code for the paper's
-// p = 3, two bytes otherwise.
+// as an Image. Stored as numpy holds them: one byte per code for the paper's p = 3, two
+// bytes otherwise.
 #pragma once
 
 #include <cstddef>

@@ -69,7 +69,7 @@ struct ReadOptions {
     int threads = 0;  // OpenEXR's decompression threads: 0 all cores, as parallel_for
 };
 
-// Reads the whole file; a file without bixel.code gives codes 0xC0 (no boundaries). The
+// Reads the whole file; a file without bixel.code gives codes without boundaries. The
 // image's model is the file's.
 // Codes are kept as stored. When `info` is given it receives the header as read_info.
 Image read(const std::string& path, FileInfo* info = nullptr, const ReadOptions& options = {});

@@ -22,7 +22,7 @@
 // nearest it if there is one; the point is the grid point near the target lying closest
 // to the pieces (searched in a few grid steps around the target's nearest point on them,
 // however fine the grid), so a polyline through grid points comes back exactly. A second
-// pass moves such free points by up to a quarter sample where that brings the stored
+// pass moves such free points by up to about 3/8 sample where that brings the stored
 // segments around the tile closer to the input (chords of a curve otherwise all cut
 // inside it); not those of tiles where two or more boundaries cut all four sides, whose
 // shared point no move mends.

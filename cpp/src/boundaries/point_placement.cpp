@@ -56,7 +56,7 @@ struct Segment {
 bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<std::size_t>& piece_ids,
                   const std::vector<Piece>& pieces, const std::vector<PiecePoint>& pts,
                   const RasterizeOptions& options, int& i, int& j) {
-    const int p = options.point_bits;
+    const int bits = options.point_bits;
     std::vector<Segment> segs;
     for (std::size_t k : piece_ids)
         for (std::size_t m = pieces[k].begin; m + 1 < pieces[k].end; ++m)
@@ -65,7 +65,7 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
     auto mean_rounded = [&](const std::vector<Point>& ps) {
         Point c{0, 0};
         for (const Point& p : ps) { c.x += p.x; c.y += p.y; }
-        round_to_grid({c.x / ps.size(), c.y / ps.size()}, tx, ty, p, i, j);
+        round_to_grid({c.x / ps.size(), c.y / ps.size()}, tx, ty, bits, i, j);
     };
 
     // 1. Junctions: pieces meeting or crossing.
@@ -105,7 +105,7 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
                 corner = &pts[m].p;
             }
     if (corner) {
-        round_to_grid(*corner, tx, ty, p, i, j);
+        round_to_grid(*corner, tx, ty, bits, i, j);
         return false;
     }
 
@@ -151,21 +151,21 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
     // The target lies on the pieces, so the grid points a couple of steps around its
     // nearest one hold the best: the search costs the same on every grid.
     int i0, j0;
-    round_to_grid(target, tx, ty, p, i0, j0);
+    round_to_grid(target, tx, ty, bits, i0, j0);
     i = i0;
     j = j0;
     double best = std::numeric_limits<double>::infinity();
     for (int di = -2; di <= 2; ++di)
         for (int dj = -2; dj <= 2; ++dj) {
             const int ci = i0 + di, cj = j0 + dj;
-            if (ci < 0 || cj < 0 || ci >= Code::steps(p) || cj >= Code::steps(p)) continue;
-            const Point g = grid_point(tx, ty, ci, cj, p);
+            if (ci < 0 || cj < 0 || ci >= Code::steps(bits) || cj >= Code::steps(bits)) continue;
+            const Point g = grid_point(tx, ty, ci, cj, bits);
             double d = std::numeric_limits<double>::infinity();
             for (const Segment& s : segs) d = std::min(d, dist_to_segment(g, s.a, s.b));
             if (segs.empty()) d = 0;
             const double score = d + kTargetWeight * dist(g, target);
             // Ties go to the grid point nearest the target, so exact input comes back.
-            if (score < best || (score == best && dist(g, target) < dist(grid_point(tx, ty, i, j, p), target))) {
+            if (score < best || (score == best && dist(g, target) < dist(grid_point(tx, ty, i, j, bits), target))) {
                 best = score;
                 i = ci;
                 j = cj;
@@ -177,8 +177,9 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
 namespace {
 
 // Second pass over the free points: a point chosen on a curve lets the chords to its
-// neighbours cut inside the curve; moving it a grid step or two, judged by the largest
-// distance between input and stored boundary around the tile, balances the two.
+// neighbours cut inside the curve; moving it an eighth of a sample or two (then finer),
+// judged by the largest distance between input and stored boundary around the tile,
+// balances the two.
 //
 // Tiles are visited in row-major order, each seeing the moves already made before it (a
 // Gauss-Seidel sweep). A tile's cost reads the points of tiles at most 2 steps away
@@ -512,8 +513,8 @@ private:
         const Code code = codes_.code(tx, ty);
         const int p = code.point_bits, i0 = code.i(), j0 = code.j();
         // Moves of up to a quarter sample, in eighths of a sample on every grid, then on a
-        // finer grid halving steps down to one grid step around the best: the search costs
-        // about the same however fine the grid.
+        // finer grid halving steps down to one grid step around the best (up to about 3/8
+        // sample in all): the search costs about the same however fine the grid.
         const int stride = Code::steps(p) / Code::steps(Code::kPaperPointBits);
         prepare(t.tile, sc);
         const double now = cost(sc, grid_point(tx, ty, i0, j0, p), kInf);

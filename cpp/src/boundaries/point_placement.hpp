@@ -25,7 +25,7 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
                   const std::vector<Piece>& pieces, const std::vector<PiecePoint>& pts,
                   const RasterizeOptions& options, int& i, int& j);
 
-// Moves free points by up to a quarter sample where that brings the stored segments around
+// Moves free points by up to about 3/8 sample where that brings the stored segments around
 // their tile closer to the input; writes the codes' point bits. tiles must be sorted by
 // tile. The result does not depend on threads (0: all cores).
 void refine_points(CodeGrid& codes, const std::vector<TilePieces>& tiles, const std::vector<std::size_t>& order,

@@ -93,10 +93,11 @@ Code Image::canonical_code(int x, int y) const {
 }
 
 void Image::canonicalize_codes() {
-    CodeGrid out(width_, height_, point_bits());
+    // In place, so that views of the codes stay valid: a canonical code changes only what no
+    // reader reads (outer V and H, point bits of tiles without a cut side), so the codes
+    // not yet rewritten give the same canonical form.
     for (int y = 0; y < height_; ++y)
-        for (int x = 0; x < width_; ++x) out.set_code(x, y, canonical_code(x, y));
-    codes_ = std::move(out);
+        for (int x = 0; x < width_; ++x) codes_.set_code(x, y, canonical_code(x, y));
 }
 
 }  // namespace bixels
