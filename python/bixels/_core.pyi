@@ -364,7 +364,8 @@ def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any
     max |D(S) - P| <= tol * (max P - min P). max_iter: None for the method's default.
     supersample, threads: as in render. max_crossings, max_points, max_shapes: the work limits
     of rasterising boundaries (rasterize). point_bits: p of the codes, 3 to 7 (spec section
-    2a); None: 3 for codes given, DEFAULT_POINT_BITS for boundaries, labels and masks. progress: called as progress(iteration, residual)
+    2a); None: 3 for codes given or none, DEFAULT_POINT_BITS for boundaries, labels and masks
+    (uint16 codes must say theirs). progress: called as progress(iteration, residual)
     after each iteration.
     
     Returns a BixelImage, or (BixelImage, MakeReport) with return_report=True.

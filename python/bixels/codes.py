@@ -19,7 +19,8 @@ MAX_POINT_BITS: int = _core.MAX_POINT_BITS
 def _check_point_bits(point_bits: int) -> int:
     p = int(point_bits)
     if not MIN_POINT_BITS <= p <= MAX_POINT_BITS:
-        raise ValueError(f"point_bits must be {MIN_POINT_BITS} to {MAX_POINT_BITS}, got {point_bits}")
+        raise _core.BixelsError(f"point_bits is {point_bits}; point bits must be {MIN_POINT_BITS} to "
+                                f"{MAX_POINT_BITS} (spec section 2a)")
     return p
 
 
@@ -43,7 +44,7 @@ def encode_codes(
     i = np.asarray(i).astype(np.int64)
     j = np.asarray(j).astype(np.int64)
     if np.any((i < 0) | (i >= steps)) or np.any((j < 0) | (j >= steps)):
-        raise ValueError(f"boundary point indices i and j must lie in 0-{steps - 1} with {p} point bits")
+        raise _core.BixelsError(f"boundary point indices i and j must lie in 0-{steps - 1} with {p} point bits")
     v = np.asarray(v_intact, dtype=bool).astype(np.int64)
     h = np.asarray(h_intact, dtype=bool).astype(np.int64)
     return (v << (2 * p + 1) | h << (2 * p) | i << p | j).astype(code_dtype(p))
@@ -57,7 +58,7 @@ def decode_codes(codes: npt.ArrayLike, point_bits: int = PAPER_POINT_BITS) -> di
     c = np.asarray(codes)
     limit = 1 << (2 * p + 2)
     if c.dtype.kind not in "iu" or np.any((c < 0) | (c >= limit)):
-        raise ValueError(f"codes must be integers in 0-{limit - 1} with {p} point bits")
+        raise _core.BixelsError(f"codes must be integers in 0-{limit - 1} with {p} point bits")
     c = c.astype(np.int64)
     i = (c >> p) & (steps - 1)
     j = c & (steps - 1)
