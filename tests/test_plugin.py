@@ -133,9 +133,11 @@ def test_every_point_bits_reads_and_round_trips_raw(env, tmp_path, p):
     img = bixels.BixelImage(rng.random((13, 17, 3), np.float32),
                             rng.integers(0, 1 << (2 * p + 2), (13, 17)).astype(bixels.code_dtype(p)), point_bits=p)
     bixels.write(tmp_path / "x.bxl", img)
+    assert format_of(env, tmp_path / "x.bxl") == "bixel"
     assert f'bixel:pointBits: {p}' in run(env, IINFO, "-v", tmp_path / "x.bxl").stdout
     run(env, OIIOTOOL, "--iconfig", "bixel:raw", "1", tmp_path / "x.bxl", "-d", "float", "-d", "bixel.code=uint",
         "-o", tmp_path / "r.bxl")
+    assert format_of(env, tmp_path / "r.bxl") == "bixel"
     back = bixels.read(tmp_path / "r.bxl")
     assert back.point_bits == p
     np.testing.assert_array_equal(back.codes, canonical_codes(img))

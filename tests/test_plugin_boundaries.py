@@ -73,6 +73,7 @@ def test_bixel_point_bits_attribute_chooses_the_grid(env, tmp_path):
     r = oiiotool(env, png, "--attrib", "bixel:boundaries", path, "--attrib", "bixel:pointBits", "5",
                  "-o", tmp_path / "p5.bxl")
     assert r.returncode == 0, r.stdout + r.stderr
+    assert format_of(env, tmp_path / "p5.bxl") == "bixel"
     made = bixels.read(tmp_path / "p5.bxl")
     assert made.point_bits == 5
     np.testing.assert_array_equal(made.codes, bixels.rasterize(str(path), made.width, made.height,

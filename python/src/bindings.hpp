@@ -142,7 +142,7 @@ public:
     ~CodesRead();
     CodesRead(const CodesRead&) = delete;
     CodesRead& operator=(const CodesRead&) = delete;
-    const CodeGrid& grid() const { return copy_ ? *copy_ : original_->code_grid(); }
+    const CodeGrid& grid() const { return copy_ ? *copy_ : original_->codes(); }
 
 private:
     const Image* original_;

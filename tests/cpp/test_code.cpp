@@ -174,8 +174,6 @@ TEST(CodeGrid, NewGridsHoldNoBoundaryInTheirStorage) {
         // One byte per code for the paper's p = 3, 16-bit words otherwise.
         EXPECT_EQ(g.narrow(), p == 3);
         EXPECT_EQ(g.bytes_per_code(), p == 3 ? 1u : 2u);
-        EXPECT_EQ(g.bytes() != nullptr, p == 3);
-        EXPECT_EQ(g.words() != nullptr, p != 3);
     }
     EXPECT_EQ(CodeGrid(4, 4).point_bits(), 3);
 }

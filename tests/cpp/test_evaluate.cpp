@@ -36,20 +36,23 @@ bool all_finite(const std::vector<float>& v) {
     return true;
 }
 
-}  // namespace
-
-TEST(Evaluate, BoundaryFreeEqualsBilinear) {
-    const Image img = random_image(9, 7, 3, 1, false);
-    std::mt19937 rng(2);
+// evaluate equals evaluate_bilinear at `points` random points over and around a 9 x 7 x 3
+// image.
+void expect_bilinear(const Image& img, unsigned seed, int points) {
+    std::mt19937 rng(seed);
     std::uniform_real_distribution<double> u(-1, 9);
-    for (int k = 0; k < 1000; ++k) {
+    for (int k = 0; k < points; ++k) {
         const double x = u(rng), y = u(rng) * 0.75;
         float a[3], b[3];
         evaluate(img, x, y, a);
         evaluate_bilinear(img, x, y, b);
-        for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(a[c], b[c]);
+        for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(a[c], b[c]) << x << ", " << y;
     }
 }
+
+}  // namespace
+
+TEST(Evaluate, BoundaryFreeEqualsBilinear) { expect_bilinear(random_image(9, 7, 3, 1, false), 2, 1000); }
 
 TEST(Evaluate, InterpolatesSamplesWithBoundaries) {
     const Image img = random_image(8, 8, 2, 3, true);
@@ -96,15 +99,7 @@ TEST(Evaluate, BoundaryFreeEqualsBilinearForEveryPointBitCount) {
         const Image img = random_image(9, 7, 3, 10 + unsigned(p), false, p);
         ASSERT_EQ(img.point_bits(), p);
         ASSERT_FALSE(img.has_boundaries());
-        std::mt19937 rng(20 + unsigned(p));
-        std::uniform_real_distribution<double> u(-1, 9);
-        for (int k = 0; k < 300; ++k) {
-            const double x = u(rng), y = u(rng) * 0.75;
-            float a[3], b[3];
-            evaluate(img, x, y, a);
-            evaluate_bilinear(img, x, y, b);
-            for (int c = 0; c < 3; ++c) EXPECT_FLOAT_EQ(a[c], b[c]) << x << ", " << y;
-        }
+        expect_bilinear(img, 20 + unsigned(p), 300);
         // And so the same samples with every code 0 point bits render the same.
         Image zero(9, 7, 3, p);
         std::copy(img.samples(), img.samples() + img.sample_count() * 3, zero.samples());

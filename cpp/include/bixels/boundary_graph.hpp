@@ -29,7 +29,7 @@ std::vector<Polyline> chain_polylines(const PointGraph& graph);
 // The one stored boundary graph: the rasteriser's report, the resizer and BoundaryStats
 // all read it. Tiles' points come first, in row-major tile order, then the exits.
 PointGraph boundary_graph(const CodeGrid& codes);
-inline PointGraph boundary_graph(const Image& img) { return boundary_graph(img.code_grid()); }
+inline PointGraph boundary_graph(const Image& img) { return boundary_graph(img.codes()); }
 std::vector<Polyline> boundary_polylines(const Image& img);
 
 }  // namespace bixels

@@ -25,6 +25,6 @@ struct BoundaryStats {
 // The counts of `graph`, which is boundary_graph(codes).
 BoundaryStats boundary_stats(const PointGraph& graph, const CodeGrid& codes);
 BoundaryStats boundary_stats(const CodeGrid& codes);
-inline BoundaryStats boundary_stats(const Image& img) { return boundary_stats(img.code_grid()); }
+inline BoundaryStats boundary_stats(const Image& img) { return boundary_stats(img.codes()); }
 
 }  // namespace bixels

@@ -40,13 +40,8 @@ public:
     // Is the sample edge (x,y)-(x,y+1) intact? As above for V of the last row.
     bool v_intact(int x, int y) const { return y + 1 >= height_ || code(x, y).v_intact(); }
 
-    // The storage, for bindings and files: bytes when p = 3, 16-bit words otherwise (the
-    // other is null).
+    // The storage, for bindings: bytes when p = 3, 16-bit words otherwise.
     bool narrow() const { return point_bits_ == Code::kPaperPointBits; }
-    std::uint8_t* bytes() { return narrow() ? bytes_.data() : nullptr; }
-    const std::uint8_t* bytes() const { return narrow() ? bytes_.data() : nullptr; }
-    std::uint16_t* words() { return narrow() ? nullptr : words_.data(); }
-    const std::uint16_t* words() const { return narrow() ? nullptr : words_.data(); }
     void* data() { return narrow() ? static_cast<void*>(bytes_.data()) : words_.data(); }
     std::size_t bytes_per_code() const { return narrow() ? 1 : 2; }
 

@@ -30,7 +30,8 @@ public:
 
     float* samples() { return samples_.data(); }
     const float* samples() const { return samples_.data(); }
-    // The codes and their point bits (spec section 2a).
+    // The codes and their point bits (spec section 2a), which all the boundary topology reads
+    // (code_grid.hpp).
     CodeGrid& codes() { return codes_; }
     const CodeGrid& codes() const { return codes_; }
     int point_bits() const { return codes_.point_bits(); }
@@ -46,8 +47,6 @@ public:
 
     bool contains(int x, int y) const { return x >= 0 && y >= 0 && x < width_ && y < height_; }
 
-    // The codes alone, for the boundary topology (code_grid.hpp).
-    const CodeGrid& code_grid() const { return codes_; }
     // Is the sample edge (x,y)-(x+1,y), or (x,y)-(x,y+1), intact? As CodeGrid says.
     bool h_intact(int x, int y) const { return codes_.h_intact(x, y); }
     bool v_intact(int x, int y) const { return codes_.v_intact(x, y); }

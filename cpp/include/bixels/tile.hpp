@@ -45,7 +45,7 @@ struct TileGeometry {
 
 // The image must have at least 2 x 2 samples and (tx, ty) must be a tile.
 TileGeometry tile_geometry(const CodeGrid& codes, int tx, int ty);
-inline TileGeometry tile_geometry(const Image& img, int tx, int ty) { return tile_geometry(img.code_grid(), tx, ty); }
+inline TileGeometry tile_geometry(const Image& img, int tx, int ty) { return tile_geometry(img.codes(), tx, ty); }
 
 // Tile-local position of a perimeter parameter.
 void perimeter_point(double s, double& dx, double& dy);

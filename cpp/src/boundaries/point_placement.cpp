@@ -256,7 +256,7 @@ private:
 
     // The cost's first checks per tile (Scratch::witnesses), and "none" for an index.
     static constexpr int kWitnesses = 4;
-    static constexpr std::size_t kNoWitness = std::numeric_limits<std::size_t>::max();
+    static constexpr std::size_t kNone = std::numeric_limits<std::size_t>::max();
 
     // Buffers for one tile, reused from tile to tile.
     struct Scratch {
@@ -329,15 +329,15 @@ private:
         return t.end - t.begin < 2 || tile_cut_sides(codes_, tx, ty) != 0xFu;
     }
 
-    // Where tile (tx, ty) is in tiles_, or npos.
+    // Where tile (tx, ty) is in tiles_, or kNone.
     std::size_t index_of(int tx, int ty) const {
-        if (tx < 0 || ty < 0 || tx >= w_ - 1 || ty >= h_ - 1) return kNoWitness;
+        if (tx < 0 || ty < 0 || tx >= w_ - 1 || ty >= h_ - 1) return kNone;
         const long long tile = static_cast<long long>(ty) * (w_ - 1) + tx;
         const auto first = tiles_.begin() + std::ptrdiff_t(row_begin_[std::size_t(ty)]);
         const auto last = tiles_.begin() + std::ptrdiff_t(row_begin_[std::size_t(ty) + 1]);
         const auto it =
             std::lower_bound(first, last, tile, [](const TilePieces& t, long long v) { return t.tile < v; });
-        return it != last && it->tile == tile ? std::size_t(it - tiles_.begin()) : kNoWitness;
+        return it != last && it->tile == tile ? std::size_t(it - tiles_.begin()) : kNone;
     }
 
     // True when refining tile k again would give what its last visit gave: it did not move
@@ -350,17 +350,16 @@ private:
             for (int dx = std::abs(dy) - 2; dx <= 2 - std::abs(dy); ++dx) {
                 if (!dx && !dy) continue;
                 const std::size_t n = index_of(tx + dx, ty + dy);
-                if (n != kNoWitness && (n > k ? moved_before_[n] : moved_now_[n])) return false;
+                if (n != kNone && (n > k ? moved_before_[n] : moved_now_[n])) return false;
             }
         return true;
     }
 
     // The tile's input segments, appended to segs.
     void input_of(long long tile, std::vector<Segment>& segs) const {
-        auto it = std::lower_bound(tiles_.begin(), tiles_.end(), tile,
-                                   [](const TilePieces& t, long long v) { return t.tile < v; });
-        if (it == tiles_.end() || it->tile != tile) return;
-        for (std::size_t k = it->begin; k < it->end; ++k) {
+        const std::size_t at = index_of(int(tile % (w_ - 1)), int(tile / (w_ - 1)));
+        if (at == kNone) return;
+        for (std::size_t k = tiles_[at].begin; k < tiles_[at].end; ++k) {
             const Piece& pc = pieces_[order_[k]];
             for (std::size_t m = pc.begin; m + 1 < pc.end; ++m) segs.emplace_back(points_[m].p, points_[m + 1].p);
         }
@@ -466,7 +465,7 @@ private:
                 if (std::sqrt(d2) >= limit) return std::sqrt(d2);
             }
         double worst2 = 0;
-        Scratch::Witness worst{-1, kNoWitness};
+        Scratch::Witness worst{-1, kNone};
         // Takes in one more squared distance (of input sample `index` beside `side`, -1 the
         // tile's own, npos a stored segment's); true once the largest reaches the limit.
         auto reached = [&](double d2, int side, std::size_t index) {
@@ -477,7 +476,7 @@ private:
         };
         // Keeps where this cost was set among the witnesses, replacing the oldest.
         auto witness = [&] {
-            if (worst.index == kNoWitness) return;
+            if (worst.index == kNone) return;
             for (int w = 0; w < sc.witness_count; ++w)
                 if (sc.witnesses[w].side == worst.side && sc.witnesses[w].index == worst.index) return;
             sc.witnesses[sc.next_witness] = worst;
@@ -501,7 +500,7 @@ private:
                 // A point no farther than the largest so far cannot change it.
                 double d2 = nearest2(p, sc.input, kInf, worst2);
                 if (!s.exit) d2 = nearest2(p, s.input, d2, worst2);
-                if (reached(d2, -1, kNoWitness)) return witness(), std::sqrt(worst2);
+                if (reached(d2, -1, kNone)) return witness(), std::sqrt(worst2);
             }
         }
         return witness(), std::sqrt(worst2);

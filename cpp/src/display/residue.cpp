@@ -10,7 +10,7 @@ namespace bixels {
 
 BoundaryTiles::BoundaryTiles(const Image& img, int tx0, int tx1, int ty0, int ty1) : ty0_(ty0) {
     offsets_.assign(std::size_t(std::max(ty1 - ty0, 0)) + 1, 0);
-    const CodeGrid& codes = img.code_grid();
+    const CodeGrid& codes = img.codes();
     for (int ty = ty0; ty < ty1; ++ty) {
         const std::size_t before = columns_.size();
         for (int tx = tx0; tx < tx1; ++tx)

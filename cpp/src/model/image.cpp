@@ -87,7 +87,7 @@ Code Image::canonical_code(int x, int y) const {
     const bool v = v_intact(x, y), h = h_intact(x, y);
     // The point bits belong to tile (x, y): keep them only where that tile exists and has a
     // cut side.
-    const bool has_point = x + 1 < width_ && y + 1 < height_ && tile_has_cut(code_grid(), x, y);
+    const bool has_point = x + 1 < width_ && y + 1 < height_ && tile_has_cut(codes(), x, y);
     const Code c = code(x, y);
     return Code::make(v, h, has_point ? c.i() : 0, has_point ? c.j() : 0, c.point_bits);
 }

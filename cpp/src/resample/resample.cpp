@@ -165,7 +165,7 @@ PointGraph kept_boundary_graph(const Image& src, const SourceRegions& regions, c
         separated_samples(g.nodes[std::size_t(a)], g.nodes[std::size_t(b)], x0, y0, x1, y1);
         sides[e] = {regions.of_sample(x0, y0), regions.of_sample(x1, y1)};
     }
-    const BoundaryStats source = boundary_stats(g, src.code_grid());
+    const BoundaryStats source = boundary_stats(g, src.codes());
     report.source_points = source.points;
     report.source_junctions = source.junctions;
 

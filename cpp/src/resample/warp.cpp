@@ -292,7 +292,7 @@ private:
         if (!area_ && !has_tiles_) return false;  // no residue anywhere
         const TilePoint t = locate(img_, p[0], p[1]);
         if (area_) bilinear_at(img_, t, r);
-        const double* poly = has_tiles_ && tile_has_cut(img_.code_grid(), t.tx, t.ty)
+        const double* poly = has_tiles_ && tile_has_cut(img_.codes(), t.tx, t.ty)
                                  ? tiles.polynomial(t.tx, t.ty, t.dx, t.dy) : nullptr;
         if (!poly && !area_) return false;
         for (int ch = 0; poly && ch < C; ++ch) {
