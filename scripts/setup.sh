@@ -7,7 +7,8 @@ cd "$(dirname "$0")/.."
 
 packages=(cmake g++ ninja-build pkg-config python3-dev python3-venv
           libopenexr-dev openexr libopenimageio-dev openimageio-tools libgtest-dev
-          libsvgpp-dev libboost-dev libxml2-dev)
+          libsvgpp-dev libboost-dev libxml2-dev
+          chromium)  # the viewer's tests run it headless
 missing=()
 for p in "${packages[@]}"; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")

@@ -31,6 +31,7 @@ OUTPUTS = {
     "warp": ("pixels or bixels", bixels.pixels.EXTENSIONS + BIXEL_EXTENSIONS),
     "boundaries": ("SVG", (".svg",)),
     "overlay": ("PNG", (".png",)),
+    "view": ("a web page", (".html", ".htm")),  # with --export
 }
 INPUTS = ("input", "pixels", "boundaries", "labels", "mask", "field")  # the argument names of input files
 
@@ -370,6 +371,38 @@ def cmd_overlay(args: argparse.Namespace) -> None:
     say(args, f"wrote {args.output}")
 
 
+def cmd_view(args: argparse.Namespace) -> None:
+    """Look at a bixel image in the browser, from 1x to 100x and beyond.
+
+    Starts a web server on 127.0.0.1 (a free port unless --port), prints its address
+    and opens the default browser on a page that reconstructs the bixels on the GPU
+    (WebGL2): the wheel or a pinch zooms about the cursor, dragging pans, 1 shows 1:1,
+    f fits, b draws the boundaries, s splits with plain bilinear, t switches the sRGB
+    transfer off. The page's URL holds the view (#x=X&y=Y&zoom=Z), to share or come
+    back to. Ctrl-C stops the server. --export writes one self-contained HTML page
+    instead (the data in it), which opens from disk or any web site.
+    """
+    from . import view
+
+    img = bixels.read(args.input)
+    name = Path(args.input).name
+    if args.output:
+        view.export_page(img, name, args.output)
+        say(args, f"wrote {args.output}")
+        return
+    view.serve(img, name, port=args.port, open_browser=not args.no_browser)
+
+
+def port_type(text: str) -> int:
+    try:
+        port = int(text)
+    except ValueError:
+        port = -1
+    if not 0 <= port <= 65535:
+        raise argparse.ArgumentTypeError(f"a port must be a whole number from 0 to 65535, got {text!r}")
+    return port
+
+
 def cmd_plugin_path(args: argparse.Namespace) -> None:
     """The folder holding the OpenImageIO plugin.
 
@@ -397,7 +430,7 @@ def cmd_demo(args: argparse.Namespace) -> None:
 def check_output(args: argparse.Namespace) -> None:
     """Refuses an output of the wrong extension for what the command writes, or one that is
     an input (by device and inode, so through links too): writing it would destroy it."""
-    if args.command not in OUTPUTS:
+    if args.command not in OUTPUTS or args.output is None:
         return
     what, extensions = OUTPUTS[args.command]
     output = args.output
@@ -428,6 +461,7 @@ EXAMPLES = {
     "info": "bixels info photo.bxl",
     "boundaries": "bixels boundaries photo.bxl -o outlines.svg",
     "overlay": "bixels overlay photo.bxl --scale 8 -o overlay.png",
+    "view": "bixels view photo.bxl",
     "plugin-path": "OIIO_LIBRARY_PATH=$(bixels plugin-path) oiiotool --iconfig bixel:scale 8 photo.bxl -o big.png",
     "demo": "bixels demo -o bixels-demo",
 }
@@ -532,6 +566,13 @@ def build_parser() -> argparse.ArgumentParser:
     p = command("overlay", cmd_overlay)
     p.add_argument("--scale", type=int, default=8)
     p.add_argument("-o", "--output", required=True, metavar="OUT.png")
+
+    p = command("view", cmd_view)
+    p.add_argument("--port", type=port_type, default=0, help="the server's port on 127.0.0.1 "
+                   "(default: a free one)")
+    p.add_argument("--no-browser", action="store_true", help="print the address, open no browser")
+    p.add_argument("--export", dest="output", metavar="PAGE.html",
+                   help="write one self-contained page (data embedded) instead of serving")
 
     command("plugin-path", cmd_plugin_path, reads_bixels=False)
 

@@ -31,6 +31,7 @@ void bind_boundaries(py::module_& m);
 void bind_svg(py::module_& m);
 void bind_resize(py::module_& m);
 void bind_warp(py::module_& m);
+void bind_view(py::module_& m);
 
 // np.asarray for the bindings: anything array-like, else an Error naming `what`.
 py::array as_array(const py::handle& obj, const std::string& what);

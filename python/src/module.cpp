@@ -60,6 +60,7 @@ PYBIND11_MODULE(_core, m) {
     bind_svg(m);
     bind_resize(m);
     bind_warp(m);
+    bind_view(m);
 }
 
 }  // namespace bixels::python
