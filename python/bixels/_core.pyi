@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MASK_LEVEL', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MASK_LEVEL', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'VIEW_HEADER_TEXELS', 'VIEW_MAX_CHANNELS', 'VIEW_MAX_REGIONS', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'view_tables', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -475,6 +475,17 @@ def scaled_size(size: typing.SupportsInt | typing.SupportsIndex, scale: typing.S
     """
     round(size * scale), halves up: the one size rule of render, warp and resize.
     """
+def view_tables(img: BixelImage, channels: typing.SupportsInt | typing.SupportsIndex, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> tuple[numpy.typing.NDArray[numpy.int32], numpy.typing.NDArray[numpy.float32]]:
+    """
+    What a GPU needs to display img (the viewer, bixels view): (tile_record, records).
+    tile_record: int32 (H-1, W-1), each tile's record index or -1 for a tile with no cut side.
+    records: float32 (N, VIEW_HEADER_TEXELS + VIEW_MAX_REGIONS * channels, 4), per boundary tile:
+    (bpx, bpy, cut sides as bits, cut count), the four sides' crossing parameters, then each
+    region slot's residue (with boundaries minus bilinear) for the first `channels` channels as
+    coefficients of (1, dx, dy, dx dy), made by the patch code render uses. Region slots: sector k
+    starts at the k-th crossing in walk order A -> B -> C -> D; a dangling end's slots 0 and 1 are
+    the near parts holding the cut side's first and second corner.
+    """
 def warp(img: BixelImage, transform: typing.Any, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, size: typing.Any = None, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, filter: str = 'box', model: typing.Any = None, background: typing.Any = None, threads: typing.SupportsInt | typing.SupportsIndex = 0) -> numpy.typing.NDArray[numpy.float32]:
     """
     The image moved by `transform`, then shown enlarged by `scale` as anti-aliased pixels
@@ -547,4 +558,7 @@ MAX_POINT_BITS: int = 7
 MIN_POINT_BITS: int = 3
 PAPER_POINT_BITS: int = 3
 SVG_CHORD_TOLERANCE: float = 0.02
+VIEW_HEADER_TEXELS: int = 2
+VIEW_MAX_CHANNELS: int = 4
+VIEW_MAX_REGIONS: int = 4
 __version__: str = '0.1.0'

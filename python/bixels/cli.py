@@ -386,11 +386,13 @@ def cmd_view(args: argparse.Namespace) -> None:
 
     img = bixels.read(args.input)
     name = Path(args.input).name
+    # HALF samples go to the page as half floats: exact, in half the memory.
+    half = all(t == "half" for t in bixels.read_info(args.input)["channel_types"][:view.shown_channels(img)])
     if args.output:
-        view.export_page(img, name, args.output)
+        view.export_page(img, name, args.output, half)
         say(args, f"wrote {args.output}")
         return
-    view.serve(img, name, port=args.port, open_browser=not args.no_browser)
+    view.serve(img, name, port=args.port, open_browser=not args.no_browser, half=half)
 
 
 def port_type(text: str) -> int:

@@ -36,18 +36,20 @@ def shown_channels(img: _core.BixelImage) -> int:
     return 3 if img.channels >= 3 else 1
 
 
-def view_data(img: _core.BixelImage, name: str = "") -> bytes:
-    """The page's data: a little-endian uint32 header length, a JSON header, then float32
-    samples (H, W, shown channels), int32 tile records (H-1, W-1) and float32 records, each
-    at the byte offset the header gives, counted from the header's end (4-byte aligned)."""
+def view_data(img: _core.BixelImage, name: str = "", half: bool = False) -> bytes:
+    """The page's data: a little-endian uint32 header length, a JSON header, then the samples
+    (H, W, shown channels; float32, or float16 with half, which holds a HALF file's values
+    exactly in half the memory), int32 tile records (H-1, W-1) and float32 records, each at
+    the byte offset the header gives, counted from the header's end (4-byte aligned)."""
     channels = shown_channels(img)
     tiles, records = _core.view_tables(img, channels)
-    samples = np.ascontiguousarray(img.samples[:, :, :channels], dtype=np.float32)
+    samples = np.ascontiguousarray(img.samples[:, :, :channels], dtype=np.float16 if half else np.float32)
     header = {
         "name": name,
         "width": img.width,
         "height": img.height,
         "channels": channels,
+        "sample_type": "half" if half else "float",
         "channel_names": list(img.channel_names),
         "model": img.model,
         "point_bits": img.point_bits,
@@ -60,13 +62,14 @@ def view_data(img: _core.BixelImage, name: str = "") -> bytes:
         "tiles_y": tiles.shape[0],
     }
     arrays = {"samples": samples, "tiles": tiles, "records": records}
-    offsets, offset = {}, 0
+    offsets, offset, parts = {}, 0, []
     for key, a in arrays.items():
         offsets[key] = offset
-        offset += a.nbytes
+        parts.append(a.tobytes() + b"\0" * (-a.nbytes % 4))  # each array 4-byte aligned
+        offset += len(parts[-1])
     text = json.dumps({**header, "offsets": offsets}).encode()
-    text += b" " * (-(4 + len(text)) % 4)  # the arrays start 4-byte aligned
-    return b"".join([struct.pack("<I", len(text)), text] + [a.tobytes() for a in arrays.values()])
+    text += b" " * (-(4 + len(text)) % 4)
+    return b"".join([struct.pack("<I", len(text)), text] + parts)
 
 
 def page_html(title: str, data: Optional[bytes] = None) -> str:
@@ -89,9 +92,9 @@ def page_html(title: str, data: Optional[bytes] = None) -> str:
     return page
 
 
-def export_page(img: _core.BixelImage, name: str, output: str) -> None:
+def export_page(img: _core.BixelImage, name: str, output: str, half: bool = False) -> None:
     """Writes one self-contained HTML page showing img to output (atomically)."""
-    text = page_html(name, view_data(img, name)).encode("utf-8")
+    text = page_html(name, view_data(img, name, half)).encode("utf-8")
 
     def write(tmp: str) -> None:
         with open(tmp, "wb") as f:
@@ -121,12 +124,12 @@ class _Handler(http.server.BaseHTTPRequestHandler):
         pass
 
 
-def make_server(img: _core.BixelImage, name: str, port: int = 0) -> http.server.ThreadingHTTPServer:
+def make_server(img: _core.BixelImage, name: str, port: int = 0, half: bool = False) -> http.server.ThreadingHTTPServer:
     """An HTTP server on 127.0.0.1:port (0: a free port) serving the page at / and the data
     at /data.bin. Raises OSError naming the port when it is taken."""
     routes = {
         "/": ("text/html; charset=utf-8", page_html(name).encode("utf-8")),
-        "/data.bin": ("application/octet-stream", view_data(img, name)),
+        "/data.bin": ("application/octet-stream", view_data(img, name, half)),
     }
     handler = type("Handler", (_Handler,), {"routes": routes})
     try:
@@ -140,16 +143,14 @@ def make_server(img: _core.BixelImage, name: str, port: int = 0) -> http.server.
     return server
 
 
-def serve(img: _core.BixelImage, name: str, port: int = 0, open_browser: bool = True,
-          say: Callable[[str], None] = print, ready: Optional[Callable[[str], None]] = None) -> None:
+def serve(img: _core.BixelImage, name: str, port: int = 0, open_browser: bool = True, half: bool = False,
+          say: Callable[[str], None] = print) -> None:
     """Serves the viewer for img until interrupted (Ctrl-C), then stops the server cleanly."""
-    server = make_server(img, name, port)
+    server = make_server(img, name, port, half)
     url = f"http://127.0.0.1:{server.server_address[1]}/"
     try:
         say(f"bixels view: {name} at {url} (Ctrl-C stops)")
         sys.stdout.flush()
-        if ready:
-            ready(url)
         if open_browser:
             threading.Thread(target=webbrowser.open, args=(url,), daemon=True).start()
         server.serve_forever()

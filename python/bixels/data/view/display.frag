@@ -87,6 +87,11 @@ vec3 bilinear_box(vec2 lo, vec2 hi) {
                 sum += bilinear_at(mix(lo, hi, (vec2(i, j) + 0.5) / 8.0));
         return sum / 64.0;
     }
+    float wx[MAX_AXIS];  // the column weights, the same for every row
+    for (int i = 0; i < MAX_AXIS; ++i) {
+        if (i >= n.x) break;
+        wx[i] = axis_weight(first.x + i, lo.x, hi.x, u_size.x);
+    }
     for (int j = 0; j < MAX_AXIS; ++j) {
         if (j >= n.y) break;
         int y = first.y + j;
@@ -95,9 +100,7 @@ vec3 bilinear_box(vec2 lo, vec2 hi) {
         vec3 row = vec3(0.0);
         for (int i = 0; i < MAX_AXIS; ++i) {
             if (i >= n.x) break;
-            int x = first.x + i;
-            float wx = axis_weight(x, lo.x, hi.x, u_size.x);
-            if (wx != 0.0) row += wx * sample_at(x, y);
+            if (wx[i] != 0.0) row += wx[i] * sample_at(first.x + i, y);
         }
         sum += wy * row;
     }

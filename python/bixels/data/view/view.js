@@ -61,7 +61,9 @@
     const header = JSON.parse(new TextDecoder().decode(new Uint8Array(buffer, 4, length)));
     const base = 4 + length;
     const floats = (name, count) => new Float32Array(buffer, base + header.offsets[name], count);
-    header.samples = floats("samples", header.width * header.height * header.channels);
+    const count = header.width * header.height * header.channels;
+    header.samples = header.sample_type === "half"
+      ? new Uint16Array(buffer, base + header.offsets.samples, count) : floats("samples", count);
     header.tiles = new Int32Array(buffer, base + header.offsets.tiles, header.tiles_x * header.tiles_y);
     header.records = floats("records", header.record_count * header.texels_per_record * 4);
     return header;
@@ -105,8 +107,9 @@
                       `of this browser's WebGL2 holds`);
     const records = new Float32Array(recordWidth * recordRows * 4);
     records.set(h.records);
-    const grey = h.channels === 1;
-    texture(0, grey ? gl.R32F : gl.RGB32F, grey ? gl.RED : gl.RGB, gl.FLOAT, h.width, h.height, h.samples);
+    const grey = h.channels === 1, half = h.sample_type === "half";
+    const internal = half ? (grey ? gl.R16F : gl.RGB16F) : (grey ? gl.R32F : gl.RGB32F);
+    texture(0, internal, grey ? gl.RED : gl.RGB, half ? gl.HALF_FLOAT : gl.FLOAT, h.width, h.height, h.samples);
     const tiles = h.tiles.length ? h.tiles : new Int32Array([-1]);
     texture(1, gl.R32I, gl.RED_INTEGER, gl.INT, Math.max(h.tiles_x, 1), Math.max(h.tiles_y, 1), tiles);
     texture(2, gl.RGBA32F, gl.RGBA, gl.FLOAT, recordWidth, recordRows, records);
@@ -188,6 +191,7 @@ void main() { gl_Position = vec4(float((gl_VertexID & 1) * 4 - 1), float((gl_Ver
       text += `   sample (${px.toFixed(2)}, ${py.toFixed(2)})`;
     }
     text += `   ${data.width} x ${data.height} ${data.model}` + (state.transfer === "none" ? "   transfer none" : "");
+    if (state.split) text += "   left: plain bilinear | right: bixels";
     hud.textContent = text;
   }
 
