@@ -242,13 +242,15 @@ def test_keys_and_the_readout(page, zoo_page):
     s = state(page)
     assert s["zoom"] == pytest.approx(min(CANVAS[0] / img.width, CANVAS[1] / img.height))
     assert (s["x"], s["y"]) == pytest.approx(((img.width - 1) / 2, (img.height - 1) / 2))
-    page.evaluate("document.getElementById('hud').style.removeProperty('display')")
+    page.add_style_tag(content="#hud { display: block !important; }")
+    open_view(page, url + "#x=10&y=8&zoom=5.5")
     page.add_style_tag(content="#hud { display: block !important; }")
     page.mouse.move(200, 60)
     text = page.inner_text("#hud")
     x, y = page.evaluate("bixelsView.samplePoint(200, 60)")
-    assert f"zoom {s['zoom']:.3g}x" in text
-    assert f"({x:.2f}, {y:.2f})" in text
+    assert (x, y) == pytest.approx((10 + 40 / 5.5, 8 - 60 / 5.5))
+    assert "zoom 5.5x" in text
+    assert f"sample ({x:.2f}, {y:.2f})" in text
 
 
 def test_boundary_toggle_draws_the_boundary_graph(page, zoo_page):

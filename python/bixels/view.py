@@ -15,7 +15,6 @@ import base64
 import errno
 import http.server
 import json
-import os
 import struct
 import sys
 import threading

@@ -185,7 +185,8 @@ void main() { gl_Position = vec4(float((gl_VertexID & 1) * 4 - 1), float((gl_Ver
 
   let cursor = null;  // device pixels
   function showHud() {
-    let text = `zoom ${state.zoom >= 10 ? state.zoom.toFixed(1) : state.zoom.toPrecision(3)}x`;
+    const z = state.zoom;  // three significant digits, whole numbers from 100
+    let text = `zoom ${z >= 100 ? Math.round(z) : Number(z.toPrecision(3))}x`;
     if (cursor) {
       const [px, py] = samplePoint(cursor[0], cursor[1]);
       text += `   sample (${px.toFixed(2)}, ${py.toFixed(2)})`;
