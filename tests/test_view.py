@@ -321,3 +321,23 @@ def test_a_browser_without_webgl2_is_told_so(playwright, zoo_page):
         assert "needs WebGL2" in pg.inner_text("#message")
     finally:
         b.close()
+
+
+def test_high_density_screens_count_device_pixels(browser, zoo_page):
+    """At devicePixelRatio 2 the fragment's pixels are device pixels: the same view on a
+    canvas of half the CSS size shows the same picture."""
+    img, url = zoo_page
+    page = browser.new_page(viewport={"width": CANVAS[0] // 2, "height": CANVAS[1] // 2}, device_scale_factor=2)
+    try:
+        zoom, ox, oy = 8, 40, 30
+        psnr, largest_away, pixels = compare_with_render(page, img, url, zoom, ox, oy)
+        assert pixels > 10_000 and psnr >= 40 and largest_away <= 3
+        # The wheel zooms about the cursor in device pixels too.
+        page.mouse.move(40, 30)
+        under = page.evaluate("bixelsView.samplePoint(80, 60)")
+        page.mouse.wheel(0, -300)
+        page.wait_for_function(f"bixelsView.state.zoom > {zoom}")
+        after = page.evaluate("bixelsView.samplePoint(80, 60)")
+        assert math.hypot(after[0] - under[0], after[1] - under[1]) * state(page)["zoom"] <= 1
+    finally:
+        page.close()
