@@ -104,7 +104,8 @@ def test_port_chooses_the_port_and_a_taken_one_is_one_error_line(bxl):
         assert second.returncode == 1
         assert second.stdout == ""
         assert second.stderr.count("\n") == 1
-        assert f"port {port} on 127.0.0.1 is in use" in second.stderr
+        assert second.stderr == (f"bixels: error: port {port} on 127.0.0.1 is in use: choose another "
+                                 "with --port, or leave it out for a free one\n")
     finally:
         stop(proc)
 

@@ -125,7 +125,7 @@ class _Handler(http.server.BaseHTTPRequestHandler):
 
 def make_server(img: _core.BixelImage, name: str, port: int = 0, half: bool = False) -> http.server.ThreadingHTTPServer:
     """An HTTP server on 127.0.0.1:port (0: a free port) serving the page at / and the data
-    at /data.bin. Raises OSError naming the port when it is taken."""
+    at /data.bin. Raises OSError naming the port when it cannot listen there (taken, say)."""
     routes = {
         "/": ("text/html; charset=utf-8", page_html(name).encode("utf-8")),
         "/data.bin": ("application/octet-stream", view_data(img, name, half)),
@@ -135,9 +135,9 @@ def make_server(img: _core.BixelImage, name: str, port: int = 0, half: bool = Fa
         server = http.server.ThreadingHTTPServer(("127.0.0.1", port), handler)
     except OSError as e:
         if e.errno == errno.EADDRINUSE:
-            raise OSError(e.errno, f"port {port} on 127.0.0.1 is in use: choose another with --port, "
-                                   "or leave it out for a free one") from None
-        raise
+            raise OSError(f"port {port} on 127.0.0.1 is in use: choose another with --port, "
+                          "or leave it out for a free one") from None
+        raise OSError(f"cannot listen on 127.0.0.1:{port}: {e.strerror or e}") from None
     server.daemon_threads = True
     return server
 
