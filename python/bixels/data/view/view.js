@@ -113,6 +113,9 @@
     const tiles = h.tiles.length ? h.tiles : new Int32Array([-1]);
     texture(1, gl.R32I, gl.RED_INTEGER, gl.INT, Math.max(h.tiles_x, 1), Math.max(h.tiles_y, 1), tiles);
     texture(2, gl.RGBA32F, gl.RGBA, gl.FLOAT, recordWidth, recordRows, records);
+    if (gl.getError() === gl.OUT_OF_MEMORY)
+      throw new Error(`the GPU has no room for this image's ${h.width} x ${h.height} samples: ` +
+                      `view a crop of it, or a smaller copy (bixels resize)`);
 
     const defines = `#version 300 es
 #define CHANNELS ${h.channels}
@@ -308,6 +311,7 @@ void main() { gl_Position = vec4(float((gl_VertexID & 1) * 4 - 1), float((gl_Ver
       changed();
     });
     window.addEventListener("hashchange", () => { readFragment(); requestDraw(); });
+    canvas.addEventListener("webglcontextlost", () => fail("The GPU dropped this page's WebGL context: reload the page."));
     window.addEventListener("resize", () => { resize(); requestDraw(); });
   }
 
