@@ -5,8 +5,9 @@
 // attribute names, else Paper, as a file without it reads). Without one the spec's pixels are made into
 // bixels on close() (bixels::make), so that reading the file back displays the pixels:
 // with no boundaries, or with those of an attribute "bixel:boundaries" naming an SVG file,
-// as `bixels make PIXELS [--boundaries SVG]` does. The SVG is read and rasterised in open()
-// (so that a missing or bad SVG fails before any pixel is written). The attributes
+// as `bixels make PIXELS [--boundaries SVG]` does, or saying "detect": boundaries detected
+// from the pixels (detect_boundaries), as `bixels make PIXELS` does. The SVG is read and
+// rasterised in open() (so that a missing or bad SVG fails before any pixel is written). The attributes
 // "bixel:model" and "bixel:filter" choose make's model and filter, with the library's
 // defaults (MakeOptions), and "bixel:pointBits" (an int, 3 to 7) the point bits: of the
 // code channel's codes (3 when not given, as in files), or of the rasterised boundaries
@@ -22,6 +23,7 @@
 #include <memory>
 #include <optional>
 
+#include "bixels/detect.hpp"
 #include "bixels/error.hpp"
 #include "bixels/make.hpp"
 #include "bixels/rasterize.hpp"
@@ -87,6 +89,7 @@ private:
     WriteOptions options_;
     // Codes rasterised from bixel:boundaries, for the samples made on close().
     std::optional<CodeGrid> boundary_codes_;
+    bool detect_ = false;  // bixel:boundaries "detect": boundaries detected from the pixels on close()
     MakeOptions make_options_;  // for pixels without a code channel
     std::unique_ptr<Image> image_;
     std::vector<unsigned char> scratch_;
@@ -149,13 +152,17 @@ bool BixelOutput::open(const std::string& name, const OIIO::ImageSpec& spec, Ope
                                : !svg.empty()     ? point_bits_of(spec, RasterizeOptions{}.point_bits)
                                                   : Code::kPaperPointBits;
         boundary_codes_.reset();
+        detect_ = false;
         if (!svg.empty()) {
             if (code_channel_ >= 0) {
                 errorfmt("cannot write {}: the image has a {} channel and {} too; give the boundaries one way",
                          name, kCodeChannel, kBoundariesAttribute);
                 return false;
             }
-            boundary_codes_ = codes_from_svg(svg, spec.width, spec.height, point_bits);
+            if (svg == kDetectBoundaries)
+                detect_ = true;  // from the pixels, once they are all written
+            else
+                boundary_codes_ = codes_from_svg(svg, spec.width, spec.height, point_bits);
         }
 
         auto img = std::make_unique<Image>(spec.width, spec.height, int(names.size()), point_bits);
@@ -220,6 +227,16 @@ bool BixelOutput::close() {
         if (code_channel_ >= 0) {
             write(path_, *image_, options_);
         } else {
+            if (detect_) {
+                DetectOptions detect_options;
+                detect_options.threads = make_options_.threads;
+                const Detected found = detect_boundaries(image_->samples(), image_->width(), image_->height(),
+                                                         image_->channels(), detect_options);
+                RasterizeOptions raster_options;
+                raster_options.point_bits = image_->point_bits();
+                raster_options.threads = make_options_.threads;
+                boundary_codes_ = rasterize(found.polylines, image_->width(), image_->height(), raster_options).codes;
+            }
             if (boundary_codes_) image_->codes() = std::move(*boundary_codes_);
             write(path_, make(*image_, make_options_), options_);
         }

@@ -194,7 +194,7 @@ def test_warp_refuses_a_field_without_two_channels(scene: Path):
 
 
 def test_make_without_boundaries_displays_the_pixels_and_render_takes_the_model(scene: Path):
-    run("make", "pixels.png", "-o", "plain.bxl", cwd=scene)
+    run("make", "pixels.png", "--no-detect", "-o", "plain.bxl", cwd=scene)
     img = bixels.read(scene / "plain.bxl")
     assert not img.has_boundaries() and img.model == "area"
     run("render", "plain.bxl", "-o", "back.exr", cwd=scene)

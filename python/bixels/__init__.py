@@ -13,6 +13,7 @@ from .pixels import read_pixels, write_pixels
 from .plugin import plugin_path
 from ._core import MakeReport, make, render, render_strips
 from ._core import RasterReport, Rasterized, boundaries, codes_from_labels, codes_from_mask, rasterize
+from ._core import detect_boundaries
 from ._core import ResizeReport, resize
 from .boundary_io import boundaries_to_svg
 from .overlay import overlay
@@ -48,6 +49,7 @@ __all__ = [
     "boundaries_to_svg",
     "codes_from_labels",
     "codes_from_mask",
+    "detect_boundaries",
     "overlay",
     "rasterize",
     "resize",

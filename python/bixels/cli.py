@@ -38,6 +38,7 @@ INPUTS = ("input", "pixels", "boundaries", "labels", "mask", "field")  # the arg
 # The library's defaults and names (spec section 6), from the C++ options structs.
 RENDER_DEFAULTS = bixels._core.DEFAULTS["render"]
 MAKE_DEFAULTS = bixels._core.DEFAULTS["make"]
+DETECT_DEFAULTS = bixels._core.DEFAULTS["detect"]
 FILTERS = list(bixels._core.FILTERS)
 MODELS = list(bixels._core.DISPLAY_MODELS)
 
@@ -140,12 +141,19 @@ def cmd_make(args: argparse.Namespace) -> None:
     """Make bixels from pixels and boundaries.
 
     Makes bixels whose display reproduces the pixels, with the given boundaries
-    (spec section 7; none given: no boundaries), and prints the rasteriser's
-    report and the final residual.
+    (spec section 7) or, when none is given, with boundaries detected in the
+    pixels (--no-detect: no boundaries), and prints the rasteriser's report and
+    the final residual.
     """
     pixels = bixels.read_pixels(args.pixels)
     height, width = pixels.shape[:2]
-    given = dict(boundaries=args.boundaries,
+    boundaries = args.boundaries
+    if not (args.boundaries or args.labels or args.mask or args.no_detect):
+        boundaries, found = bixels.detect_boundaries(pixels, contrast=args.detect_threshold,
+                                                     min_length=args.detect_min_length, return_report=True)
+        say(args, f"detected {found['polylines']} boundaries ({found['junctions']} junctions) between "
+                  f"{found['regions']} regions; noise {found['noise']:.2g}")
+    given = dict(boundaries=boundaries,
                  labels=labels_from_image(args.labels) if args.labels else None,
                  mask=mask_from_image(args.mask) if args.mask else None)
     bar = Progress(args.quiet, args.max_iter, "make", "iter")
@@ -456,7 +464,7 @@ def same_file(a: str, b: str) -> bool:
 # --- the parser -------------------------------------------------------------------------
 
 EXAMPLES = {
-    "make": "bixels make photo.png -b outlines.svg -o photo.bxl",
+    "make": "bixels make photo.png -o photo.bxl",
     "render": "bixels render photo.bxl --scale 8 -o big.png",
     "resize": "bixels resize photo.bxl --scale 2 -o photo-2x.bxl",
     "warp": "bixels warp photo.bxl --rotate 30 --scale 4 -o turned.png",
@@ -508,6 +516,14 @@ def build_parser() -> argparse.ArgumentParser:
                        "(at the pixels' size or a whole multiple of it)")
     given.add_argument("--mask", metavar="IMAGE", help=f"a soft mask: boundaries at its "
                        f"{bixels._core.MASK_LEVEL:g} level (the alpha channel if it has one)")
+    given.add_argument("--no-detect", action="store_true",
+                       help="no boundaries at all (without -b, --labels or --mask they are detected)")
+    p.add_argument("--detect-threshold", type=positive_float, default=DETECT_DEFAULTS["contrast"],
+                   help="detection: the least colour step between two regions for a boundary "
+                        f"(largest over the channels, pixel values 0-1; default {DETECT_DEFAULTS['contrast']:g})")
+    p.add_argument("--detect-min-length", type=float, default=DETECT_DEFAULTS["min_length"],
+                   help="detection: shorter boundaries are dropped, in pixels "
+                        f"(default {DETECT_DEFAULTS['min_length']:g})")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
     p.add_argument("--solver", choices=list(bixels._core.MAKE_METHODS), default=MAKE_DEFAULTS["method"],
                    help="gmres (fastest), cg (normal equations) or the paper's iteration "

@@ -32,6 +32,7 @@ void bind_svg(py::module_& m);
 void bind_resize(py::module_& m);
 void bind_warp(py::module_& m);
 void bind_view(py::module_& m);
+void bind_detect(py::module_& m);
 
 // np.asarray for the bindings: anything array-like, else an Error naming `what`.
 py::array as_array(const py::handle& obj, const std::string& what);

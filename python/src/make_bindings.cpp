@@ -9,6 +9,7 @@
 #include <pybind11/stl.h>
 
 #include "bindings.hpp"
+#include "bixels/detect.hpp"
 #include "bixels/error.hpp"
 #include "bixels/labels.hpp"
 #include "bixels/make.hpp"
@@ -69,6 +70,15 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
             if (point_bits && *point_bits != raster->codes.point_bits())
                 throw Error("boundaries are rasterised with " + std::to_string(raster->codes.point_bits()) +
                             " point bits, point_bits= asks for " + std::to_string(*point_bits));
+        } else if (py::isinstance<py::str>(boundaries) && boundaries.cast<std::string>() == kDetectBoundaries) {
+            DetectOptions detect_opt;
+            detect_opt.threads = threads;
+            Detected found;
+            {
+                py::gil_scoped_release release;
+                detect_boundaries(found, pixels.samples(), w, h, pixels.channels(), detect_opt);
+            }
+            raster = rasterize(found.polylines, w, h, raster_opt);
         } else {
             raster = rasterize_boundaries(boundaries, w, h, std::nullopt, raster_opt, svg_limits);
         }
@@ -166,7 +176,8 @@ tolerance, where that is possible (see MakeReport.converged).
 
 pixels: (H, W) or (H, W, C) real numbers. Boundaries, at most one of (none: no boundaries):
 codes, (H, W) codes (uint8 bytes for 3 point bits); boundaries, an SVG file, a list of (N, 2) polylines in
-sample coordinates (both through rasterize) or a Rasterized; labels, an integer label map of
+sample coordinates (both through rasterize), a Rasterized, or "detect": those
+detect_boundaries finds in the pixels (with its defaults); labels, an integer label map of
 shape (H * f, W * f) for an integer factor f (through codes_from_labels); mask, a soft mask
 of that shape, with boundaries at its 0.5 level (through codes_from_mask).
 

@@ -61,6 +61,7 @@ PYBIND11_MODULE(_core, m) {
     bind_resize(m);
     bind_warp(m);
     bind_view(m);
+    bind_detect(m);
 }
 
 }  // namespace bixels::python

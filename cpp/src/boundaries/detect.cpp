@@ -1,0 +1,457 @@
+#include "bixels/detect.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <string>
+
+#include "bixels/boundary_graph.hpp"
+#include "bixels/error.hpp"
+#include "bixels/parallel.hpp"
+#include "boundaries/plic.hpp"
+#include "detail/union_find.hpp"
+
+namespace bixels {
+
+namespace {
+
+constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
+constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
+constexpr double kJoinRadius = 0.35;  // chord ends of neighbouring pixels this close meet
+constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
+constexpr int kMaxPalette = 256;      // regions beyond this: no palette look-up for thin ones
+
+class Pixels {
+public:
+    Pixels(const float* data, int w, int h, int c) : data_(data), w_(w), h_(h), c_(c) {}
+    int width() const { return w_; }
+    int height() const { return h_; }
+    int channels() const { return c_; }
+    // Clamped to the edge.
+    const float* at(int x, int y) const {
+        x = std::clamp(x, 0, w_ - 1);
+        y = std::clamp(y, 0, h_ - 1);
+        return data_ + (std::size_t(y) * w_ + x) * c_;
+    }
+
+private:
+    const float* data_;
+    int w_, h_, c_;
+};
+
+struct Chord {
+    int x, y;  // the pixel
+    Point a, b;
+};
+
+class Detector {
+public:
+    Detector(const Pixels& px, const DetectOptions& opt) : px_(px), opt_(opt) {
+        const std::size_t n = std::size_t(px.width()) * px.height();
+        plane_.assign(n * px.channels() * 3, 0.0f);
+        misfit_.assign(n, 0.0f);
+        rms_.assign(n, 0.0f);
+        smooth_.assign(n, 0);
+        label_.assign(n, -1);
+    }
+
+    void run(Detected& out) {
+        fit_planes();
+        out.report.noise = noise_ = estimate_noise();
+        smooth_limit_ = std::max(3.0 / 255.0, 5.0 * noise_);
+        for (std::size_t i = 0; i < smooth_.size(); ++i) smooth_[i] = misfit_[i] <= smooth_limit_;
+        out.report.regions = find_regions();
+        make_palette();
+        const std::vector<Chord> chords = find_chords();
+        out.report.edge_pixels = int(chords.size());
+        chain(chords, out);
+    }
+
+private:
+    std::size_t index(int x, int y) const { return std::size_t(y) * px_.width() + x; }
+
+    // The noise: the RMS misfit of the 3 x 3 planes (6 degrees of freedom of 9) at the
+    // quietest quarter of the pixels, where nothing but noise departs from a plane; edges,
+    // however many, lie in the other three quarters.
+    double estimate_noise() const {
+        std::vector<float> rms(rms_);
+        if (rms.empty()) return 0.0;
+        const std::size_t k = rms.size() / 4;
+        std::nth_element(rms.begin(), rms.begin() + k, rms.end());
+        // The quarter quantile of a chi with 6 degrees of freedom (scaled) is about 0.74 of
+        // its RMS sqrt(6/9).
+        return double(rms[k]) / (0.74 * std::sqrt(6.0 / 9.0));
+    }
+
+    // Each pixel's least-squares plane over its 3 x 3 block, per channel (value, d/dx,
+    // d/dy), its largest misfit (smooth when within the noise) and its RMS misfit.
+    void fit_planes() {
+        const int C = px_.channels();
+        parallel_for(0, std::size_t(px_.height()), opt_.threads, 8, [&](std::size_t y0, std::size_t y1) {
+            for (int y = int(y0); y < int(y1); ++y)
+                for (int x = 0; x < px_.width(); ++x) {
+                    float* plane = plane_.data() + index(x, y) * C * 3;
+                    double worst = 0.0, squares = 0.0;
+                    for (int c = 0; c < C; ++c) {
+                        double sum = 0, sx = 0, sy = 0;
+                        for (int dy = -1; dy <= 1; ++dy)
+                            for (int dx = -1; dx <= 1; ++dx) {
+                                const double v = px_.at(x + dx, y + dy)[c];
+                                sum += v;
+                                sx += dx * v;
+                                sy += dy * v;
+                            }
+                        const double a = sum / 9.0, bx = sx / 6.0, by = sy / 6.0;
+                        for (int dy = -1; dy <= 1; ++dy)
+                            for (int dx = -1; dx <= 1; ++dx) {
+                                const double r = px_.at(x + dx, y + dy)[c] - (a + bx * dx + by * dy);
+                                worst = std::max(worst, std::abs(r));
+                                squares += r * r;
+                            }
+                        plane[c * 3] = float(a);
+                        plane[c * 3 + 1] = float(bx);
+                        plane[c * 3 + 2] = float(by);
+                    }
+                    misfit_[index(x, y)] = float(worst);
+                    rms_[index(x, y)] = float(std::sqrt(squares / (9.0 * C)));
+                }
+        });
+    }
+
+    double colour_step(const float* a, const float* b) const {
+        double worst = 0.0;
+        for (int c = 0; c < px_.channels(); ++c) worst = std::max(worst, double(std::abs(a[c] - b[c])));
+        return worst;
+    }
+
+    // Connected smooth pixels of one colour; regions of at least min_region pixels get labels.
+    int find_regions() {
+        const int W = px_.width(), H = px_.height();
+        UnionFind uf(std::size_t(W) * H);
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                if (!smooth_[index(x, y)]) continue;
+                if (x + 1 < W && smooth_[index(x + 1, y)] &&
+                    colour_step(px_.at(x, y), px_.at(x + 1, y)) <= 0.5 * opt_.contrast)
+                    uf.join(index(x, y), index(x + 1, y));
+                if (y + 1 < H && smooth_[index(x, y + 1)] &&
+                    colour_step(px_.at(x, y), px_.at(x, y + 1)) <= 0.5 * opt_.contrast)
+                    uf.join(index(x, y), index(x, y + 1));
+            }
+        std::vector<int> size(std::size_t(W) * H, 0);
+        for (std::size_t i = 0; i < size.size(); ++i)
+            if (smooth_[i]) ++size[uf.find(i)];
+        std::vector<int> label_of_root(size.size(), -1);
+        int& regions = regions_;
+        for (std::size_t i = 0; i < size.size(); ++i) {
+            if (!smooth_[i]) continue;
+            const std::size_t r = uf.find(i);
+            if (size[r] < opt_.min_region) continue;
+            if (label_of_root[r] < 0) label_of_root[r] = regions++;
+            label_[i] = label_of_root[r];
+        }
+        return regions;
+    }
+
+    // Each region's mean colour: the colour of a region too thin for smooth pixels of its
+    // own nearby (a stroke, a thin line) is looked for here.
+    void make_palette() {
+        const int C = px_.channels();
+        palette_.assign(std::size_t(regions_) * C, 0.0);
+        std::vector<int> count(std::size_t(regions_), 0);
+        for (std::size_t i = 0; i < label_.size(); ++i) {
+            if (label_[i] < 0) continue;
+            const float* v = px_.at(int(i % px_.width()), int(i / px_.width()));
+            for (int c = 0; c < C; ++c) palette_[std::size_t(label_[i]) * C + c] += v[c];
+            ++count[std::size_t(label_[i])];
+        }
+        for (int r = 0; r < regions_; ++r)
+            for (int c = 0; c < C; ++c) palette_[std::size_t(r) * C + c] /= count[std::size_t(r)];
+        // A region whose colour varies (a gradient) has no one colour to stand in for it.
+        std::vector<double> spread(std::size_t(regions_), 0.0);
+        for (std::size_t i = 0; i < label_.size(); ++i) {
+            if (label_[i] < 0) continue;
+            const float* v = px_.at(int(i % px_.width()), int(i / px_.width()));
+            const double* mean = palette_.data() + std::size_t(label_[i]) * C;
+            for (int c = 0; c < C; ++c)
+                spread[std::size_t(label_[i])] = std::max(spread[std::size_t(label_[i])], std::abs(v[c] - mean[c]));
+        }
+        uniform_.assign(std::size_t(regions_), 0);
+        for (int r = 0; r < regions_; ++r) uniform_[std::size_t(r)] = spread[std::size_t(r)] <= 0.25 * opt_.contrast;
+    }
+
+    // The colour region `label` has at (x, y): its smooth pixels of the 5 x 5 block, each
+    // plane extrapolated to (x, y), averaged. False when none is there.
+    bool local_colour(int x, int y, int label, double* colour) const {
+        const int C = px_.channels();
+        std::fill(colour, colour + C, 0.0);
+        int n = 0;
+        for (int dy = -kWindow; dy <= kWindow; ++dy)
+            for (int dx = -kWindow; dx <= kWindow; ++dx) {
+                const int qx = x + dx, qy = y + dy;
+                if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                if (label_[index(qx, qy)] != label) continue;
+                const float* plane = plane_.data() + index(qx, qy) * C * 3;
+                for (int c = 0; c < C; ++c)
+                    colour[c] += plane[c * 3] - plane[c * 3 + 1] * dx - plane[c * 3 + 2] * dy;
+                ++n;
+            }
+        if (!n) return false;
+        for (int c = 0; c < C; ++c) colour[c] /= n;
+        return true;
+    }
+
+    // The fraction of colour b in value v against colour a (least squares, unclipped), and
+    // the squared residual.
+    double unmix(const float* v, const double* a, const double* b, double& residual) const {
+        double num = 0, den = 0;
+        for (int c = 0; c < px_.channels(); ++c) {
+            const double d = b[c] - a[c];
+            num += (v[c] - a[c]) * d;
+            den += d * d;
+        }
+        const double alpha = den > 0 ? num / den : 0.0;
+        residual = 0;
+        for (int c = 0; c < px_.channels(); ++c) {
+            const double r = v[c] - (a[c] + alpha * (b[c] - a[c]));
+            residual += r * r;
+        }
+        return alpha;
+    }
+
+    // The chord of pixel (x, y), if it holds a boundary between two regions.
+    bool pixel_chord(int x, int y, Chord& out) const {
+        if (smooth_[index(x, y)]) return false;
+        const int C = px_.channels();
+        int labels[8], n = 0;
+        for (int dy = -kWindow; dy <= kWindow && n < 8; ++dy)
+            for (int dx = -kWindow; dx <= kWindow && n < 8; ++dx) {
+                const int qx = x + dx, qy = y + dy;
+                if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                const int l = label_[index(qx, qy)];
+                if (l >= 0 && std::find(labels, labels + n, l) == labels + n) labels[n++] = l;
+            }
+        if (n == 0) return false;
+        std::vector<double> colours(std::size_t(n) * C);
+        for (int i = 0; i < n; ++i) local_colour(x, y, labels[i], colours.data() + std::size_t(i) * C);
+        // With one region nearby, the other side may be too thin for smooth pixels of its
+        // own (a stroke): it is looked for among the regions' mean colours, paired with
+        // the one nearby (not among themselves); with many regions, not at all.
+        const bool from_palette = n == 1;
+        if (from_palette) {
+            if (regions_ > kMaxPalette) return false;
+            for (int r = 0; r < regions_; ++r)
+                if (r != labels[0] && uniform_[std::size_t(r)]) colours.insert(colours.end(), palette_.begin() + std::size_t(r) * C,
+                                                   palette_.begin() + std::size_t(r + 1) * C);
+            n = int(colours.size() / C);
+            if (n < 2) return false;
+        }
+        // The pair explaining the pixel best, with a step of at least the contrast.
+        const float* v = px_.at(x, y);
+        int best_a = -1, best_b = -1;
+        double best_residual = 0, alpha = 0;
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n && !(from_palette && i > 0); ++j) {
+                const double* ca = colours.data() + std::size_t(i) * C;
+                const double* cb = colours.data() + std::size_t(j) * C;
+                double step = 0;
+                for (int c = 0; c < C; ++c) step = std::max(step, std::abs(cb[c] - ca[c]));
+                if (step < opt_.contrast) continue;
+                double residual;
+                const double a = unmix(v, ca, cb, residual);
+                if (a < -0.25 || a > 1.25) continue;
+                if (best_a < 0 || residual < best_residual) {
+                    best_a = i, best_b = j, best_residual = residual, alpha = a;
+                }
+            }
+        if (best_a < 0) return false;
+        const double* ca = colours.data() + std::size_t(best_a) * C;
+        const double* cb = colours.data() + std::size_t(best_b) * C;
+        double distance = 0;
+        for (int c = 0; c < C; ++c) distance += (cb[c] - ca[c]) * (cb[c] - ca[c]);
+        // Noise in coverage units, and the margin it asks of a fraction.
+        const double tau = std::clamp(3.0 * noise_ / std::sqrt(distance), 0.02, 0.3);
+        if (!(alpha > tau && alpha < 1.0 - tau)) return false;
+        double block[9], lo = 1, hi = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                double residual;
+                const double a = std::clamp(unmix(px_.at(x + dx, y + dy), ca, cb, residual), 0.0, 1.0);
+                block[(dy + 1) * 3 + dx + 1] = a;
+                lo = std::min(lo, a);
+                hi = std::max(hi, a);
+            }
+        if (hi - lo <= 0.5) return false;  // a ramp, not a step
+        const plic::Line line = plic::fit_line(block);
+        if (!(line.rms <= kMaxMisfit)) return false;
+        out.x = x;
+        out.y = y;
+        return plic::chord(line, x, y, out.a.x, out.a.y, out.b.x, out.b.y);
+    }
+
+    std::vector<Chord> find_chords() const {
+        std::vector<std::vector<Chord>> rows(std::size_t(px_.height()));
+        parallel_for(0, rows.size(), opt_.threads, 4, [&](std::size_t y0, std::size_t y1) {
+            for (std::size_t y = y0; y < y1; ++y)
+                for (int x = 0; x < px_.width(); ++x) {
+                    Chord c;
+                    if (pixel_chord(x, int(y), c)) rows[y].push_back(c);
+                }
+        });
+        std::vector<Chord> all;
+        for (auto& r : rows) all.insert(all.end(), r.begin(), r.end());
+        return all;
+    }
+
+    // Chord ends of neighbouring pixels that meet become one point; dangling ends that face
+    // each other across a corner are joined at their lines' crossing.
+    void chain(const std::vector<Chord>& chords, Detected& out) const {
+        const int W = px_.width(), H = px_.height();
+        std::vector<int> chord_at(std::size_t(W) * H, -1);
+        for (std::size_t i = 0; i < chords.size(); ++i) chord_at[index(chords[i].x, chords[i].y)] = int(i);
+        const auto end = [&](std::size_t e) { return e % 2 ? chords[e / 2].b : chords[e / 2].a; };
+        const auto dist = [](Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); };
+        UnionFind uf(chords.size() * 2);
+        for (std::size_t i = 0; i < chords.size(); ++i)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx) {
+                    const int qx = chords[i].x + dx, qy = chords[i].y + dy;
+                    if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= W || qy >= H) continue;
+                    const int j = chord_at[index(qx, qy)];
+                    if (j < int(i)) continue;
+                    for (int ei = 0; ei < 2; ++ei)
+                        for (int ej = 0; ej < 2; ++ej)
+                            if (dist(end(2 * i + ei), end(2 * std::size_t(j) + ej)) < kJoinRadius)
+                                uf.join(2 * i + ei, 2 * std::size_t(j) + ej);
+                }
+        // One node per joined set, at the mean of its ends.
+        PointGraph graph;
+        std::vector<int> node_of(chords.size() * 2, -1), members;
+        for (std::size_t e = 0; e < node_of.size(); ++e) {
+            const std::size_t r = uf.find(e);
+            if (node_of[r] < 0) {
+                node_of[r] = int(graph.nodes.size());
+                graph.nodes.push_back({0, 0});
+                members.push_back(0);
+            }
+            node_of[e] = node_of[r];
+            Point& p = graph.nodes[std::size_t(node_of[e])];
+            const Point q = end(e);
+            p.x += q.x;
+            p.y += q.y;
+            ++members[std::size_t(node_of[e])];
+        }
+        for (std::size_t k = 0; k < graph.nodes.size(); ++k) {
+            graph.nodes[k].x /= members[k];
+            graph.nodes[k].y /= members[k];
+        }
+        std::vector<int> degree(graph.nodes.size(), 0), far_end(graph.nodes.size(), -1);
+        for (std::size_t i = 0; i < chords.size(); ++i) {
+            const int a = node_of[2 * i], b = node_of[2 * i + 1];
+            if (a == b) continue;
+            graph.edges.emplace_back(a, b);
+            ++degree[std::size_t(a)];
+            ++degree[std::size_t(b)];
+            far_end[std::size_t(a)] = b;
+            far_end[std::size_t(b)] = a;
+        }
+        close_gaps(graph, degree, far_end);
+        int junctions = 0;
+        for (int d : degree) junctions += d >= 3;
+        out.report.junctions = junctions;
+        for (Polyline& line : chain_polylines(graph)) {
+            double length = 0;
+            for (std::size_t k = 1; k < line.size(); ++k) length += dist(line[k - 1], line[k]);
+            if (length >= opt_.min_length) out.polylines.push_back(std::move(line));
+        }
+        out.report.polylines = int(out.polylines.size());
+    }
+
+    // Joins pairs of dangling ends closer than kGapRadius, nearest first: at the crossing of
+    // their lines when it lies ahead of both within a sample (a corner PLIC cut), else
+    // straight.
+    void close_gaps(PointGraph& graph, std::vector<int>& degree, const std::vector<int>& far_end) const {
+        std::vector<int> ends;
+        for (std::size_t k = 0; k < degree.size(); ++k)
+            if (degree[k] == 1) ends.push_back(int(k));
+        struct Pair {
+            double d;
+            int a, b;
+        };
+        std::vector<Pair> pairs;
+        // Ends sorted by x, so that each looks only at those within reach.
+        std::sort(ends.begin(), ends.end(), [&](int a, int b) { return graph.nodes[a].x < graph.nodes[b].x; });
+        for (std::size_t i = 0; i < ends.size(); ++i)
+            for (std::size_t j = i + 1; j < ends.size(); ++j) {
+                const Point p = graph.nodes[ends[i]], q = graph.nodes[ends[j]];
+                if (q.x - p.x > kGapRadius) break;
+                const double d = std::hypot(p.x - q.x, p.y - q.y);
+                if (d < kGapRadius && far_end[ends[i]] != ends[j]) pairs.push_back({d, ends[i], ends[j]});
+            }
+        std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+        for (const Pair& pr : pairs) {
+            if (degree[pr.a] != 1 || degree[pr.b] != 1) continue;
+            const Point p = graph.nodes[pr.a], q = graph.nodes[pr.b];
+            const Point pa = graph.nodes[far_end[pr.a]], qb = graph.nodes[far_end[pr.b]];
+            // Directions out of each end, and where the two lines cross.
+            const double ux = p.x - pa.x, uy = p.y - pa.y, vx = q.x - qb.x, vy = q.y - qb.y;
+            const double den = ux * vy - uy * vx;
+            int via = -1;
+            if (std::abs(den) > 1e-9) {
+                const double s = ((q.x - p.x) * vy - (q.y - p.y) * vx) / den;
+                const double t = ((q.x - p.x) * uy - (q.y - p.y) * ux) / den;
+                const double lu = std::hypot(ux, uy), lv = std::hypot(vx, vy);
+                if (s > 0 && t > 0 && s * lu <= 1.0 && t * lv <= 1.0) {
+                    via = int(graph.nodes.size());
+                    graph.nodes.push_back({p.x + s * ux, p.y + s * uy});
+                    degree.push_back(2);
+                }
+            }
+            if (via >= 0) {
+                graph.edges.emplace_back(pr.a, via);
+                graph.edges.emplace_back(via, pr.b);
+            } else if (pr.d <= 0.8) {
+                graph.edges.emplace_back(pr.a, pr.b);
+            } else {
+                continue;
+            }
+            degree[pr.a] = degree[pr.b] = 2;
+        }
+    }
+
+    const Pixels& px_;
+    const DetectOptions& opt_;
+    double noise_ = 0, smooth_limit_ = 0;
+    int regions_ = 0;
+    std::vector<float> plane_, misfit_, rms_;
+    std::vector<std::uint8_t> smooth_;
+    std::vector<double> palette_;  // each region's mean colour
+    std::vector<std::uint8_t> uniform_;  // regions of one colour (within a quarter of the contrast)
+    std::vector<int> label_;
+};
+
+}  // namespace
+
+void detect_boundaries(Detected& out, const float* pixels, int width, int height, int channels,
+                       const DetectOptions& options) {
+    if (width < 1 || height < 1 || channels < 1)
+        throw Error("detect_boundaries: pixels must have at least 1 x 1 pixels and 1 channel, got " +
+                    std::to_string(width) + " x " + std::to_string(height) + " x " + std::to_string(channels));
+    if (!(options.contrast > 0) || !std::isfinite(options.contrast))
+        throw Error("detect_boundaries: contrast must be a positive number, got " + std::to_string(options.contrast));
+    if (!(options.min_length >= 0) || !std::isfinite(options.min_length))
+        throw Error("detect_boundaries: min_length must be 0 or more, got " + std::to_string(options.min_length));
+    if (options.min_region < 1)
+        throw Error("detect_boundaries: min_region must be 1 or more, got " + std::to_string(options.min_region));
+    out = Detected{};
+    const Pixels px(pixels, width, height, channels);
+    Detector(px, options).run(out);
+}
+
+Detected detect_boundaries(const float* pixels, int width, int height, int channels, const DetectOptions& options) {
+    Detected out;
+    detect_boundaries(out, pixels, width, height, channels, options);
+    return out;
+}
+
+}  // namespace bixels

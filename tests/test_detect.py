@@ -1,0 +1,112 @@
+"""bixels.detect_boundaries on exact area-sampled renders (scenes.render_truth, 8-bit): how
+far the detected boundaries lie from the true curves, what they miss, and that make takes
+them."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+from scipy.spatial import cKDTree
+
+import bixels
+from bixels import scenes
+
+SIZE = 48
+
+
+def flat(colour) -> scenes.Gradient:
+    return scenes.Gradient((0, 0), (1, 1), colour, colour)
+
+
+def render(shapes, noise: float = 0.0, seed: int = 0) -> np.ndarray:
+    scene = scenes.Scene("test", SIZE, SIZE, flat((0.2, 0.3, 0.6)), tuple(shapes))
+    pixels = scenes.render_truth(scene)
+    if noise:
+        pixels = pixels + np.random.default_rng(seed).normal(0, noise, pixels.shape)
+    return (np.round(np.clip(pixels, 0, 1) * 255) / 255).astype(np.float32), scenes.boundaries(scene)
+
+
+def half_plane(angle: float, offset: float) -> scenes.Shape:
+    """Everything on one side of the line through the centre + offset along its normal."""
+    n = np.array([math.cos(angle), math.sin(angle)])
+    t = np.array([-n[1], n[0]])
+    c = np.array([SIZE / 2, SIZE / 2]) + offset * n
+    far = 4 * SIZE
+    corners = [c + far * t, c + far * t + far * n, c + far * n - far * t, c - far * t]
+    return scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.9, 0.8, 0.3)))
+
+
+def dense(lines, step: float = 0.02) -> np.ndarray:
+    pieces = [p + np.linspace(0, 1, max(1, int(np.ceil(np.hypot(*(q - p)) / step))) + 1)[:, None] * (q - p)
+              for a in lines for p, q in zip(np.asarray(a)[:-1], np.asarray(a)[1:])]
+    return np.concatenate(pieces) if pieces else np.zeros((0, 2))
+
+
+def errors(found, truth, margin: float = 3.0):
+    """Distances of the found boundaries from the truth, and the share of the truth (away
+    from the image's border) farther than half a sample from what was found."""
+    inside = lambda p: p[(p.min(1) > margin) & (p.max(1) < SIZE - 1 - margin)]  # noqa: E731
+    f, t = dense(found), dense(truth)
+    d, _ = cKDTree(t).query(inside(f)) if len(f) else (np.array([np.inf]), None)
+    missed, _ = cKDTree(f).query(inside(t)) if len(f) else (np.full(len(inside(t)), np.inf), None)
+    return d, float((missed > 0.5).mean())
+
+
+@pytest.mark.parametrize("seed", range(8))
+def test_straight_edges_at_random_angles_and_offsets(seed):
+    rng = np.random.default_rng(seed)
+    pixels, truth = render([half_plane(rng.uniform(0, 2 * math.pi), rng.uniform(-0.5, 0.5))])
+    found = bixels.detect_boundaries(pixels)
+    d, missed = errors(found, truth)
+    assert d.mean() <= 0.01 and d.max() <= 0.05
+    assert missed <= 0.02
+
+
+@pytest.mark.parametrize("radius", [3.6, 5.0, 8.3, 15.0, 21.0])
+def test_discs_are_one_closed_loop_on_the_circle(radius):
+    pixels, truth = render([scenes.Shape((scenes.disk(SIZE / 2 + 0.3, SIZE / 2 - 0.2, radius),),
+                                         flat((0.9, 0.4, 0.2)))])
+    found, report = bixels.detect_boundaries(pixels, return_report=True)
+    assert len(found) == 1 and np.array_equal(found[0][0], found[0][-1])
+    assert report["junctions"] == 0
+    d, missed = errors(found, truth)
+    assert d.mean() <= 0.02 and np.percentile(d, 99) <= 0.1
+    assert missed == 0
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_noise_moves_edges_little_and_adds_no_boundaries(seed):
+    rng = np.random.default_rng(100 + seed)
+    pixels, truth = render([half_plane(rng.uniform(0, 2 * math.pi), rng.uniform(-0.5, 0.5))], noise=0.01,
+                           seed=seed)
+    found, report = bixels.detect_boundaries(pixels, return_report=True)
+    assert report["noise"] == pytest.approx(0.01, rel=0.35)
+    d, missed = errors(found, truth)
+    assert d.mean() <= 0.04 and d.max() <= 0.3  # nothing far from the edge
+    assert missed <= 0.1
+
+
+def test_make_takes_the_detected_boundaries():
+    pixels, truth = render([scenes.Shape((scenes.disk(20.2, 24.7, 9.0),), flat((0.9, 0.4, 0.2)))])
+    found = bixels.detect_boundaries(pixels)
+    img = bixels.make(pixels, boundaries=found)
+    assert img.has_boundaries
+    assert np.abs(bixels.render(img) - pixels).max() < 2e-3  # make reproduces the pixels
+
+
+def test_a_smooth_image_has_no_boundaries():
+    y, x = np.mgrid[0:SIZE, 0:SIZE] / SIZE
+    pixels = np.stack([x, y, 0.5 * (x + y)], -1).astype(np.float32)
+    assert bixels.detect_boundaries(pixels) == []
+
+
+@pytest.mark.parametrize("option, value, message", [
+    ("contrast", 0.0, "contrast must be a positive number"),
+    ("min_length", -1.0, "min_length must be 0 or more"),
+    ("min_region", 0, "min_region must be 1 or more"),
+])
+def test_options_out_of_range_are_refused(option, value, message):
+    with pytest.raises(bixels.BixelsError, match=message):
+        bixels.detect_boundaries(np.zeros((4, 4), np.float32), **{option: value})
