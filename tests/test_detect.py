@@ -110,3 +110,23 @@ def test_a_smooth_image_has_no_boundaries():
 def test_options_out_of_range_are_refused(option, value, message):
     with pytest.raises(bixels.BixelsError, match=message):
         bixels.detect_boundaries(np.zeros((4, 4), np.float32), **{option: value})
+
+
+def test_make_detects_when_asked_and_the_command_when_given_no_boundaries(tmp_path):
+    import subprocess
+    import sys
+
+    pixels, _ = render([scenes.Shape((scenes.disk(20.2, 24.7, 9.0),), flat((0.9, 0.4, 0.2)))])
+    by_hand = bixels.make(pixels, boundaries=bixels.rasterize(bixels.detect_boundaries(pixels), SIZE, SIZE))
+    asked = bixels.make(pixels, boundaries=bixels._core.DETECT_BOUNDARIES)
+    np.testing.assert_array_equal(asked.codes, by_hand.codes)
+    bixels.write_pixels(tmp_path / "in.png", pixels)
+    for extra, detected in [((), True), (("--no-detect",), False)]:
+        done = subprocess.run([sys.executable, "-m", "bixels", "make", str(tmp_path / "in.png"), *extra,
+                               "-o", str(tmp_path / "out.bxl")], capture_output=True, text=True, timeout=300)
+        assert done.returncode == 0, done.stderr
+        assert ("detected 1 boundaries" in done.stdout) == detected
+        img = bixels.read(tmp_path / "out.bxl")
+        assert img.has_boundaries() == detected
+        if detected:
+            np.testing.assert_array_equal(img.codes, by_hand.codes)

@@ -121,3 +121,21 @@ def test_boundary_errors_name_the_problem_and_leave_no_file(env, tmp_path, probl
     assert expected in message, message
     assert not out.exists()
     assert not [p for p in tmp_path.iterdir() if p.name.startswith(".out.bxl")]  # no temporary left
+
+
+def test_oiiotool_with_bixel_boundaries_detect_writes_what_bixels_make_detects(env, tmp_path):
+    png = tmp_path / "in.png"
+    # An area-sampled disc (8 x 8 points a pixel) over a gradient: detection reads partial pixels.
+    ys, xs = (np.mgrid[0:32 * 8, 0:48 * 8] + 0.5) / 8 - 0.5
+    cover = (((xs - 20.3) ** 2 + (ys - 15.6) ** 2) < 9.2 ** 2).reshape(32, 8, 48, 8).mean((1, 3))[..., None]
+    y, x = np.mgrid[0:32, 0:48] / 48
+    bixels.write_pixels(png, cover * [0.9, 0.5, 0.2] + (1 - cover) * np.stack([x, y, 0.3 + 0 * x], -1))
+    r = subprocess.run([sys.executable, "-m", "bixels", "-q", "make", str(png), "-o", str(tmp_path / "cli.bxl")],
+                       capture_output=True, text=True, timeout=300)
+    assert r.returncode == 0, r.stderr
+    r = run(env, OIIOTOOL, png, "--attrib", "bixel:boundaries", "detect", "-o", tmp_path / "plugin.bxl")
+    assert format_of(env, tmp_path / "plugin.bxl") == "bixel"
+    ours, theirs = bixels.read(tmp_path / "plugin.bxl"), bixels.read(tmp_path / "cli.bxl")
+    assert ours.has_boundaries()
+    np.testing.assert_array_equal(ours.codes, theirs.codes)
+    np.testing.assert_allclose(ours.samples, theirs.samples, atol=1e-5)

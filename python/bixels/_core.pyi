@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MASK_LEVEL', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'VIEW_HEADER_TEXELS', 'VIEW_MAX_CHANNELS', 'VIEW_MAX_REGIONS', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'view_tables', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DETECT_BOUNDARIES', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MASK_LEVEL', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'VIEW_HEADER_TEXELS', 'VIEW_MAX_CHANNELS', 'VIEW_MAX_REGIONS', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'detect_boundaries', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'view_tables', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -338,6 +338,20 @@ def codes_from_mask(alpha: typing.Any, factor: typing.SupportsInt | typing.Suppo
     found by marching squares with linear interpolation, rasterised as vector boundaries.
     Returns Rasterized for the W x H samples. Other arguments as in rasterize.
     """
+def detect_boundaries(pixels: typing.Any, *, contrast: typing.SupportsFloat | typing.SupportsIndex = 0.06, min_length: typing.SupportsFloat | typing.SupportsIndex = 2.0, min_region: typing.SupportsInt | typing.SupportsIndex = 6, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False) -> typing.Any:
+    """
+    Sub-pixel boundaries of area-sampled pixels (H, W) or (H, W, C) (values 0-1, as read_pixels
+    gives them), as a list of float64 (N, 2) polylines of (x, y) sample coordinates (pixel (x, y)
+    centred on (x, y)), junctions shared, which rasterize and make accept. Regions are found
+    first (pixels whose 3 x 3 block is a plane within the noise, joined); each pixel between two
+    regions is unmixed into the fraction it holds of one against the other, and carries the
+    straight boundary that covers exactly that fraction, with the normal fitting its 3 x 3 block
+    best (piecewise-linear interface reconstruction). contrast: the least colour step (largest
+    over the channels) between two regions for a boundary; min_length: shorter polylines are
+    dropped; min_region: the fewest smooth pixels a region needs. return_report=True also
+    returns a dict: noise (estimated standard deviation), regions, edge_pixels, polylines,
+    junctions.
+    """
 def input_file_problem(path: os.PathLike | str | bytes) -> str | None:
     """
     What keeps path from being read as an input file (missing, a folder, a FIFO or device), found without opening it; None when it can be read. The readers' one check.
@@ -351,7 +365,8 @@ def make(pixels: typing.Any, codes: typing.Any = None, *, boundaries: typing.Any
     
     pixels: (H, W) or (H, W, C) real numbers. Boundaries, at most one of (none: no boundaries):
     codes, (H, W) codes (uint8 bytes for 3 point bits); boundaries, an SVG file, a list of (N, 2) polylines in
-    sample coordinates (both through rasterize) or a Rasterized; labels, an integer label map of
+    sample coordinates (both through rasterize), a Rasterized, or "detect": those
+    detect_boundaries finds in the pixels (with its defaults); labels, an integer label map of
     shape (H * f, W * f) for an integer factor f (through codes_from_labels); mask, a soft mask
     of that shape, with boundaries at its 0.5 level (through codes_from_mask).
     
@@ -548,8 +563,9 @@ def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, 
     threads, 0 = all cores.
     """
 COMPRESSIONS: tuple = ('none', 'rle', 'zips', 'zip', 'piz', 'pxr24', 'b44', 'b44a', 'dwaa', 'dwab')
-DEFAULTS: dict = {'render': {'scale': 1.0, 'supersample': 4, 'filter': 'box', 'threads': 0, 'antialias': True}, 'make': {'method': 'gmres', 'tol': 1e-06, 'filter': 'box', 'model': 'area', 'supersample': 4, 'step': 1.0, 'threads': 0}}
+DEFAULTS: dict = {'render': {'scale': 1.0, 'supersample': 4, 'filter': 'box', 'threads': 0, 'antialias': True}, 'make': {'method': 'gmres', 'tol': 1e-06, 'filter': 'box', 'model': 'area', 'supersample': 4, 'step': 1.0, 'threads': 0}, 'detect': {'contrast': 0.06, 'min_length': 2.0, 'min_region': 6}}
 DEFAULT_POINT_BITS: int = 6
+DETECT_BOUNDARIES: str = 'detect'
 DISPLAY_MODELS: tuple = ('area', 'paper')
 FILTERS: tuple = ('box', 'tent')
 MAKE_METHODS: tuple = ('gmres', 'cg', 'paper')
