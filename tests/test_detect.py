@@ -64,28 +64,53 @@ def test_straight_edges_at_random_angles_and_offsets(seed):
     assert missed <= 0.02
 
 
-@pytest.mark.parametrize("radius", [3.6, 5.0, 8.3, 15.0, 21.0])
+@pytest.mark.parametrize("radius", [2.5, 3.0, 5.0, 8.3, 15.0, 21.0])
 def test_discs_are_one_closed_loop_on_the_circle(radius):
+    """Discs too small for smooth pixels inside take their colour from their core pixel."""
     pixels, truth = render([scenes.Shape((scenes.disk(SIZE / 2 + 0.3, SIZE / 2 - 0.2, radius),),
                                          flat((0.9, 0.4, 0.2)))])
     found, report = bixels.detect_boundaries(pixels, return_report=True)
     assert len(found) == 1 and np.array_equal(found[0][0], found[0][-1])
     assert report["junctions"] == 0
     d, missed = errors(found, truth)
-    assert d.mean() <= 0.02 and np.percentile(d, 99) <= 0.1
+    assert d.mean() <= (0.035 if radius < 4 else 0.015) and np.percentile(d, 99) <= 0.1
     assert missed == 0
 
 
+@pytest.mark.parametrize("width", [1.5, 3.0])
+def test_close_parallel_edges_are_both_found(width):
+    a = 0.3
+    n, t = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+    c, far = np.array([SIZE / 2 + 0.2, SIZE / 2 - 0.4]), 4 * SIZE
+    corners = [c + far * t, c + far * t + width * n, c - far * t + width * n, c - far * t]
+    pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.95, 0.9, 0.85)))])
+    found = bixels.detect_boundaries(pixels)
+    d, missed = errors(found, truth)
+    assert d.mean() <= 0.015 and d.max() <= 0.05
+    assert missed <= 0.01
+
+
+def test_a_t_junction_is_found_where_the_three_colours_meet():
+    c, far = np.array([SIZE / 2 + 0.3, SIZE / 2 - 0.2]), 4 * SIZE
+    top = scenes.polygon(tuple(c), (c[0] + far, c[1]), (c[0] + far, c[1] - far), (c[0], c[1] - far))
+    bottom = scenes.polygon(tuple(c), (c[0], c[1] + far), (c[0] + far, c[1] + far), (c[0] + far, c[1]))
+    pixels, truth = render([scenes.Shape((top,), flat((0.9, 0.3, 0.3))), scenes.Shape((bottom,), flat((0.3, 0.8, 0.3)))])
+    d, missed = errors(bixels.detect_boundaries(pixels), truth)
+    assert d.mean() <= 0.02 and d.max() <= 0.5
+    assert missed <= 0.02
+
+
+@pytest.mark.parametrize("noise, mean, largest, missed_share", [(0.01, 0.03, 0.3, 0.1), (0.03, 0.06, 0.5, 0.5)])
 @pytest.mark.parametrize("seed", range(4))
-def test_noise_moves_edges_little_and_adds_no_boundaries(seed):
+def test_noise_moves_edges_little_and_adds_no_boundaries(seed, noise, mean, largest, missed_share):
     rng = np.random.default_rng(100 + seed)
-    pixels, truth = render([half_plane(rng.uniform(0, 2 * math.pi), rng.uniform(-0.5, 0.5))], noise=0.01,
+    pixels, truth = render([half_plane(rng.uniform(0, 2 * math.pi), rng.uniform(-0.5, 0.5))], noise=noise,
                            seed=seed)
     found, report = bixels.detect_boundaries(pixels, return_report=True)
-    assert report["noise"] == pytest.approx(0.01, rel=0.35)
+    assert report["noise"] == pytest.approx(noise, rel=0.35)
     d, missed = errors(found, truth)
-    assert d.mean() <= 0.04 and d.max() <= 0.3  # nothing far from the edge
-    assert missed <= 0.1
+    assert d.mean() <= mean and d.max() <= largest  # nothing far from the edge
+    assert missed <= missed_share
 
 
 def test_make_takes_the_detected_boundaries():

@@ -149,6 +149,10 @@ def cmd_make(args: argparse.Namespace) -> None:
     height, width = pixels.shape[:2]
     boundaries = args.boundaries
     if not (args.boundaries or args.labels or args.mask or args.no_detect):
+        if Path(args.pixels).suffix.lower() in (".jpg", ".jpeg"):
+            print(f"bixels: warning: detecting boundaries in JPEG pixels ({args.pixels}) is not reliable "
+                  "yet (block edges and ringing pass for boundaries); give boundaries, or --no-detect",
+                  file=sys.stderr)
         boundaries, found = bixels.detect_boundaries(pixels, contrast=args.detect_threshold,
                                                      min_length=args.detect_min_length, return_report=True)
         say(args, f"detected {found['polylines']} boundaries ({found['junctions']} junctions) between "

@@ -3,14 +3,22 @@
 //
 // A pixel's value is the area average of the scene over its square (cameras, renderers),
 // so a pixel on a boundary between two colours holds the covered fraction of one of them.
-// The detector finds the regions first: pixels whose 3 x 3 block is a plane within the
-// noise are smooth, and joined into regions. Every other pixel near two regions is
-// unmixed into the fraction of one against the other (their colours extrapolated from
-// their nearest smooth pixels). Where that fraction is strictly between 0 and 1 and jumps
+// The detector finds the regions first: a pixel is smooth when its 3 x 3 block lies on a
+// gently sloped plane within the noise (estimated from the quietest quarter of the
+// pixels), and smooth neighbours whose planes agree join into regions. Every other pixel is
+// unmixed against two colours: those of two regions nearby (each extrapolated from its
+// smooth pixels' planes); else, for a side too thin for smooth pixels of its own (a stroke,
+// a dot), the colour of a uniform region elsewhere or that of the pixel nearby farthest
+// from the one region there. Where the fraction lies clearly between 0 and 1 and jumps
 // across the block, the boundary through the pixel is the straight line that covers
-// exactly that fraction of the pixel with the normal fitting the 3 x 3 block best
-// (piecewise-linear interface reconstruction, plic.hpp). The pixels' chords are joined where
-// they meet on shared sides, at corners and at junctions, into polylines.
+// exactly that fraction of the pixel, with the normal fitting the 3 x 3 block best
+// (piecewise-linear interface reconstruction, plic.hpp). The pixels' chords are joined
+// where their ends meet, dangling ends facing each other across a corner at their lines'
+// crossing, into polylines; short ones are dropped.
+//
+// Known gaps: JPEG input (block edges and ringing are taken for boundaries), junctions
+// (the arms of a T are found, their meeting point is not always joined), aliased input
+// (a step exactly on pixel sides leaves no fraction to read).
 #pragma once
 
 #include <vector>

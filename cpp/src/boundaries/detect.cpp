@@ -17,7 +17,7 @@ namespace {
 
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
-constexpr double kJoinRadius = 0.35;  // chord ends of neighbouring pixels this close meet
+constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
 constexpr int kMaxPalette = 256;      // regions beyond this: no palette look-up for thin ones
 
@@ -50,6 +50,7 @@ public:
         const std::size_t n = std::size_t(px.width()) * px.height();
         plane_.assign(n * px.channels() * 3, 0.0f);
         misfit_.assign(n, 0.0f);
+        slope_.assign(n, 0.0f);
         rms_.assign(n, 0.0f);
         smooth_.assign(n, 0);
         label_.assign(n, -1);
@@ -58,8 +59,16 @@ public:
     void run(Detected& out) {
         fit_planes();
         out.report.noise = noise_ = estimate_noise();
-        smooth_limit_ = std::max(3.0 / 255.0, 5.0 * noise_);
-        for (std::size_t i = 0; i < smooth_.size(); ++i) smooth_[i] = misfit_[i] <= smooth_limit_;
+        // Smooth: the block on its plane within the noise, in the largest misfit and, more
+        // tightly, in the RMS (noise alone gives an RMS of about 0.82 sigma).
+        smooth_limit_ = std::max(3.0 / 255.0, 6.0 * noise_);
+        const double rms_limit = std::max(1.5 / 255.0, 1.6 * noise_);
+        // And gently sloped: a plane fits the ramp a straight edge makes of a 3 x 3 block
+        // well, but with the slope of the edge's step (the noise of a fitted slope is
+        // sigma / sqrt(6)).
+        const double slope_limit = 0.5 * opt_.contrast + 3.0 * noise_ / std::sqrt(6.0);
+        for (std::size_t i = 0; i < smooth_.size(); ++i)
+            smooth_[i] = misfit_[i] <= smooth_limit_ && rms_[i] <= rms_limit && slope_[i] <= slope_limit;
         out.report.regions = find_regions();
         make_palette();
         const std::vector<Chord> chords = find_chords();
@@ -84,14 +93,14 @@ private:
     }
 
     // Each pixel's least-squares plane over its 3 x 3 block, per channel (value, d/dx,
-    // d/dy), its largest misfit (smooth when within the noise) and its RMS misfit.
+    // d/dy), its largest misfit, its RMS misfit and its steepest slope.
     void fit_planes() {
         const int C = px_.channels();
         parallel_for(0, std::size_t(px_.height()), opt_.threads, 8, [&](std::size_t y0, std::size_t y1) {
             for (int y = int(y0); y < int(y1); ++y)
                 for (int x = 0; x < px_.width(); ++x) {
                     float* plane = plane_.data() + index(x, y) * C * 3;
-                    double worst = 0.0, squares = 0.0;
+                    double worst = 0.0, squares = 0.0, steepest = 0.0;
                     for (int c = 0; c < C; ++c) {
                         double sum = 0, sx = 0, sy = 0;
                         for (int dy = -1; dy <= 1; ++dy)
@@ -108,34 +117,39 @@ private:
                                 worst = std::max(worst, std::abs(r));
                                 squares += r * r;
                             }
+                        steepest = std::max({steepest, std::abs(bx), std::abs(by)});
                         plane[c * 3] = float(a);
                         plane[c * 3 + 1] = float(bx);
                         plane[c * 3 + 2] = float(by);
                     }
                     misfit_[index(x, y)] = float(worst);
+                    slope_[index(x, y)] = float(steepest);
                     rms_[index(x, y)] = float(std::sqrt(squares / (9.0 * C)));
                 }
         });
-    }
-
-    double colour_step(const float* a, const float* b) const {
-        double worst = 0.0;
-        for (int c = 0; c < px_.channels(); ++c) worst = std::max(worst, double(std::abs(a[c] - b[c])));
-        return worst;
     }
 
     // Connected smooth pixels of one colour; regions of at least min_region pixels get labels.
     int find_regions() {
         const int W = px_.width(), H = px_.height();
         UnionFind uf(std::size_t(W) * H);
+        // Neighbours join when their planes agree: the plane of one, carried one pixel on,
+        // meets the other's value within a quarter of the contrast and the noise of a mean
+        // of nine.
+        const double join = std::max(0.25 * opt_.contrast, 2.0 * noise_);
+        const int C = px_.channels();
+        const auto agree = [&](std::size_t p, std::size_t q, int along) {
+            const float *a = plane_.data() + p * C * 3, *b = plane_.data() + q * C * 3;
+            for (int c = 0; c < C; ++c)
+                if (std::abs(b[c * 3] - (a[c * 3] + a[c * 3 + along])) > join) return false;
+            return true;
+        };
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 if (!smooth_[index(x, y)]) continue;
-                if (x + 1 < W && smooth_[index(x + 1, y)] &&
-                    colour_step(px_.at(x, y), px_.at(x + 1, y)) <= 0.5 * opt_.contrast)
+                if (x + 1 < W && smooth_[index(x + 1, y)] && agree(index(x, y), index(x + 1, y), 1))
                     uf.join(index(x, y), index(x + 1, y));
-                if (y + 1 < H && smooth_[index(x, y + 1)] &&
-                    colour_step(px_.at(x, y), px_.at(x, y + 1)) <= 0.5 * opt_.contrast)
+                if (y + 1 < H && smooth_[index(x, y + 1)] && agree(index(x, y), index(x, y + 1), 2))
                     uf.join(index(x, y), index(x, y + 1));
             }
         std::vector<int> size(std::size_t(W) * H, 0);
@@ -167,17 +181,19 @@ private:
         }
         for (int r = 0; r < regions_; ++r)
             for (int c = 0; c < C; ++c) palette_[std::size_t(r) * C + c] /= count[std::size_t(r)];
-        // A region whose colour varies (a gradient) has no one colour to stand in for it.
+        // A region whose colour varies (a gradient) has no one colour to stand in for it:
+        // uniform regions vary by little more than the noise (RMS over the channels).
         std::vector<double> spread(std::size_t(regions_), 0.0);
         for (std::size_t i = 0; i < label_.size(); ++i) {
             if (label_[i] < 0) continue;
             const float* v = px_.at(int(i % px_.width()), int(i / px_.width()));
             const double* mean = palette_.data() + std::size_t(label_[i]) * C;
-            for (int c = 0; c < C; ++c)
-                spread[std::size_t(label_[i])] = std::max(spread[std::size_t(label_[i])], std::abs(v[c] - mean[c]));
+            for (int c = 0; c < C; ++c) spread[std::size_t(label_[i])] += (v[c] - mean[c]) * (v[c] - mean[c]);
         }
         uniform_.assign(std::size_t(regions_), 0);
-        for (int r = 0; r < regions_; ++r) uniform_[std::size_t(r)] = spread[std::size_t(r)] <= 0.25 * opt_.contrast;
+        const double limit = std::max(0.1 * opt_.contrast, 1.5 * noise_);
+        for (int r = 0; r < regions_; ++r)
+            uniform_[std::size_t(r)] = std::sqrt(spread[std::size_t(r)] / (count[std::size_t(r)] * C)) <= limit;
     }
 
     // The colour region `label` has at (x, y): its smooth pixels of the 5 x 5 block, each
@@ -234,36 +250,58 @@ private:
         if (n == 0) return false;
         std::vector<double> colours(std::size_t(n) * C);
         for (int i = 0; i < n; ++i) local_colour(x, y, labels[i], colours.data() + std::size_t(i) * C);
-        // With one region nearby, the other side may be too thin for smooth pixels of its
-        // own (a stroke): it is looked for among the regions' mean colours, paired with
-        // the one nearby (not among themselves); with many regions, not at all.
-        const bool from_palette = n == 1;
-        if (from_palette) {
-            if (regions_ > kMaxPalette) return false;
-            for (int r = 0; r < regions_; ++r)
-                if (r != labels[0] && uniform_[std::size_t(r)]) colours.insert(colours.end(), palette_.begin() + std::size_t(r) * C,
-                                                   palette_.begin() + std::size_t(r + 1) * C);
-            n = int(colours.size() / C);
-            if (n < 2) return false;
-        }
-        // The pair explaining the pixel best, with a step of at least the contrast.
+        const int local = n;
+        // The pair explaining the pixel best (least squares residual), with a step of at
+        // least the contrast, among the pairs of colours [0, local) x [j0, count).
         const float* v = px_.at(x, y);
         int best_a = -1, best_b = -1;
         double best_residual = 0, alpha = 0;
-        for (int i = 0; i < n; ++i)
-            for (int j = i + 1; j < n && !(from_palette && i > 0); ++j) {
-                const double* ca = colours.data() + std::size_t(i) * C;
-                const double* cb = colours.data() + std::size_t(j) * C;
-                double step = 0;
-                for (int c = 0; c < C; ++c) step = std::max(step, std::abs(cb[c] - ca[c]));
-                if (step < opt_.contrast) continue;
-                double residual;
-                const double a = unmix(v, ca, cb, residual);
-                if (a < -0.25 || a > 1.25) continue;
-                if (best_a < 0 || residual < best_residual) {
-                    best_a = i, best_b = j, best_residual = residual, alpha = a;
+        const auto best_pair = [&](int j0) {
+            const int count = int(colours.size() / C);
+            for (int i = 0; i < local; ++i)
+                for (int j = std::max(j0, i + 1); j < count; ++j) {
+                    const double* ca = colours.data() + std::size_t(i) * C;
+                    const double* cb = colours.data() + std::size_t(j) * C;
+                    double step = 0;
+                    for (int c = 0; c < C; ++c) step = std::max(step, std::abs(cb[c] - ca[c]));
+                    if (step < opt_.contrast) continue;
+                    double residual;
+                    const double a = unmix(v, ca, cb, residual);
+                    if (a < -0.25 || a > 1.25) continue;
+                    if (best_a < 0 || residual < best_residual) best_a = i, best_b = j, best_residual = residual, alpha = a;
                 }
+            return best_a >= 0;
+        };
+        // Two regions nearby; else the one nearby against a region too thin for smooth
+        // pixels of its own nearby (a stroke), whose colour is one of the uniform regions'
+        // elsewhere, or else that of the pixel nearby farthest from it (the core of a dot
+        // or a thin line).
+        if (!best_pair(1)) {
+            if (regions_ <= kMaxPalette)
+                for (int r = 0; r < regions_; ++r)
+                    if (std::find(labels, labels + local, r) == labels + local && uniform_[std::size_t(r)])
+                        colours.insert(colours.end(), palette_.begin() + std::size_t(r) * C,
+                                       palette_.begin() + std::size_t(r + 1) * C);
+            if (!best_pair(local) && local == 1) {
+                const std::size_t first = colours.size();
+                double farthest = 0;
+                for (int dy = -kWindow; dy <= kWindow; ++dy)
+                    for (int dx = -kWindow; dx <= kWindow; ++dx) {
+                        const int qx = x + dx, qy = y + dy;
+                        if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                        if (label_[index(qx, qy)] >= 0) continue;
+                        const float* q = px_.at(qx, qy);
+                        double d = 0;
+                        for (int c = 0; c < C; ++c) d += (q[c] - colours[c]) * (q[c] - colours[c]);
+                        if (d > farthest) {
+                            farthest = d;
+                            colours.resize(first);
+                            colours.insert(colours.end(), q, q + C);
+                        }
+                    }
+                if (colours.size() > first) best_pair(int(first / C));
             }
+        }
         if (best_a < 0) return false;
         const double* ca = colours.data() + std::size_t(best_a) * C;
         const double* cb = colours.data() + std::size_t(best_b) * C;
@@ -423,7 +461,7 @@ private:
     const DetectOptions& opt_;
     double noise_ = 0, smooth_limit_ = 0;
     int regions_ = 0;
-    std::vector<float> plane_, misfit_, rms_;
+    std::vector<float> plane_, misfit_, rms_, slope_;
     std::vector<std::uint8_t> smooth_;
     std::vector<double> palette_;  // each region's mean colour
     std::vector<std::uint8_t> uniform_;  // regions of one colour (within a quarter of the contrast)
