@@ -7,6 +7,7 @@
 
 #include "bixels/boundary_graph.hpp"
 #include "bixels/error.hpp"
+#include "bixels/output_size.hpp"
 #include "bixels/parallel.hpp"
 #include "boundaries/plic.hpp"
 #include "detail/union_find.hpp"
@@ -83,7 +84,10 @@ private:
     // quietest quarter of the pixels, where nothing but noise departs from a plane; edges,
     // however many, lie in the other three quarters.
     double estimate_noise() const {
-        std::vector<float> rms(rms_);
+        std::vector<float> rms;
+        rms.reserve(rms_.size());
+        for (float v : rms_)
+            if (std::isfinite(v)) rms.push_back(v);  // NaN would break the ordering
         if (rms.empty()) return 0.0;
         const std::size_t k = rms.size() / 4;
         std::nth_element(rms.begin(), rms.begin() + k, rms.end());
@@ -482,6 +486,9 @@ void detect_boundaries(Detected& out, const float* pixels, int width, int height
     if (options.min_region < 1)
         throw Error("detect_boundaries: min_region must be 1 or more, got " + std::to_string(options.min_region));
     out = Detected{};
+    // The planes (3 floats a channel), misfits, labels and flags of every pixel.
+    check_fits_in_memory(double(width) * height * (12.0 * channels + 32.0), "detect_boundaries' tables of " +
+                         std::to_string(width) + " x " + std::to_string(height) + " pixels");
     const Pixels px(pixels, width, height, channels);
     Detector(px, options).run(out);
 }
