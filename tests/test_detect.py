@@ -117,7 +117,8 @@ def test_make_takes_the_detected_boundaries():
     pixels, truth = render([scenes.Shape((scenes.disk(20.2, 24.7, 9.0),), flat((0.9, 0.4, 0.2)))])
     found = bixels.detect_boundaries(pixels)
     img = bixels.make(pixels, boundaries=found)
-    assert img.has_boundaries
+    np.testing.assert_array_equal(img.codes, bixels.rasterize(found, SIZE, SIZE).codes)
+    assert img.has_boundaries()
     assert np.abs(bixels.render(img) - pixels).max() < 2e-3  # make reproduces the pixels
 
 
@@ -146,7 +147,8 @@ def test_make_detects_when_asked_and_the_command_when_given_no_boundaries(tmp_pa
     asked = bixels.make(pixels, boundaries=bixels._core.DETECT_BOUNDARIES)
     np.testing.assert_array_equal(asked.codes, by_hand.codes)
     bixels.write_pixels(tmp_path / "in.png", pixels)
-    for extra, detected in [((), True), (("--no-detect",), False)]:
+    for extra, detected in [((), True), (("-b", "detect", "--detect-threshold", "0.06"), True),
+                            (("--no-detect",), False)]:
         done = subprocess.run([sys.executable, "-m", "bixels", "make", str(tmp_path / "in.png"), *extra,
                                "-o", str(tmp_path / "out.bxl")], capture_output=True, text=True, timeout=300)
         assert done.returncode == 0, done.stderr
@@ -155,3 +157,6 @@ def test_make_detects_when_asked_and_the_command_when_given_no_boundaries(tmp_pa
         assert img.has_boundaries() == detected
         if detected:
             np.testing.assert_array_equal(img.codes, by_hand.codes)
+    done = subprocess.run([sys.executable, "-m", "bixels", "make", str(tmp_path / "in.png"), "--no-detect",
+                           "--detect-threshold", "0.1", "-o", str(tmp_path / "x.bxl")], capture_output=True, text=True)
+    assert done.returncode == 1 and "--detect-threshold tunes detected boundaries" in done.stderr

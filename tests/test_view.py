@@ -158,6 +158,7 @@ def test_split_view_shows_plain_bilinear_on_the_left(page, zoo_page):
     want_left = np.round(np.clip(bixels.render(plain, zoom, roi=roi), 0, 1) * 255)[:, :half - 1]
     want_right = np.round(np.clip(bixels.render(img, zoom, roi=roi), 0, 1) * 255)[:, half + 1:]
     assert np.abs(shot[:, :half - 1] - want_left).max() <= 3
+    assert (shot[:, half] == 255).all()  # the divider
     assert np.percentile(np.abs(shot[:, half + 1:] - want_right), 99) <= 3
     # The left half really lacks the boundaries: it differs from the bixels' render.
     assert np.abs(shot[:, :half - 1] - np.round(np.clip(bixels.render(img, zoom, roi=roi), 0, 1) * 255)[:, :half - 1]).max() > 40

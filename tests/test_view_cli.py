@@ -161,10 +161,18 @@ def test_export_writes_one_self_contained_page(bxl, tmp_path, half):
     assert np.percentile(np.abs(shot - want), 95) <= 1
 
 
-def test_export_refuses_other_extensions_and_keeps_the_old_page(bxl, tmp_path):
+def test_export_refuses_other_extensions_and_a_failed_export_keeps_the_old_page(bxl, tmp_path):
     out = tmp_path / "page.png"
     done = subprocess.run([sys.executable, "-m", "bixels", "view", str(bxl), "--export", str(out)], env=ENV,
                           capture_output=True, text=True, timeout=60)
     assert done.returncode == 1
     assert "view writes a web page: output" in done.stderr and ".html" in done.stderr
     assert not out.exists()
+    old = tmp_path / "page.html"
+    old.write_text("the old page")
+    broken = tmp_path / "broken.bxl"
+    broken.write_bytes(bxl.read_bytes()[:200])  # truncated: the export fails reading it
+    done = subprocess.run([sys.executable, "-m", "bixels", "view", str(broken), "--export", str(old)], env=ENV,
+                          capture_output=True, text=True, timeout=60)
+    assert done.returncode == 1 and "broken.bxl" in done.stderr
+    assert old.read_text() == "the old page"

@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DETECT_BOUNDARIES', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MASK_LEVEL', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'VIEW_HEADER_TEXELS', 'VIEW_MAX_CHANNELS', 'VIEW_MAX_REGIONS', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'detect_boundaries', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'view_tables', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DETECT_BOUNDARIES', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MASK_LEVEL', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'VIEW_HEADER_TEXELS', 'VIEW_MAX_REGIONS', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'detect_boundaries', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'view_tables', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -575,6 +575,5 @@ MIN_POINT_BITS: int = 3
 PAPER_POINT_BITS: int = 3
 SVG_CHORD_TOLERANCE: float = 0.02
 VIEW_HEADER_TEXELS: int = 2
-VIEW_MAX_CHANNELS: int = 4
 VIEW_MAX_REGIONS: int = 4
 __version__: str = '0.1.0'

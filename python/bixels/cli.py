@@ -99,6 +99,16 @@ def positive_float(text: str) -> float:
     return value
 
 
+def non_negative_float(text: str) -> float:
+    try:
+        value = float(text)
+    except ValueError:
+        value = -1.0
+    if not value >= 0 or value == float("inf"):
+        raise argparse.ArgumentTypeError(f"must be a number 0 or more, got {text!r}")
+    return value
+
+
 def point_bits_argument(p: argparse.ArgumentParser, default: str) -> None:
     bits = range(bixels.MIN_POINT_BITS, bixels.MAX_POINT_BITS + 1)
     p.add_argument("--point-bits", type=int, choices=bits, default=None, metavar="P",
@@ -148,13 +158,22 @@ def cmd_make(args: argparse.Namespace) -> None:
     pixels = bixels.read_pixels(args.pixels)
     height, width = pixels.shape[:2]
     boundaries = args.boundaries
-    if not (args.boundaries or args.labels or args.mask or args.no_detect):
+    detect = boundaries == bixels._core.DETECT_BOUNDARIES or not (boundaries or args.labels or args.mask
+                                                                   or args.no_detect)
+    tuned = [f for f, v in (("--detect-threshold", args.detect_threshold),
+                            ("--detect-min-length", args.detect_min_length)) if v is not None]
+    if tuned and not detect:
+        raise bixels.BixelsError(f"{tuned[0]} tunes detected boundaries: leave it out with -b, --labels, "
+                                 "--mask or --no-detect")
+    if detect:
         if Path(args.pixels).suffix.lower() in (".jpg", ".jpeg"):
             print(f"bixels: warning: detecting boundaries in JPEG pixels ({args.pixels}) is not reliable "
                   "yet (block edges and ringing pass for boundaries); give boundaries, or --no-detect",
                   file=sys.stderr)
-        boundaries, found = bixels.detect_boundaries(pixels, contrast=args.detect_threshold,
-                                                     min_length=args.detect_min_length, return_report=True)
+        boundaries, found = bixels.detect_boundaries(
+            pixels, contrast=DETECT_DEFAULTS["contrast"] if args.detect_threshold is None else args.detect_threshold,
+            min_length=DETECT_DEFAULTS["min_length"] if args.detect_min_length is None else args.detect_min_length,
+            return_report=True)
         say(args, f"detected {found['polylines']} boundaries ({found['junctions']} junctions) between "
                   f"{found['regions']} regions; noise {found['noise']:.2g}")
     given = dict(boundaries=boundaries,
@@ -522,10 +541,10 @@ def build_parser() -> argparse.ArgumentParser:
                        f"{bixels._core.MASK_LEVEL:g} level (the alpha channel if it has one)")
     given.add_argument("--no-detect", action="store_true",
                        help="no boundaries at all (without -b, --labels or --mask they are detected)")
-    p.add_argument("--detect-threshold", type=positive_float, default=DETECT_DEFAULTS["contrast"],
+    p.add_argument("--detect-threshold", type=positive_float, default=None,
                    help="detection: the least colour step between two regions for a boundary "
                         f"(largest over the channels, pixel values 0-1; default {DETECT_DEFAULTS['contrast']:g})")
-    p.add_argument("--detect-min-length", type=float, default=DETECT_DEFAULTS["min_length"],
+    p.add_argument("--detect-min-length", type=non_negative_float, default=None,
                    help="detection: shorter boundaries are dropped, in pixels "
                         f"(default {DETECT_DEFAULTS['min_length']:g})")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")

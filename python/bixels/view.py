@@ -13,8 +13,10 @@ from __future__ import annotations
 
 import base64
 import errno
+import html
 import http.server
 import json
+import re
 import struct
 import sys
 import threading
@@ -53,6 +55,7 @@ def view_data(img: _core.BixelImage, name: str = "", half: bool = False) -> byte
         "model": img.model,
         "point_bits": img.point_bits,
         "supersample": _core.DEFAULTS["render"]["supersample"],
+        "filter": _core.DEFAULTS["render"]["filter"],  # the page draws the box filter
         "header_texels": _core.VIEW_HEADER_TEXELS,
         "max_regions": _core.VIEW_MAX_REGIONS,
         "texels_per_record": records.shape[1],
@@ -79,16 +82,14 @@ def page_html(title: str, data: Optional[bytes] = None) -> str:
     if data is not None:
         packed = base64.b64encode(zlib.compress(data, 6)).decode("ascii")
         embedded = f'<script id="bixels-data" type="application/octet-stream">{packed}</script>'
-    escaped = title.replace("&", "&amp;").replace("<", "&lt;").replace(">", "&gt;")
     replacements = {
-        "{{TITLE}}": escaped,
-        "{{SHADER}}": (PAGE_FILES / "display.frag").read_text(encoding="utf-8"),
-        "{{SCRIPT}}": (PAGE_FILES / "view.js").read_text(encoding="utf-8"),
-        "{{DATA}}": embedded,
+        "TITLE": html.escape(title),
+        "SHADER": (PAGE_FILES / "display.frag").read_text(encoding="utf-8"),
+        "SCRIPT": (PAGE_FILES / "view.js").read_text(encoding="utf-8"),
+        "DATA": embedded,
     }
-    for key, value in replacements.items():
-        page = page.replace(key, value)
-    return page
+    # One pass, so that a title holding "{{DATA}}" stays text.
+    return re.sub(r"\{\{(TITLE|SHADER|SCRIPT|DATA)\}\}", lambda m: replacements[m.group(1)], page)
 
 
 def export_page(img: _core.BixelImage, name: str, output: str, half: bool = False) -> None:
@@ -117,7 +118,10 @@ class _Handler(http.server.BaseHTTPRequestHandler):
         self.send_header("Content-Length", str(len(body)))
         self.send_header("Cache-Control", "no-store")
         self.end_headers()
-        self.wfile.write(body)
+        try:
+            self.wfile.write(body)
+        except (BrokenPipeError, ConnectionResetError):
+            pass  # the browser went away (a reload during a large image): nothing to say
 
     def log_message(self, *args) -> None:  # quiet: the terminal shows the address only
         pass

@@ -35,7 +35,6 @@ the near parts holding the cut side's first and second corner.
 )doc");
     m.attr("VIEW_HEADER_TEXELS") = ViewTables::kHeaderTexels;
     m.attr("VIEW_MAX_REGIONS") = ViewTables::kMaxRegions;
-    m.attr("VIEW_MAX_CHANNELS") = ViewTables::kMaxChannels;
 }
 
 }  // namespace bixels::python

@@ -62,14 +62,14 @@ public:
         out.report.noise = noise_ = estimate_noise();
         // Smooth: the block on its plane within the noise, in the largest misfit and, more
         // tightly, in the RMS (noise alone gives an RMS of about 0.82 sigma).
-        smooth_limit_ = std::max(3.0 / 255.0, 6.0 * noise_);
+        const double smooth_limit = std::max(3.0 / 255.0, 6.0 * noise_);
         const double rms_limit = std::max(1.5 / 255.0, 1.6 * noise_);
         // And gently sloped: a plane fits the ramp a straight edge makes of a 3 x 3 block
         // well, but with the slope of the edge's step (the noise of a fitted slope is
         // sigma / sqrt(6)).
         const double slope_limit = 0.5 * opt_.contrast + 3.0 * noise_ / std::sqrt(6.0);
         for (std::size_t i = 0; i < smooth_.size(); ++i)
-            smooth_[i] = misfit_[i] <= smooth_limit_ && rms_[i] <= rms_limit && slope_[i] <= slope_limit;
+            smooth_[i] = misfit_[i] <= smooth_limit && rms_[i] <= rms_limit && slope_[i] <= slope_limit;
         out.report.regions = find_regions();
         make_palette();
         const std::vector<Chord> chords = find_chords();
@@ -91,9 +91,12 @@ private:
         if (rms.empty()) return 0.0;
         const std::size_t k = rms.size() / 4;
         std::nth_element(rms.begin(), rms.begin() + k, rms.end());
-        // The quarter quantile of a chi with 6 degrees of freedom (scaled) is about 0.74 of
-        // its RMS sqrt(6/9).
-        return double(rms[k]) / (0.74 * std::sqrt(6.0 / 9.0));
+        // rms pools 6 degrees of freedom of 9 values per channel: rms^2 is sigma^2 (6/9)
+        // chi^2_k / k with k = 6C, whose quarter quantile is about (1 - 2/(9k) - 0.674
+        // sqrt(2/(9k)))^3 (Wilson and Hilferty).
+        const double dof = 6.0 * px_.channels();
+        const double quarter = std::pow(1.0 - 2.0 / (9.0 * dof) - 0.674 * std::sqrt(2.0 / (9.0 * dof)), 3.0);
+        return double(rms[k]) / std::sqrt(quarter * 6.0 / 9.0);
     }
 
     // Each pixel's least-squares plane over its 3 x 3 block, per channel (value, d/dx,
@@ -463,12 +466,12 @@ private:
 
     const Pixels& px_;
     const DetectOptions& opt_;
-    double noise_ = 0, smooth_limit_ = 0;
+    double noise_ = 0;
     int regions_ = 0;
     std::vector<float> plane_, misfit_, rms_, slope_;
     std::vector<std::uint8_t> smooth_;
     std::vector<double> palette_;  // each region's mean colour
-    std::vector<std::uint8_t> uniform_;  // regions of one colour (within a quarter of the contrast)
+    std::vector<std::uint8_t> uniform_;  // regions of one colour (make_palette says how close)
     std::vector<int> label_;
 };
 
@@ -487,7 +490,7 @@ void detect_boundaries(Detected& out, const float* pixels, int width, int height
         throw Error("detect_boundaries: min_region must be 1 or more, got " + std::to_string(options.min_region));
     out = Detected{};
     // The planes (3 floats a channel), misfits, labels and flags of every pixel.
-    check_fits_in_memory(double(width) * height * (12.0 * channels + 32.0), "detect_boundaries' tables of " +
+    check_fits_in_memory(double(width) * height * (12.0 * channels + 48.0), "detect_boundaries' tables of " +
                          std::to_string(width) + " x " + std::to_string(height) + " pixels");
     const Pixels px(pixels, width, height, channels);
     Detector(px, options).run(out);

@@ -19,7 +19,7 @@ uniform float u_zoom;          // screen pixels per sample
 uniform bool u_paper;          // the model paper: the bilinear part at the pixel centre
 uniform bool u_srgb;           // linear to sRGB
 uniform bool u_boundaries;     // draw the boundary graph
-uniform float u_split;         // screen x left of which the boundaries are left out; < 0: none
+uniform float u_split;         // the divider's screen column: left of it no boundaries; < 0: none
 
 out vec4 out_colour;
 
@@ -202,13 +202,14 @@ float distance_to_segment(vec2 p, vec2 a, vec2 b) {
 
 // Distance in samples from p to the boundary graph near it (boundary_graph.hpp): each cut
 // side's half-segment from its tile's point to the crossing, exits at the edge of the tile
-// grid run on to half a sample beyond the outermost samples. Far zoomed out: not drawn.
+// grid run on to half a sample beyond the outermost samples. Below zoom 0.5: not drawn.
 float boundary_distance(vec2 p, float reach) {
     float best = 1e30;
     if (u_size.x < 2 || u_size.y < 2) return best;
-    ivec2 lo = clamp(ivec2(floor(p - reach)) - 1, ivec2(0), u_size - 2);
+    if (u_zoom < 0.5) return best;  // more than two tiles a pixel: not drawn
+    // A tile's segments stay inside it (exits run on half a sample beyond the grid's edge).
+    ivec2 lo = clamp(ivec2(floor(p - reach)), ivec2(0), u_size - 2);
     ivec2 hi = clamp(ivec2(floor(p + reach)), ivec2(0), u_size - 2);
-    if (hi.x - lo.x > 4 || hi.y - lo.y > 4) return best;
     for (int ty = lo.y; ty <= hi.y; ++ty)
         for (int tx = lo.x; tx <= hi.x; ++tx) {
             int record = texelFetch(u_tiles, ivec2(tx, ty), 0).r;
@@ -261,6 +262,6 @@ void main() {
         float d = boundary_distance(p, 1.5 / u_zoom) * u_zoom;  // in screen pixels
         shown = mix(shown, vec3(1.0, 0.1, 0.8), clamp(1.25 - d, 0.0, 1.0));
     }
-    if (u_split >= 0.0 && abs(pixel.x - u_split) < 0.5) shown = vec3(1.0);
+    if (u_split >= 0.0 && int(floor(pixel.x)) == int(u_split)) shown = vec3(1.0);  // the divider
     out_colour = vec4(shown, 1.0);
 }

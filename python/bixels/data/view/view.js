@@ -9,7 +9,9 @@
   const canvas = document.getElementById("view");
   const hud = document.getElementById("hud");
   const message = document.getElementById("message");
-  const MIN_ZOOM = 1 / 64, MAX_ZOOM = 4096;
+  // Beyond 1024 screen pixels a sample, float32 sample coordinates (the shader's) of a large
+  // image no longer tell neighbouring screen pixels apart.
+  const MIN_ZOOM = 1 / 64, MAX_ZOOM = 1024;
   const api = (window.bixelsView = { frames: 0, drawnHash: null, error: null, header: null });
   const state = { x: 0, y: 0, zoom: 1, transfer: "srgb", boundaries: false, split: false };
   api.state = state;
@@ -94,6 +96,8 @@
   }
 
   function setUp(h) {
+    if (h.filter !== "box")
+      throw new Error(`the page filters with the box, the library's default is ${h.filter}`);
     const largest = gl.getParameter(gl.MAX_TEXTURE_SIZE);
     if (h.width > largest || h.height > largest)
       throw new Error(`this image has ${h.width} x ${h.height} samples, more than the ${largest} ` +
