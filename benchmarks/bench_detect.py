@@ -29,6 +29,7 @@ import os
 import time
 
 import numpy as np
+from matplotlib.path import Path
 from PIL import Image
 from scipy.spatial import cKDTree
 
@@ -146,8 +147,6 @@ def measure(found_points: np.ndarray, found_lines, scene: scenes.Scene):
     inside_shape = np.zeros(len(pts), bool)
     for shape in scene.shapes:  # sign: into a shape (the centre of the T's right half)
         for loop in shape.loops:
-            from matplotlib.path import Path
-
             inside_shape |= Path(loop).contains_points(pts)
     signed = np.where(inside_shape, d, -d)
     step = 0.02

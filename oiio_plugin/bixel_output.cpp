@@ -228,14 +228,10 @@ bool BixelOutput::close() {
             write(path_, *image_, options_);
         } else {
             if (detect_) {
-                DetectOptions detect_options;
-                detect_options.threads = make_options_.threads;
-                const Detected found = detect_boundaries(image_->samples(), image_->width(), image_->height(),
-                                                         image_->channels(), detect_options);
                 RasterizeOptions raster_options;
                 raster_options.point_bits = image_->point_bits();
                 raster_options.threads = make_options_.threads;
-                boundary_codes_ = rasterize(found.polylines, image_->width(), image_->height(), raster_options).codes;
+                boundary_codes_ = rasterize_detected(*image_, raster_options).codes;
             }
             if (boundary_codes_) image_->codes() = std::move(*boundary_codes_);
             write(path_, make(*image_, make_options_), options_);

@@ -5,6 +5,7 @@ the split view, the exported page from file://, and its refusals."""
 from __future__ import annotations
 
 import math
+import threading
 
 import numpy as np
 import pytest
@@ -243,7 +244,6 @@ def test_keys_and_the_readout(page, zoo_page):
     s = state(page)
     assert s["zoom"] == pytest.approx(min(CANVAS[0] / img.width, CANVAS[1] / img.height))
     assert (s["x"], s["y"]) == pytest.approx(((img.width - 1) / 2, (img.height - 1) / 2))
-    page.add_style_tag(content="#hud { display: block !important; }")
     open_view(page, url + "#x=10&y=8&zoom=5.5")
     page.add_style_tag(content="#hud { display: block !important; }")
     page.mouse.move(200, 60)
@@ -288,7 +288,6 @@ def test_the_exported_page_shows_the_served_picture(page, zoo_page, tmp_path):
     img, url = zoo_page
     fragment = view_fragment(8, 40, 30, CANVAS)
     server = view.make_server(img, "zoo")
-    import threading
     thread = threading.Thread(target=server.serve_forever, daemon=True)
     thread.start()
     try:

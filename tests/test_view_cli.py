@@ -59,6 +59,12 @@ def stop(proc: subprocess.Popen) -> tuple[int, str, str]:
     return proc.returncode, out, err
 
 
+def view_command(*args: str) -> subprocess.CompletedProcess:
+    """bixels view ... run to its end."""
+    return subprocess.run([sys.executable, "-m", "bixels", "view", *args], env=ENV, capture_output=True,
+                          text=True, timeout=60)
+
+
 def free_port() -> int:
     with socket.socket() as s:
         s.bind(("127.0.0.1", 0))
@@ -99,8 +105,7 @@ def test_port_chooses_the_port_and_a_taken_one_is_one_error_line(bxl):
     proc, url, printed = start(str(bxl), "--port", str(port))
     try:
         assert printed == port
-        second = subprocess.run([sys.executable, "-m", "bixels", "view", str(bxl), "--port", str(port),
-                                 "--no-browser"], env=ENV, capture_output=True, text=True, timeout=60)
+        second = view_command(str(bxl), "--port", str(port), "--no-browser")
         assert second.returncode == 1
         assert second.stdout == ""
         assert second.stderr.count("\n") == 1
@@ -117,8 +122,7 @@ def test_port_chooses_the_port_and_a_taken_one_is_one_error_line(bxl):
 ])
 def test_bad_input_is_one_error_line_and_nothing_runs(tmp_path, make_input, problem):
     path = make_input(tmp_path)
-    done = subprocess.run([sys.executable, "-m", "bixels", "view", str(path), "--no-browser"], env=ENV,
-                          capture_output=True, text=True, timeout=60)
+    done = view_command(str(path), "--no-browser")
     assert done.returncode == 1
     assert done.stdout == ""  # no address: no server was started
     assert done.stderr.startswith("bixels: error: ") and done.stderr.count("\n") == 1
@@ -126,8 +130,7 @@ def test_bad_input_is_one_error_line_and_nothing_runs(tmp_path, make_input, prob
 
 
 def test_a_port_out_of_range_is_refused(bxl):
-    done = subprocess.run([sys.executable, "-m", "bixels", "view", str(bxl), "--port", "70000"], env=ENV,
-                          capture_output=True, text=True, timeout=60)
+    done = view_command(str(bxl), "--port", "70000")
     assert done.returncode == 2
     assert "a port must be a whole number from 0 to 65535, got '70000'" in done.stderr
 
@@ -137,8 +140,7 @@ def test_export_writes_one_self_contained_page(bxl, tmp_path, half):
     if half:  # HALF samples travel as half floats, exactly
         bixels.write(bxl, bixels.read(bxl), half=True)
     out = tmp_path / "page.html"
-    done = subprocess.run([sys.executable, "-m", "bixels", "view", str(bxl), "--export", str(out)], env=ENV,
-                          capture_output=True, text=True, timeout=60)
+    done = view_command(str(bxl), "--export", str(out))
     assert done.returncode == 0, done.stderr
     text = out.read_text()
     assert 'id="bixels-data"' in text
@@ -163,8 +165,7 @@ def test_export_writes_one_self_contained_page(bxl, tmp_path, half):
 
 def test_export_refuses_other_extensions_and_a_failed_export_keeps_the_old_page(bxl, tmp_path):
     out = tmp_path / "page.png"
-    done = subprocess.run([sys.executable, "-m", "bixels", "view", str(bxl), "--export", str(out)], env=ENV,
-                          capture_output=True, text=True, timeout=60)
+    done = view_command(str(bxl), "--export", str(out))
     assert done.returncode == 1
     assert "view writes a web page: output" in done.stderr and ".html" in done.stderr
     assert not out.exists()
@@ -172,7 +173,6 @@ def test_export_refuses_other_extensions_and_a_failed_export_keeps_the_old_page(
     old.write_text("the old page")
     broken = tmp_path / "broken.bxl"
     broken.write_bytes(bxl.read_bytes()[:200])  # truncated: the export fails reading it
-    done = subprocess.run([sys.executable, "-m", "bixels", "view", str(broken), "--export", str(old)], env=ENV,
-                          capture_output=True, text=True, timeout=60)
+    done = view_command(str(broken), "--export", str(old))
     assert done.returncode == 1 and "broken.bxl" in done.stderr
     assert old.read_text() == "the old page"

@@ -71,14 +71,8 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
                 throw Error("boundaries are rasterised with " + std::to_string(raster->codes.point_bits()) +
                             " point bits, point_bits= asks for " + std::to_string(*point_bits));
         } else if (py::isinstance<py::str>(boundaries) && boundaries.cast<std::string>() == kDetectBoundaries) {
-            DetectOptions detect_opt;
-            detect_opt.threads = threads;
-            Detected found;
-            {
-                py::gil_scoped_release release;
-                detect_boundaries(found, pixels.samples(), w, h, pixels.channels(), detect_opt);
-            }
-            raster = rasterize(found.polylines, w, h, raster_opt);
+            py::gil_scoped_release release;
+            raster = rasterize_detected(pixels, raster_opt);
         } else {
             raster = rasterize_boundaries(boundaries, w, h, std::nullopt, raster_opt, svg_limits);
         }

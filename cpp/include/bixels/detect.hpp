@@ -23,7 +23,9 @@
 
 #include <vector>
 
+#include "bixels/image.hpp"
 #include "bixels/polyline.hpp"
+#include "bixels/rasterize.hpp"
 
 namespace bixels {
 
@@ -62,5 +64,10 @@ void detect_boundaries(Detected& out, const float* pixels, int width, int height
 // Result-returning form.
 Detected detect_boundaries(const float* pixels, int width, int height, int channels,
                            const DetectOptions& options = {});
+
+// What boundaries named kDetectBoundaries are: those detected in the image's samples,
+// rasterised with raster_options (whose threads the detection uses too).
+Rasterized rasterize_detected(const Image& pixels, const RasterizeOptions& raster_options,
+                              DetectOptions options = {});
 
 }  // namespace bixels

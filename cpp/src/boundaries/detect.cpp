@@ -243,7 +243,8 @@ private:
     }
 
     // The chord of pixel (x, y), if it holds a boundary between two regions.
-    bool pixel_chord(int x, int y, Chord& out) const {
+    // colours: scratch, reused from pixel to pixel.
+    bool pixel_chord(int x, int y, std::vector<double>& colours, Chord& out) const {
         if (smooth_[index(x, y)]) return false;
         const int C = px_.channels();
         int labels[8], n = 0;
@@ -255,7 +256,7 @@ private:
                 if (l >= 0 && std::find(labels, labels + n, l) == labels + n) labels[n++] = l;
             }
         if (n == 0) return false;
-        std::vector<double> colours(std::size_t(n) * C);
+        colours.assign(std::size_t(n) * C, 0.0);
         for (int i = 0; i < n; ++i) local_colour(x, y, labels[i], colours.data() + std::size_t(i) * C);
         const int local = n;
         // The pair explaining the pixel best (least squares residual), with a step of at
@@ -337,10 +338,11 @@ private:
     std::vector<Chord> find_chords() const {
         std::vector<std::vector<Chord>> rows(std::size_t(px_.height()));
         parallel_for(0, rows.size(), opt_.threads, 4, [&](std::size_t y0, std::size_t y1) {
+            std::vector<double> colours;
             for (std::size_t y = y0; y < y1; ++y)
                 for (int x = 0; x < px_.width(); ++x) {
                     Chord c;
-                    if (pixel_chord(x, int(y), c)) rows[y].push_back(c);
+                    if (pixel_chord(x, int(y), colours, c)) rows[y].push_back(c);
                 }
         });
         std::vector<Chord> all;
@@ -500,6 +502,12 @@ Detected detect_boundaries(const float* pixels, int width, int height, int chann
     Detected out;
     detect_boundaries(out, pixels, width, height, channels, options);
     return out;
+}
+
+Rasterized rasterize_detected(const Image& pixels, const RasterizeOptions& raster_options, DetectOptions options) {
+    options.threads = raster_options.threads;
+    const Detected found = detect_boundaries(pixels.samples(), pixels.width(), pixels.height(), pixels.channels(), options);
+    return rasterize(found.polylines, pixels.width(), pixels.height(), raster_options);
 }
 
 }  // namespace bixels

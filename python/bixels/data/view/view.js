@@ -12,7 +12,7 @@
   // Beyond 1024 screen pixels a sample, float32 sample coordinates (the shader's) of a large
   // image no longer tell neighbouring screen pixels apart.
   const MIN_ZOOM = 1 / 64, MAX_ZOOM = 1024;
-  const api = (window.bixelsView = { frames: 0, drawnHash: null, error: null, header: null });
+  const api = (window.bixelsView = { frames: 0, drawnHash: null, error: null });
   const state = { x: 0, y: 0, zoom: 1, transfer: "srgb", boundaries: false, split: false };
   api.state = state;
 
@@ -326,7 +326,6 @@ void main() { gl_Position = vec4(float((gl_VertexID & 1) * 4 - 1), float((gl_Ver
     }
     try {
       data = parseBlob(await loadBlob());
-      api.header = data;
       setUp(data);
     } catch (e) {
       fail(`bixels view: ${e.message}`);
