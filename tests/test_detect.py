@@ -4,54 +4,16 @@ them."""
 
 from __future__ import annotations
 
+import io
 import math
 
 import numpy as np
 import pytest
-from scipy.spatial import cKDTree
+from PIL import Image
 
 import bixels
 from bixels import scenes
-
-SIZE = 48
-
-
-def flat(colour) -> scenes.Gradient:
-    return scenes.Gradient((0, 0), (1, 1), colour, colour)
-
-
-def render(shapes, noise: float = 0.0, seed: int = 0) -> np.ndarray:
-    scene = scenes.Scene("test", SIZE, SIZE, flat((0.2, 0.3, 0.6)), tuple(shapes))
-    pixels = scenes.render_truth(scene)
-    if noise:
-        pixels = pixels + np.random.default_rng(seed).normal(0, noise, pixels.shape)
-    return (np.round(np.clip(pixels, 0, 1) * 255) / 255).astype(np.float32), scenes.boundaries(scene)
-
-
-def half_plane(angle: float, offset: float) -> scenes.Shape:
-    """Everything on one side of the line through the centre + offset along its normal."""
-    n = np.array([math.cos(angle), math.sin(angle)])
-    t = np.array([-n[1], n[0]])
-    c = np.array([SIZE / 2, SIZE / 2]) + offset * n
-    far = 4 * SIZE
-    corners = [c + far * t, c + far * t + far * n, c + far * n - far * t, c - far * t]
-    return scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.9, 0.8, 0.3)))
-
-
-def dense(lines, step: float = 0.02) -> np.ndarray:
-    pieces = [p + np.linspace(0, 1, max(1, int(np.ceil(np.hypot(*(q - p)) / step))) + 1)[:, None] * (q - p)
-              for a in lines for p, q in zip(np.asarray(a)[:-1], np.asarray(a)[1:])]
-    return np.concatenate(pieces) if pieces else np.zeros((0, 2))
-
-
-def errors(found, truth, margin: float = 3.0):
-    """Distances of the found boundaries from the truth, and the share of the truth (away
-    from the image's border) farther than half a sample from what was found."""
-    inside = lambda p: p[(p.min(1) > margin) & (p.max(1) < SIZE - 1 - margin)]  # noqa: E731
-    f, t = dense(found), dense(truth)
-    d, _ = cKDTree(t).query(inside(f)) if len(f) else (np.array([np.inf]), None)
-    missed, _ = cKDTree(f).query(inside(t)) if len(f) else (np.full(len(inside(t)), np.inf), None)
-    return d, float((missed > 0.5).mean())
+from support.edge_scenes import SIZE, errors, flat, half_plane, render
 
 
 @pytest.mark.parametrize("seed", range(8))
@@ -111,6 +73,31 @@ def test_noise_moves_edges_little_and_adds_no_boundaries(seed, noise, mean, larg
     d, missed = errors(found, truth)
     assert d.mean() <= mean and d.max() <= largest  # nothing far from the edge
     assert missed <= missed_share
+
+
+def jpeg_80(pixels: np.ndarray) -> np.ndarray:
+    """JPEG quality 80 with 4:2:0 chroma, as Pillow writes it."""
+    buffer = io.BytesIO()
+    Image.fromarray(np.round(pixels * 255).astype(np.uint8)).save(buffer, "JPEG", quality=80, subsampling=2)
+    return (np.asarray(Image.open(buffer).convert("RGB")) / 255).astype(np.float32)
+
+
+def test_jpeg_pixels_give_boundaries_near_the_edges():
+    """JPEG's blocks and ringing: the chroma, subsampled, is weighed less than the luma, and
+    each pixel's error grows with the step near it. Not yet as good as on clean pixels
+    (README, Known limits): these bounds hold today's figures, pooled over the scenes."""
+    rng = np.random.default_rng(0)
+    shapes = [half_plane(rng.uniform(0, 2 * math.pi), rng.uniform(-0.5, 0.5)) for _ in range(4)]
+    shapes += [scenes.Shape((scenes.disk(SIZE / 2 + 0.3, SIZE / 2 - 0.2, r),), flat((0.9, 0.4, 0.2))) for r in (3, 6, 12)]
+    distances, missed = [], []
+    for shape in shapes:
+        pixels, truth = render([shape])
+        d, m = errors(bixels.detect_boundaries(jpeg_80(pixels)), truth)
+        distances.append(d)
+        missed.append(m)
+    d = np.concatenate(distances)
+    assert np.median(d) <= 0.2 and np.percentile(d, 90) <= 0.7 and (d <= 0.5).mean() >= 0.85
+    assert np.mean(missed) <= 0.45
 
 
 def test_make_takes_the_detected_boundaries():
