@@ -15,9 +15,12 @@ pixels from the border: the mean, 99th percentile and largest distance from the 
 the mean signed distance (bias, positive into the shape) and the spread (its standard
 deviation); the length of true curve farther than 0.5 px from anything found (missed) and of
 found curve farther than 0.5 px from the truth (false), per 100 px of true curve.
+"bixels+refine" is the detected boundaries refined against the pixels (refine_boundaries).
 (b) Enlargement with the boundaries withheld: the edge-band PSNR at 4x and 8x of make with
-detected boundaries, next to Lanczos and to make with the true boundaries.
-(c) Speed: detection and making for 1024 x 1024 RGB, on 1 and 2 threads.
+detected boundaries (and those refined), next to Lanczos and to make with the true boundaries.
+(c) Refinement of given boundaries: the true boundaries of the scenes of (a) moved 0.3 px
+in a random direction, their distances from the truth before and after refine_boundaries.
+(d) Speed: detection, refinement and making for 1024 x 1024 RGB, on 1 and 2 threads.
 Prints figures; asserts nothing."""
 
 from __future__ import annotations
@@ -163,14 +166,16 @@ def measure(found_points: np.ndarray, found_lines, scene: scenes.Scene):
 
 def positions(repeats_seed: int = 0) -> None:
     rng = np.random.default_rng(repeats_seed)
-    methods = ("bixels", "half-level", "PAE 0", "PAE 1")
+    methods = ("bixels", "bixels+refine", "half-level", "PAE 0", "PAE 1")
     print("(a) positions, px: pooled over the scenes; missed and false per 100 px of true curve")
     for how in DEGRADATIONS:
         pooled = {m: [[], [], 0.0, 0.0, 0.0] for m in methods}
         for kind, scene in test_scenes():
             pixels = degrade(scenes.render_truth(scene), how, rng)
             lines = bixels.detect_boundaries(pixels)
-            found = {"bixels": (dense(lines), lines), "half-level": (dense(hl := half_level(scene, pixels)), hl),
+            refined = bixels.refine_boundaries(lines, pixels)
+            found = {"bixels": (dense(lines), lines), "bixels+refine": (dense(refined), refined),
+                     "half-level": (dense(hl := half_level(scene, pixels)), hl),
                      "PAE 0": (pae(pixels, 0), None), "PAE 1": (pae(pixels, 1), None)}
             for m, (points, curve) in found.items():
                 d, s, missed, false, length = measure(points, curve, scene)
@@ -194,27 +199,51 @@ def positions(repeats_seed: int = 0) -> None:
 
 def enlargement(names) -> None:
     print("(b) enlargement with the boundaries withheld: edge-band PSNR, dB (peak 1)")
-    print(f"    {'scene':8s} {'scale':>5s} {'Lanczos':>8s} {'detected':>9s} {'true':>8s} {'det-Lanczos':>12s} {'true-det':>9s}")
+    print(f"    {'scene':8s} {'scale':>5s} {'Lanczos':>8s} {'detected':>9s} {'refined':>8s} {'true':>8s} "
+          f"{'det-Lanczos':>12s} {'true-det':>9s}")
     for name in names:
         scene = scenes.scene(name)
         pixels = np.round(np.clip(scenes.render_truth(scene), 0, 1) * 255) / 255
         outlines = scenes.boundaries(scene)
         detected = bixels.make(pixels, boundaries="detect")
+        refined = bixels.refine(detected, pixels)
         true = bixels.make(pixels, boundaries=outlines)
         for scale in (4, 8):
             truth = scenes.render_truth(scene, scale=scale)
             band = quality.edge_band(outlines, truth.shape[:2], scale)
             lz = quality.psnr(quality.enlarge(pixels, scale, "lanczos"), truth, band)
             de = quality.psnr(bixels.render(detected, scale), truth, band)
+            re = quality.psnr(bixels.render(refined, scale), truth, band)
             tr = quality.psnr(bixels.render(true, scale), truth, band)
-            print(f"    {name:8s} {scale:5d} {lz:8.2f} {de:9.2f} {tr:8.2f} {de - lz:+12.2f} {tr - de:+9.2f}")
+            print(f"    {name:8s} {scale:5d} {lz:8.2f} {de:9.2f} {re:8.2f} {tr:8.2f} {de - lz:+12.2f} {tr - de:+9.2f}")
+
+
+def refinement(seed: int = 1) -> None:
+    rng = np.random.default_rng(seed)
+    print("(c) given boundaries 0.3 px off, refined: distances from the truth, px")
+    print(f"    {'pixels':12s} {'before':>7s} {'mean':>7s} {'p99':>7s} {'max':>7s} {'misfit before':>14s} {'after':>7s}")
+    for how in DEGRADATIONS:
+        before, after, misfit = [], [], [0.0, 0.0]
+        for kind, scene in test_scenes():
+            pixels = degrade(scenes.render_truth(scene), how, rng)
+            a = rng.uniform(0, 2 * math.pi)
+            off = [np.asarray(loop) + 0.3 * np.array([math.cos(a), math.sin(a)]) for loop in scenes.boundaries(scene)]
+            refined, report = bixels.refine_boundaries(off, pixels, return_report=True)
+            for lines, out in ((off, before), (refined, after)):
+                out.append(measure(dense(lines), lines, scene)[0])
+            misfit[0] += report.error_before
+            misfit[1] += report.error_after
+        b, d = np.concatenate(before), np.concatenate(after)
+        n = len(test_scenes())
+        print(f"    {how:12s} {b.mean():7.4f} {d.mean():7.4f} {np.percentile(d, 99):7.3f} {d.max():7.3f} "
+              f"{misfit[0] / n:14.5f} {misfit[1] / n:7.5f}")
 
 
 def speed() -> None:
     scene = scenes.scene("shapes")
     pixels = np.round(np.clip(scenes.render_truth(scene, scale=8), 0, 1) * 255) / 255
     pixels = pixels.astype(np.float32)
-    print(f"(c) speed on {pixels.shape[1]} x {pixels.shape[0]} RGB (the shapes scene at 8x); "
+    print(f"(d) speed on {pixels.shape[1]} x {pixels.shape[0]} RGB (the shapes scene at 8x); "
           f"load average {os.getloadavg()[0]:.2f}")
     for threads in (1, 2):
         t0 = time.perf_counter()
@@ -222,8 +251,10 @@ def speed() -> None:
         t1 = time.perf_counter()
         bixels.make(pixels, boundaries=lines, threads=threads)
         t2 = time.perf_counter()
+        bixels.refine_boundaries(lines, pixels, threads=threads)
+        t3 = time.perf_counter()
         print(f"    {threads} thread(s): detection {t1 - t0:.2f} s, making {t2 - t1:.2f} s, "
-              f"together {t2 - t0:.2f} s ({len(lines)} polylines)")
+              f"together {t2 - t0:.2f} s ({len(lines)} polylines); refinement {t3 - t2:.2f} s")
 
 
 def main() -> None:
@@ -232,6 +263,7 @@ def main() -> None:
     args = parser.parse_args()
     positions()
     enlargement(args.scenes)
+    refinement()
     speed()
 
 

@@ -14,6 +14,7 @@ from .plugin import plugin_path
 from ._core import MakeReport, make, render, render_strips
 from ._core import RasterReport, Rasterized, boundaries, codes_from_labels, codes_from_mask, rasterize
 from ._core import detect_boundaries
+from ._core import RefineReport, refine, refine_boundaries
 from ._core import ResizeReport, resize
 from .boundary_io import boundaries_to_svg
 from .overlay import overlay
@@ -52,6 +53,9 @@ __all__ = [
     "detect_boundaries",
     "overlay",
     "rasterize",
+    "refine",
+    "refine_boundaries",
+    "RefineReport",
     "resize",
     "ResizeReport",
     "transforms",

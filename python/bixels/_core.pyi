@@ -7,7 +7,7 @@ import numpy
 import numpy.typing
 import os
 import typing
-__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DETECT_BOUNDARIES', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MASK_LEVEL', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'VIEW_HEADER_TEXELS', 'VIEW_MAX_REGIONS', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'detect_boundaries', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'view_tables', 'warp', 'warp_bixels', 'write']
+__all__: list[str] = ['BixelImage', 'BixelsError', 'BixelsFileError', 'COMPRESSIONS', 'DEFAULTS', 'DEFAULT_POINT_BITS', 'DETECT_BOUNDARIES', 'DISPLAY_MODELS', 'FILTERS', 'MAKE_METHODS', 'MASK_LEVEL', 'MAX_POINT_BITS', 'MIN_POINT_BITS', 'MakeReport', 'PAPER_POINT_BITS', 'RasterReport', 'Rasterized', 'RefineReport', 'ResizeReport', 'SVG_CHORD_TOLERANCE', 'VIEW_HEADER_TEXELS', 'VIEW_MAX_REGIONS', 'atomic_write', 'boundaries', 'check_fits_in_memory', 'check_fits_on_disk', 'codes_from_labels', 'codes_from_mask', 'detect_boundaries', 'input_file_problem', 'make', 'mask_contours', 'rasterize', 'read', 'read_info', 'read_svg', 'refine', 'refine_boundaries', 'render', 'render_size', 'render_strips', 'resize', 'scaled_size', 'view_tables', 'warp', 'warp_bixels', 'write']
 class BixelsError(ValueError):
     """
     Raised when a bixels operation cannot do what it was asked.
@@ -301,6 +301,61 @@ class ResizeReport:
     @property
     def vanished_regions(self) -> int:
         ...
+class RefineReport:
+    """
+    What bixels.refine and refine_boundaries did.
+    """
+    def __repr__(self) -> str:
+        ...
+    def as_dict(self) -> dict:
+        """
+        The report's fields as a dict.
+        """
+    @property
+    def error_after(self) -> float:
+        """
+        The same at the refined boundaries; never above error_before.
+        """
+    @property
+    def error_before(self) -> float:
+        """
+        The pooled misfit of the local two-colour area fits at the given boundaries (a root mean square of the Huber loss, in pixel value units).
+        """
+    @property
+    def largest_shift(self) -> float:
+        """
+        Largest distance a point moved.
+        """
+    @property
+    def make(self) -> MakeReport | None:
+        """
+        refine's MakeReport (with the refined boundaries' RasterReport); None from refine_boundaries.
+        """
+    @property
+    def mean_shift(self) -> float:
+        """
+        Mean distance the points moved, in samples.
+        """
+    @property
+    def moved(self) -> int:
+        """
+        Points that moved.
+        """
+    @property
+    def noise(self) -> float:
+        """
+        The pixels' estimated noise deviation, which scales the robust loss.
+        """
+    @property
+    def points(self) -> int:
+        """
+        Boundary points fitted.
+        """
+    @property
+    def sweeps(self) -> int:
+        """
+        Sweeps that lowered the misfit and were kept.
+        """
 def atomic_write(path: os.PathLike | str | bytes, write: collections.abc.Callable, what: str = 'file') -> None:
     """
     Writes a file atomically with the writer bixels.write uses (C++ AtomicFile): calls
@@ -449,6 +504,32 @@ def read_svg(path: os.PathLike | str | bytes, width: typing.SupportsInt | typing
     (naming the file, and the element and its line where there is one) when it is not an SVG
     this reads, holds no boundaries, or exceeds a limit (naming it and how to raise it).
     """
+def refine(img: BixelImage, pixels: typing.Any, *, max_shift: typing.SupportsFloat | typing.SupportsIndex = 0.5, iterations: typing.SupportsInt | typing.SupportsIndex = 6, threads: typing.SupportsInt | typing.SupportsIndex = 0, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, return_report: bool = False) -> typing.Any:
+    """
+    The bixel image made again from pixels (those it was made from, (H, W) or (H, W, C)) with
+    its boundaries refined: its boundary graph moved by refine_boundaries, rasterised with its
+    point bits (so boundaries may cross other tiles than before), and the samples solved with
+    make under its display model. For fixed boundaries make reproduces the pixels exactly, so
+    what refinement lowers is the misfit of the piecewise-flat scene the boundaries imply
+    (RefineReport.error_before, error_after). method, tol, filter, supersample: as in make.
+    Returns a BixelImage, or (BixelImage, RefineReport) with return_report=True.
+    max_shift: no boundary point moves farther, in samples; iterations: sweeps
+    over the points at most (they stop once the misfit no longer falls); threads: 0 for all
+    cores.
+    """
+def refine_boundaries(boundaries: collections.abc.Iterable, pixels: typing.Any, *, max_shift: typing.SupportsFloat | typing.SupportsIndex = 0.5, iterations: typing.SupportsInt | typing.SupportsIndex = 6, threads: typing.SupportsInt | typing.SupportsIndex = 0, return_report: bool = False) -> typing.Any:
+    """
+    Boundaries (a list of (N, 2) polylines in sample coordinates) moved to where the
+    area-sampled pixels (H, W) or (H, W, C) put them: near each boundary point the pixels are
+    fitted as area averages of two flat colours on either side of the local boundary, under a
+    robust loss, and the point moves along the boundary's normal to the best fit; junctions and
+    ends follow their arms. Points are added where the polylines' points lie farther than a
+    sample apart. Returns float64 (N, 2) polylines, or (polylines, RefineReport) with
+    return_report=True.
+    max_shift: no boundary point moves farther, in samples; iterations: sweeps
+    over the points at most (they stop once the misfit no longer falls); threads: 0 for all
+    cores.
+    """
 def render(img: BixelImage, scale: typing.SupportsFloat | typing.SupportsIndex = 1.0, supersample: typing.SupportsInt | typing.SupportsIndex = 4, antialias: bool = True, threads: typing.SupportsInt | typing.SupportsIndex = 0, filter: str = 'box', model: typing.Any = None, roi: typing.Any = None) -> numpy.typing.NDArray[numpy.float32]:
     """
     Display a bixel image as pixels at any scale > 0 (spec section 6).
@@ -563,7 +644,7 @@ def write(path: os.PathLike | str | bytes, img: BixelImage, half: bool = False, 
     threads, 0 = all cores.
     """
 COMPRESSIONS: tuple = ('none', 'rle', 'zips', 'zip', 'piz', 'pxr24', 'b44', 'b44a', 'dwaa', 'dwab')
-DEFAULTS: dict = {'render': {'scale': 1.0, 'supersample': 4, 'filter': 'box', 'threads': 0, 'antialias': True}, 'make': {'method': 'gmres', 'tol': 1e-06, 'filter': 'box', 'model': 'area', 'supersample': 4, 'step': 1.0, 'threads': 0}, 'detect': {'contrast': 0.06, 'min_length': 2.0, 'min_region': 6}}
+DEFAULTS: dict = {'render': {'scale': 1.0, 'supersample': 4, 'filter': 'box', 'threads': 0, 'antialias': True}, 'make': {'method': 'gmres', 'tol': 1e-06, 'filter': 'box', 'model': 'area', 'supersample': 4, 'step': 1.0, 'threads': 0}, 'detect': {'contrast': 0.06, 'min_length': 2.0, 'min_region': 6}, 'refine': {'max_shift': 0.5, 'iterations': 6}}
 DEFAULT_POINT_BITS: int = 6
 DETECT_BOUNDARIES: str = 'detect'
 DISPLAY_MODELS: tuple = ('area', 'paper')

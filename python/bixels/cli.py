@@ -39,6 +39,7 @@ INPUTS = ("input", "pixels", "boundaries", "labels", "mask", "field")  # the arg
 RENDER_DEFAULTS = bixels._core.DEFAULTS["render"]
 MAKE_DEFAULTS = bixels._core.DEFAULTS["make"]
 DETECT_DEFAULTS = bixels._core.DEFAULTS["detect"]
+REFINE_DEFAULTS = bixels._core.DEFAULTS["refine"]
 FILTERS = list(bixels._core.FILTERS)
 MODELS = list(bixels._core.DISPLAY_MODELS)
 
@@ -162,6 +163,8 @@ def cmd_make(args: argparse.Namespace) -> None:
                                                                    or args.no_detect)
     tuned = [f for f, v in (("--detect-threshold", args.detect_threshold),
                             ("--detect-min-length", args.detect_min_length)) if v is not None]
+    if args.refine and args.no_detect:
+        raise bixels.BixelsError("--refine moves boundaries, and --no-detect leaves none")
     if tuned and not detect:
         raise bixels.BixelsError(f"{tuned[0]} tunes detected boundaries: leave it out with -b, --labels, "
                                  "--mask or --no-detect")
@@ -190,6 +193,14 @@ def cmd_make(args: argparse.Namespace) -> None:
         bar.close()
     if report.raster is not None:
         print_raster_report(args, report.raster)
+    if args.refine:
+        img, refined = bixels.refine(img, pixels, max_shift=args.refine_max_shift, method=args.solver,
+                                     tol=args.tol, filter=args.filter, supersample=args.supersample,
+                                     return_report=True)
+        say(args, f"refined {refined.points} boundary points ({refined.moved} moved, mean "
+                  f"{refined.mean_shift:.3f}, largest {refined.largest_shift:.3f} samples) in "
+                  f"{refined.sweeps} sweeps: misfit {refined.error_before:.4g} -> {refined.error_after:.4g}")
+        report = refined.make
     bixels.write(args.output, img, half=args.half)
     say(args, f"solver {report.method}: final residual {report.final_residual:.3g} after "
               f"{report.iterations} iterations, {report.operator_applications} operator "
@@ -547,6 +558,12 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--detect-min-length", type=non_negative_float, default=None,
                    help="detection: shorter boundaries are dropped, in pixels "
                         f"(default {DETECT_DEFAULTS['min_length']:g})")
+    p.add_argument("--refine", action="store_true",
+                   help="move the boundaries (given or detected) to where the pixels put them, then "
+                        "make the samples again; prints the misfit before and after")
+    p.add_argument("--refine-max-shift", type=positive_float, default=REFINE_DEFAULTS["max_shift"],
+                   help="refinement: no boundary point moves farther, in samples "
+                        f"(default {REFINE_DEFAULTS['max_shift']:g})")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")
     p.add_argument("--solver", choices=list(bixels._core.MAKE_METHODS), default=MAKE_DEFAULTS["method"],
                    help="gmres (fastest), cg (normal equations) or the paper's iteration "

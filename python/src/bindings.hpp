@@ -33,6 +33,7 @@ void bind_resize(py::module_& m);
 void bind_warp(py::module_& m);
 void bind_view(py::module_& m);
 void bind_detect(py::module_& m);
+void bind_refine(py::module_& m);
 
 // np.asarray for the bindings: anything array-like, else an Error naming `what`.
 py::array as_array(const py::handle& obj, const std::string& what);
@@ -57,8 +58,10 @@ Rasterized mask_to_codes(const py::object& alpha, int factor, double level, cons
 Image image_from_arrays(const py::object& samples, const py::object& codes, const py::object& channel_names,
                         const std::string& model, int point_bits, const char* op = "BixelImage",
                         const char* what = "samples");
-// Polylines as a list of float64 (N, 2) numpy arrays of (x, y).
+// Polylines as a list of float64 (N, 2) numpy arrays of (x, y), and back (op names the
+// operation in errors).
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);
+std::vector<Polyline> polylines_from(const py::iterable& items, const char* op);
 // size=(width, height): two whole numbers from 1 to INT_MAX, else an Error naming `what`.
 void parse_size(const py::object& size, const std::string& what, int& width, int& height);
 // A float32 (height, width, channels) array for an operation's output pixels, refused in one

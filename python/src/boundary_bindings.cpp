@@ -18,8 +18,6 @@
 
 namespace bixels::python {
 
-namespace {
-
 std::vector<Polyline> polylines_from(const py::iterable& items, const char* op) {
     if (py::isinstance<py::array>(items))
         throw Error("boundaries must be a list of (N, 2) arrays, not one array");
@@ -46,6 +44,8 @@ std::vector<Polyline> polylines_from(const py::iterable& items, const char* op) 
     }
     return out;
 }
+
+namespace {
 
 py::array map_array(const py::object& obj, const char* what) {
     py::array a = as_array(obj, what);

@@ -62,6 +62,7 @@ PYBIND11_MODULE(_core, m) {
     bind_warp(m);
     bind_view(m);
     bind_detect(m);
+    bind_refine(m);  // after MakeReport, which its report holds
 }
 
 }  // namespace bixels::python

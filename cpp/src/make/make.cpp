@@ -13,6 +13,7 @@
 #include <memory>
 #include <string>
 
+#include "detail/finite_pixels.hpp"
 #include "make/area_system.hpp"
 #include "make/band_system.hpp"
 #include "bixels/display_operator.hpp"
@@ -237,16 +238,8 @@ void check_options(const Image& pixels, const MakeOptions& opt) {
                     std::to_string(opt.max_iterations));
     if (!(opt.step > 0.0 && opt.step < 2.0))
         throw Error("make step (the paper's lambda) must lie in (0, 2), got " + std::to_string(opt.step));
-    const float* s = pixels.samples();
-    const std::size_t C = std::size_t(pixels.channels());
-    for (std::size_t i = 0; i < pixels.sample_count() * C; ++i)
-        if (!std::isfinite(s[i])) {
-            const std::size_t p = i / C;
-            throw Error("make needs finite pixels; the pixel at column " +
-                        std::to_string(p % std::size_t(pixels.width())) + ", row " +
-                        std::to_string(p / std::size_t(pixels.width())) + ", channel " +
-                        std::to_string(i % C) + " holds " + std::to_string(s[i]));
-        }
+    detail::check_finite_pixels(pixels.samples(), std::size_t(pixels.width()), std::size_t(pixels.height()),
+                                std::size_t(pixels.channels()), "make");
 }
 
 double value_range(const Image& pixels) {

@@ -1,0 +1,170 @@
+"""bixels.refine_boundaries and bixels.refine on exact area-sampled renders (8-bit): boundaries
+given off by up to 0.3 sample come back to the true curves, the misfit never rises, and the
+refined image is what make gives with the refined boundaries."""
+
+from __future__ import annotations
+
+import math
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+import bixels
+from bixels import scenes
+from support.edge_scenes import SIZE, errors, flat, half_plane, render
+
+ORANGE = (0.9, 0.4, 0.2)
+
+
+def shifted(lines, dx: float, dy: float) -> list[np.ndarray]:
+    return [np.asarray(a, float) + (dx, dy) for a in lines]
+
+
+def scaled(lines, centre, factor: float) -> list[np.ndarray]:
+    return [centre + (np.asarray(a, float) - centre) * factor for a in lines]
+
+
+def disc(radius: float, cx: float = SIZE / 2 + 0.3, cy: float = SIZE / 2 - 0.2) -> scenes.Shape:
+    return scenes.Shape((scenes.disk(cx, cy, radius),), flat(ORANGE))
+
+
+def rotated_square(angle: float, half: float = 9.0) -> scenes.Shape:
+    c = np.array([SIZE / 2 + 0.37, SIZE / 2 - 0.21])
+    corners = [c + half * np.array([math.cos(angle + k * math.pi / 2), math.sin(angle + k * math.pi / 2)]) * math.sqrt(2)
+               for k in range(4)]
+    return scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.95, 0.9, 0.85)))
+
+
+@pytest.mark.parametrize("seed", range(6))
+def test_straight_edges_shifted_by_up_to_0_3_come_back_within_0_05(seed):
+    rng = np.random.default_rng(seed)
+    normal = rng.uniform(0, 2 * math.pi)
+    pixels, truth = render([half_plane(normal, rng.uniform(-0.5, 0.5))])
+    across = rng.choice([-0.3, 0.3])  # along the edge's normal (moves along it change nothing)
+    given_lines = shifted(truth, across * math.cos(normal), across * math.sin(normal))
+    before, _ = errors(given_lines, truth)
+    refined, report = bixels.refine_boundaries(given_lines, pixels, return_report=True)
+    d, missed = errors(refined, truth)
+    assert before.mean() > 0.29  # the test is not vacuous
+    assert d.mean() <= 0.03 and d.max() <= 0.05, (d.mean(), d.max())
+    assert missed == 0
+    assert report.error_after < report.error_before and report.largest_shift <= 0.5
+
+
+@pytest.mark.parametrize("radius", [3.0, 4.0, 6.0, 10.0, 18.0])
+@pytest.mark.parametrize("how", ["moved", "grown", "shrunk"])
+def test_discs_given_off_by_0_3_come_back_to_the_circle(radius, how):
+    centre = np.array([SIZE / 2 + 0.3, SIZE / 2 - 0.2])
+    pixels, truth = render([disc(radius, *centre)])
+    given_lines = {"moved": shifted(truth, 0.21, -0.21), "grown": scaled(truth, centre, (radius + 0.3) / radius),
+                   "shrunk": scaled(truth, centre, (radius - 0.3) / radius)}[how]
+    refined = bixels.refine_boundaries(given_lines, pixels)
+    assert len(refined) == 1 and np.array_equal(refined[0][0], refined[0][-1])  # still one closed loop
+    d, _ = errors(refined, truth)
+    assert d.mean() <= 0.02 and d.max() <= 0.05, (d.mean(), d.max())
+
+
+@pytest.mark.parametrize("angle", [0.0, 0.3, math.pi / 4, 1.1])
+def test_rotated_squares_keep_their_corners(angle):
+    pixels, truth = render([rotated_square(angle)])
+    refined = bixels.refine_boundaries(shifted(truth, -0.25, 0.15), pixels)
+    d, missed = errors(refined, truth)
+    # Within 0.05 but at the corners, where the two-colour fit sees a third side.
+    assert d.mean() <= 0.025 and np.percentile(d, 90) <= 0.05 and d.max() <= 0.15, (d.mean(), d.max())
+    assert missed <= 0.02
+
+
+@pytest.mark.parametrize("drawn", ["three arms", "a line and an arm"])
+def test_a_t_junction_moves_with_its_arms(drawn):
+    c = np.array([SIZE / 2 + 0.3, SIZE / 2 - 0.2])
+    far = 4 * SIZE
+    top = scenes.polygon((-far, -far), (far, -far), (far, c[1]), (-far, c[1]))
+    bottom = scenes.polygon((c[0], c[1]), (far, c[1]), (far, far), (c[0], far))
+    pixels, truth = render([scenes.Shape((top,), flat((0.9, 0.3, 0.3))), scenes.Shape((bottom,), flat((0.3, 0.8, 0.3)))])
+    left, right, down = np.array([[-1.0, c[1]], c]), np.array([c, [SIZE, c[1]]]), np.array([c, [c[0], SIZE]])
+    given_lines = [left, right, down] if drawn == "three arms" else [np.vstack([left, right[1:]]), down]
+    off = shifted(given_lines, 0.2, -0.25)
+    refined = bixels.refine_boundaries(off, pixels)
+    d, missed = errors(refined, truth)
+    assert errors(off, truth)[0].mean() > 0.1
+    assert d.mean() <= 0.05 and missed <= 0.02, (d.mean(), missed)
+    # The arms still meet, at one point back near the true junction.
+    ends = [tuple(p) for a in refined for p in (a[0], a[-1])]
+    inner = {e for e in ends if min(e) > 0 and max(e) < SIZE - 1}
+    assert len(inner) == 1 and ends.count(next(iter(inner))) == 3
+    assert np.hypot(*(np.array(next(iter(inner))) - c)) <= 0.1
+
+
+def test_noisy_pixels_still_pull_the_edge_back():
+    pixels, truth = render([disc(9.0)], noise=0.02, seed=3)
+    off = shifted(truth, 0.3, 0.0)
+    refined = bixels.refine_boundaries(off, pixels)
+    assert errors(refined, truth)[0].mean() < 0.5 * errors(off, truth)[0].mean()
+
+
+@settings(max_examples=25, deadline=None)
+@given(st.floats(0, 2 * math.pi), st.floats(-0.5, 0.5), st.floats(2.0, 14.0), st.floats(-0.45, 0.45),
+       st.floats(-0.45, 0.45), st.sampled_from([0.0, 0.01, 0.05]), st.integers(0, 2**16))
+def test_refinement_never_raises_the_misfit(angle, offset, radius, dx, dy, noise, seed):
+    pixels, truth = render([half_plane(angle, offset), disc(radius)], noise=noise, seed=seed)
+    refined, report = bixels.refine_boundaries(shifted(truth, dx, dy), pixels, return_report=True)
+    assert report.error_after <= report.error_before
+    assert report.largest_shift <= bixels._core.DEFAULTS["refine"]["max_shift"] + 1e-9
+    assert all(np.isfinite(a).all() for a in refined)
+
+
+def test_refine_makes_the_image_again_with_the_refined_boundaries():
+    pixels, truth = render([disc(9.0)])
+    off = shifted(truth, 0.25, 0.1)
+    img = bixels.make(pixels, boundaries=off, point_bits=6)
+    out, report = bixels.refine(img, pixels, return_report=True)
+    assert out.point_bits == 6 and out.model == img.model
+    # The same as refining the image's own boundary graph and making it again by hand.
+    by_hand = bixels.make(pixels, boundaries=bixels.rasterize(bixels.refine_boundaries(bixels.boundaries(img), pixels),
+                                                              SIZE, SIZE, point_bits=6))
+    np.testing.assert_array_equal(out.codes, by_hand.codes)
+    assert np.abs(bixels.render(out) - pixels).max() < 2e-3  # make reproduces the pixels
+    assert report.make is not None and report.make.raster is not None
+    d_before, _ = errors(bixels.boundaries(img), truth)
+    d_after, _ = errors(bixels.boundaries(out), truth)
+    assert d_after.mean() <= 0.05 < d_before.mean()
+
+
+@pytest.mark.parametrize("call, message", [
+    (lambda p: bixels.refine_boundaries([np.array([[1.0, 1.0], [5.0, np.nan]])], p), "finite"),
+    (lambda p: bixels.refine_boundaries([], p, max_shift=0), "max_shift"),
+    (lambda p: bixels.refine_boundaries([], p, iterations=0), "iterations"),
+    (lambda p: bixels.refine_boundaries([], np.full((4, 4, 3), np.nan, np.float32)), "column 0, row 0"),
+    (lambda p: bixels.refine(bixels.make(p), p[:20]), "refine needs the pixels the image was made from"),
+    (lambda p: bixels.refine_boundaries([], p[..., None, :]), "shape"),
+])
+def test_bad_input_is_a_clear_error(call, message):
+    pixels, _ = render([disc(5.0)])
+    with pytest.raises(bixels.BixelsError, match=message):
+        call(pixels)
+
+
+def run_cli(*args, cwd):
+    return subprocess.run([sys.executable, "-m", "bixels", *map(str, args)], cwd=cwd, capture_output=True, text=True)
+
+
+def test_make_refine_on_the_command_line(tmp_path):
+    pixels, truth = render([disc(9.0)])
+    bixels.write_pixels(tmp_path / "in.png", pixels)
+    bixels.boundaries_to_svg(shifted(truth, 0.3, 0.0), tmp_path / "off.svg", SIZE, SIZE)
+    plain = run_cli("make", "in.png", "-b", "off.svg", "-o", "plain.bxl", cwd=tmp_path)
+    refined = run_cli("make", "in.png", "-b", "off.svg", "--refine", "-o", "refined.bxl", cwd=tmp_path)
+    assert plain.returncode == 0 and refined.returncode == 0, refined.stderr
+    assert "misfit" in refined.stdout + refined.stderr
+    d_plain, _ = errors(bixels.boundaries(bixels.read(tmp_path / "plain.bxl")), truth)
+    d_refined, _ = errors(bixels.boundaries(bixels.read(tmp_path / "refined.bxl")), truth)
+    assert d_refined.mean() <= 0.05 < d_plain.mean()
+    # Detected boundaries are refined too.
+    detected = run_cli("make", "in.png", "--refine", "-o", "detected.bxl", cwd=tmp_path)
+    assert detected.returncode == 0, detected.stderr
+    bad = run_cli("make", "in.png", "--refine", "--no-detect", "-o", "none.bxl", cwd=tmp_path)
+    assert bad.returncode != 0 and "--refine" in bad.stderr and not (tmp_path / "none.bxl").exists()
