@@ -84,8 +84,8 @@ def jpeg_80(pixels: np.ndarray) -> np.ndarray:
 
 def test_jpeg_pixels_give_boundaries_near_the_edges():
     """JPEG's blocks and ringing: the chroma, subsampled, is weighed less than the luma, and
-    each pixel's error grows with the step near it. Not yet as good as on clean pixels
-    (README, Known limits): these bounds hold today's figures, pooled over the scenes."""
+    each pixel's error grows with the step near it, so block steps of the chroma alone are
+    no boundaries. Pooled over the scenes; small discs are still partly missed."""
     rng = np.random.default_rng(0)
     shapes = [half_plane(rng.uniform(0, 2 * math.pi), rng.uniform(-0.5, 0.5)) for _ in range(4)]
     shapes += [scenes.Shape((scenes.disk(SIZE / 2 + 0.3, SIZE / 2 - 0.2, r),), flat((0.9, 0.4, 0.2))) for r in (3, 6, 12)]
@@ -96,8 +96,17 @@ def test_jpeg_pixels_give_boundaries_near_the_edges():
         distances.append(d)
         missed.append(m)
     d = np.concatenate(distances)
-    assert np.median(d) <= 0.2 and np.percentile(d, 90) <= 0.7 and (d <= 0.5).mean() >= 0.85
-    assert np.mean(missed) <= 0.45
+    assert np.median(d) <= 0.06 and np.percentile(d, 90) <= 0.3 and (d <= 0.5).mean() >= 0.97
+    assert np.mean(missed) <= 0.25
+
+
+def test_clean_edges_of_chroma_alone_are_found():
+    """The chroma is weighed down only where it departs from the luma (JPEG); on clean pixels
+    an edge between two colours of one luma is found as well as any."""
+    disc = scenes.Shape((scenes.disk(SIZE / 2 + 0.3, SIZE / 2 - 0.2, 9.0),), flat((0.5, 0.2, 0.4)))
+    pixels, truth = render([disc])  # luma 0.313 on the background's 0.304
+    d, missed = errors(bixels.detect_boundaries(pixels), truth)
+    assert d.mean() <= 0.02 and missed == 0
 
 
 def test_make_takes_the_detected_boundaries():

@@ -169,10 +169,6 @@ def cmd_make(args: argparse.Namespace) -> None:
         raise bixels.BixelsError(f"{tuned[0]} tunes detected boundaries: leave it out with -b, --labels, "
                                  "--mask or --no-detect")
     if detect:
-        if Path(args.pixels).suffix.lower() in (".jpg", ".jpeg"):
-            print(f"bixels: warning: detecting boundaries in JPEG pixels ({args.pixels}) is not reliable "
-                  "yet (block edges and ringing pass for boundaries); give boundaries, or --no-detect",
-                  file=sys.stderr)
         boundaries, found = bixels.detect_boundaries(
             pixels, contrast=DETECT_DEFAULTS["contrast"] if args.detect_threshold is None else args.detect_threshold,
             min_length=DETECT_DEFAULTS["min_length"] if args.detect_min_length is None else args.detect_min_length,

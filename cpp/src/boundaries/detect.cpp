@@ -9,6 +9,7 @@
 #include "bixels/error.hpp"
 #include "bixels/output_size.hpp"
 #include "bixels/parallel.hpp"
+#include "boundaries/pixel_error.hpp"
 #include "boundaries/plic.hpp"
 #include "detail/union_find.hpp"
 
@@ -16,212 +17,18 @@ namespace bixels {
 
 namespace {
 
+using namespace pixel_error;
+
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
 constexpr int kMaxPalette = 256;      // regions beyond this: no palette look-up for thin ones
-constexpr double kTrustChroma = 0.8;  // a chroma weight this high is taken as 1
-constexpr int kErrorReach = 3;        // compression error is judged by the 7 x 7 block's range
-
-class Pixels {
-public:
-    Pixels(const float* data, int w, int h, int c) : data_(data), w_(w), h_(h), c_(c) {}
-    int width() const { return w_; }
-    int height() const { return h_; }
-    int channels() const { return c_; }
-    // Clamped to the edge.
-    const float* at(int x, int y) const {
-        x = std::clamp(x, 0, w_ - 1);
-        y = std::clamp(y, 0, h_ - 1);
-        return data_ + (std::size_t(y) * w_ + x) * c_;
-    }
-
-private:
-    const float* data_;
-    int w_, h_, c_;
-};
-
-// Colours as the detector weighs them: for RGB, luma (the direction of Rec. 601's weights)
-// and the two directions across it, the latter scaled by sqrt(chroma_weight) so that least
-// squares trust them less (JPEG's chroma, subsampled and coarsely quantised, is blurred
-// over pixels where its luma is sharp); other channel counts as they are.
-class ColourBasis {
-public:
-    ColourBasis(int channels, double chroma_weight) : active_(channels == 3 && chroma_weight < 1.0) {
-        if (!active_) return;
-        const double luma[3] = {0.299, 0.587, 0.114};
-        const double n = std::sqrt(luma[0] * luma[0] + luma[1] * luma[1] + luma[2] * luma[2]);
-        double e1[3], e2[3] = {1.0, -1.0, 0.0}, e3[3];
-        for (int c = 0; c < 3; ++c) e1[c] = luma[c] / n;
-        const double along = e2[0] * e1[0] + e2[1] * e1[1] + e2[2] * e1[2];
-        for (int c = 0; c < 3; ++c) e2[c] -= along * e1[c];
-        const double n2 = std::sqrt(e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]);
-        for (int c = 0; c < 3; ++c) e2[c] /= n2;
-        e3[0] = e1[1] * e2[2] - e1[2] * e2[1];
-        e3[1] = e1[2] * e2[0] - e1[0] * e2[2];
-        e3[2] = e1[0] * e2[1] - e1[1] * e2[0];
-        const double s = std::sqrt(chroma_weight);
-        for (int c = 0; c < 3; ++c) {
-            forward_[0][c] = e1[c];
-            forward_[1][c] = s * e2[c];
-            forward_[2][c] = s * e3[c];
-            // The rows are orthogonal: the inverse is the transpose, chroma rows unscaled.
-            inverse_[c][0] = e1[c];
-            inverse_[c][1] = e2[c] / s;
-            inverse_[c][2] = e3[c] / s;
-        }
-    }
-    bool active() const { return active_; }
-    void to_working(const float* rgb, float* out) const {
-        for (int k = 0; k < 3; ++k)
-            out[k] = float(forward_[k][0] * rgb[0] + forward_[k][1] * rgb[1] + forward_[k][2] * rgb[2]);
-    }
-    // The largest channel difference of two working colours, in the input's channels.
-    double step(const double* a, const double* b, int channels) const {
-        double largest = 0;
-        if (!active_) {
-            for (int c = 0; c < channels; ++c) largest = std::max(largest, std::abs(b[c] - a[c]));
-            return largest;
-        }
-        for (int c = 0; c < 3; ++c) {
-            double d = 0;
-            for (int k = 0; k < 3; ++k) d += inverse_[c][k] * (b[k] - a[k]);
-            largest = std::max(largest, std::abs(d));
-        }
-        return largest;
-    }
-
-private:
-    bool active_;
-    double forward_[3][3] = {}, inverse_[3][3] = {};
-};
 
 struct Chord {
     int x, y;  // the pixel
     Point a, b;
 };
-
-// The noise: the RMS misfit of the 3 x 3 planes (6 degrees of freedom of 9 per channel, of
-// `channels` pooled) at the quietest quarter of the pixels, where nothing but noise departs
-// from a plane; edges, however many, lie in the other three quarters.
-double estimate_noise(const std::vector<float>& rms_of_planes, int channels) {
-    std::vector<float> rms;
-    rms.reserve(rms_of_planes.size());
-    for (float v : rms_of_planes)
-        if (std::isfinite(v)) rms.push_back(v);  // NaN would break the ordering
-    if (rms.empty()) return 0.0;
-    const std::size_t k = rms.size() / 4;
-    std::nth_element(rms.begin(), rms.begin() + k, rms.end());
-    // rms^2 is sigma^2 (6/9) chi^2_k / k with k = 6C, whose quarter quantile is about
-    // (1 - 2/(9k) - 0.674 sqrt(2/(9k)))^3 (Wilson and Hilferty).
-    const double dof = 6.0 * channels;
-    const double quarter = std::pow(1.0 - 2.0 / (9.0 * dof) - 0.674 * std::sqrt(2.0 / (9.0 * dof)), 3.0);
-    return double(rms[k]) / std::sqrt(quarter * 6.0 / 9.0);
-}
-
-// Each pixel's RMS misfit of its 3 x 3 least-squares plane, over channels [c0, c1).
-std::vector<float> plane_rms(const Pixels& px, int c0, int c1, int threads) {
-    std::vector<float> rms(std::size_t(px.width()) * px.height());
-    parallel_for(0, std::size_t(px.height()), threads, 8, [&](std::size_t y0, std::size_t y1) {
-        for (int y = int(y0); y < int(y1); ++y)
-            for (int x = 0; x < px.width(); ++x) {
-                double squares = 0;
-                for (int c = c0; c < c1; ++c) {
-                    double sum = 0, sx = 0, sy = 0, sq = 0;
-                    for (int dy = -1; dy <= 1; ++dy)
-                        for (int dx = -1; dx <= 1; ++dx) {
-                            const double v = px.at(x + dx, y + dy)[c];
-                            sum += v;
-                            sx += dx * v;
-                            sy += dy * v;
-                            sq += v * v;
-                        }
-                    // The residual sum of squares of a least-squares plane on the 3 x 3 grid.
-                    squares += std::max(0.0, sq - sum * sum / 9.0 - (sx * sx + sy * sy) / 6.0);
-                }
-                rms[std::size_t(y) * px.width() + x] = float(std::sqrt(squares / (9.0 * (c1 - c0))));
-            }
-    });
-    return rms;
-}
-
-// Each pixel's step nearby: the largest channel range over its (2 kErrorReach + 1)^2 block
-// (over columns, then over rows).
-std::vector<float> step_ranges(const Pixels& px, int threads) {
-    const int W = px.width(), H = px.height(), C = px.channels();
-    const auto index = [W](int x, int y) { return std::size_t(y) * W + x; };
-    std::vector<float> lo(std::size_t(W) * H * C), hi(lo.size()), range(std::size_t(W) * H);
-    parallel_for(0, std::size_t(H), threads, 8, [&](std::size_t y0, std::size_t y1) {
-        for (int y = int(y0); y < int(y1); ++y)
-            for (int x = 0; x < W; ++x)
-                for (int c = 0; c < C; ++c) {
-                    float a = px.at(x, y - kErrorReach)[c], b = a;
-                    for (int dy = -kErrorReach + 1; dy <= kErrorReach; ++dy) {
-                        const float v = px.at(x, y + dy)[c];
-                        a = std::min(a, v);
-                        b = std::max(b, v);
-                    }
-                    lo[index(x, y) * C + c] = a;
-                    hi[index(x, y) * C + c] = b;
-                }
-    });
-    parallel_for(0, std::size_t(H), threads, 8, [&](std::size_t y0, std::size_t y1) {
-        for (int y = int(y0); y < int(y1); ++y)
-            for (int x = 0; x < W; ++x) {
-                double widest = 0;
-                for (int c = 0; c < C; ++c) {
-                    float a = lo[index(x, y) * C + c], b = hi[index(x, y) * C + c];
-                    for (int dx = -kErrorReach; dx <= kErrorReach; ++dx) {
-                        const std::size_t q = index(std::clamp(x + dx, 0, W - 1), y) * C + c;
-                        a = std::min(a, lo[q]);
-                        b = std::max(b, hi[q]);
-                    }
-                    widest = std::max(widest, double(b) - a);
-                }
-                range[index(x, y)] = float(widest);
-            }
-    });
-    return range;
-}
-
-// The error lossy compression adds near strong steps (JPEG's ringing and block steps; none
-// in flat areas), as a share of the step nearby: the plane misfit beyond the noise over the
-// step's range at the quietest quarter of the pixels near strong steps, those off the step
-// itself (whose misfit is the step's).
-double estimate_compression(const std::vector<float>& rms, const std::vector<float>& range, double noise,
-                            double contrast) {
-    const double strong = std::max(2.0 * contrast, 10.0 * noise);  // above the noise's own range
-    const double noise_rms = 0.82 * noise;  // noise alone gives an RMS of about 0.82 sigma
-    std::vector<float> ratio;
-    for (std::size_t i = 0; i < range.size(); ++i)
-        if (range[i] >= strong && std::isfinite(rms[i]))
-            ratio.push_back(float(std::sqrt(std::max(0.0, double(rms[i]) * rms[i] - noise_rms * noise_rms)) / range[i]));
-    if (ratio.empty()) return 0.0;
-    const std::size_t k = ratio.size() / 4;
-    std::nth_element(ratio.begin(), ratio.begin() + k, ratio.end());
-    return ratio[k] / 0.82;
-}
-
-// How far RGB chroma is to be trusted against luma: the ratio of their errors' variances
-// (noise and compression, estimate_compression) near strong steps, at most 1. JPEG's
-// chroma, subsampled and quantised coarsely, errs far more than its luma.
-double chroma_weight(const float* rgb, int width, int height, const DetectOptions& opt) {
-    std::vector<float> rotated(std::size_t(width) * height * 3);
-    const ColourBasis basis(3, 1.0);
-    for (std::size_t i = 0; i < std::size_t(width) * height; ++i) basis.to_working(rgb + 3 * i, rotated.data() + 3 * i);
-    const Pixels px(rotated.data(), width, height, 3);
-    const std::vector<float> range = step_ranges(px, opt.threads);
-    const std::vector<float> luma = plane_rms(px, 0, 1, opt.threads), chroma = plane_rms(px, 1, 3, opt.threads);
-    const double luma_noise = estimate_noise(luma, 1), chroma_noise = estimate_noise(chroma, 2);
-    const double luma_share = estimate_compression(luma, range, luma_noise, opt.contrast);
-    const double chroma_share = estimate_compression(chroma, range, chroma_noise, opt.contrast);
-    // Compared on a typical strong step, errors below an 8-bit level's quantisation alike.
-    const double floor = 0.5 / 255.0, step = 0.5;
-    const double luma_error = std::hypot(floor, luma_noise, luma_share * step);
-    const double chroma_error = std::hypot(floor, chroma_noise, chroma_share * step);
-    return std::min(1.0, luma_error * luma_error / (chroma_error * chroma_error));
-}
 
 class Detector {
 public:
@@ -671,17 +478,9 @@ void detect_boundaries(Detected& out, const float* pixels, int width, int height
     // in the working colour basis, each pixel's error and the block ranges found for it.
     check_fits_in_memory(double(width) * height * (20.0 * channels + 68.0), "detect_boundaries' tables of " +
                          std::to_string(width) + " x " + std::to_string(height) + " pixels");
-    // Chroma about as trustworthy as luma (no lossy compression) keeps the plain channels.
-    double w = channels == 3 ? chroma_weight(pixels, width, height, options) : 1.0;
-    if (w >= kTrustChroma) w = 1.0;
-    const ColourBasis basis(channels, w);
-    std::vector<float> working;
-    if (basis.active()) {
-        working.resize(std::size_t(width) * height * 3);
-        for (std::size_t i = 0; i < std::size_t(width) * height; ++i) basis.to_working(pixels + 3 * i, working.data() + 3 * i);
-    }
-    const Pixels px(basis.active() ? working.data() : pixels, width, height, channels);
-    Detector(px, basis, options).run(out);
+    const WeighedPixels weighed(pixels, width, height, channels, options.contrast, options.threads);
+    const Pixels& px = weighed.pixels();
+    Detector(px, weighed.basis(), options).run(out);
 }
 
 Detected detect_boundaries(const float* pixels, int width, int height, int channels, const DetectOptions& options) {

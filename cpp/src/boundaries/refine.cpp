@@ -8,8 +8,10 @@
 #include <utility>
 
 #include "bixels/boundary_graph.hpp"
+#include "bixels/detect.hpp"
 #include "bixels/error.hpp"
 #include "bixels/parallel.hpp"
+#include "boundaries/pixel_error.hpp"
 #include "boundaries/two_colour_fit.hpp"
 #include "detail/finite_pixels.hpp"
 
@@ -525,7 +527,9 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
     }
     const std::vector<EndGroup> groups = end_groups(lines, fitted);
 
-    Refiner refiner(pixels, width, height, channels, options);
+    // Colours weighed as the detector weighs them: JPEG's chroma must not pull edges either.
+    const pixel_error::WeighedPixels weighed(pixels, width, height, channels, DetectOptions{}.contrast, options.threads);
+    Refiner refiner(weighed.pixels().data(), width, height, channels, options);
     refiner.estimate_noise();
     RefineReport rep;
     rep.noise = refiner.noise();

@@ -1,0 +1,122 @@
+// What boundary detection and refinement know of the pixels' errors: their noise, the error
+// lossy compression adds near steps, and how far RGB chroma is to be trusted against luma,
+// with the working colour basis that weighs chroma by it (JPEG's 4:2:0 chroma, subsampled
+// and coarsely quantised, would otherwise pass its block steps for boundaries and pull
+// edges off their luma).
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <vector>
+
+namespace bixels::pixel_error {
+
+// Row-major pixels, read clamped to the edge.
+class Pixels {
+public:
+    Pixels(const float* data, int w, int h, int c) : data_(data), w_(w), h_(h), c_(c) {}
+    int width() const { return w_; }
+    int height() const { return h_; }
+    int channels() const { return c_; }
+    const float* data() const { return data_; }
+    // Clamped to the edge.
+    const float* at(int x, int y) const {
+        x = std::clamp(x, 0, w_ - 1);
+        y = std::clamp(y, 0, h_ - 1);
+        return data_ + (std::size_t(y) * w_ + x) * c_;
+    }
+
+private:
+    const float* data_;
+    int w_, h_, c_;
+};
+
+// Colours as the detector weighs them: for RGB, luma (the direction of Rec. 601's weights)
+// and the two directions across it, the latter scaled by sqrt(chroma_weight) so that least
+// squares trust them less (JPEG's chroma, subsampled and coarsely quantised, is blurred
+// over pixels where its luma is sharp); other channel counts as they are.
+class ColourBasis {
+public:
+    // Active (pixels converted) for RGB with chroma_weight below 1; the rotation is set up
+    // for any RGB, to measure in it.
+    ColourBasis(int channels, double chroma_weight) : active_(channels == 3 && chroma_weight < 1.0) {
+        if (channels != 3) return;
+        const double luma[3] = {0.299, 0.587, 0.114};
+        const double n = std::sqrt(luma[0] * luma[0] + luma[1] * luma[1] + luma[2] * luma[2]);
+        double e1[3], e2[3] = {1.0, -1.0, 0.0}, e3[3];
+        for (int c = 0; c < 3; ++c) e1[c] = luma[c] / n;
+        const double along = e2[0] * e1[0] + e2[1] * e1[1] + e2[2] * e1[2];
+        for (int c = 0; c < 3; ++c) e2[c] -= along * e1[c];
+        const double n2 = std::sqrt(e2[0] * e2[0] + e2[1] * e2[1] + e2[2] * e2[2]);
+        for (int c = 0; c < 3; ++c) e2[c] /= n2;
+        e3[0] = e1[1] * e2[2] - e1[2] * e2[1];
+        e3[1] = e1[2] * e2[0] - e1[0] * e2[2];
+        e3[2] = e1[0] * e2[1] - e1[1] * e2[0];
+        const double s = std::sqrt(chroma_weight);
+        for (int c = 0; c < 3; ++c) {
+            forward_[0][c] = e1[c];
+            forward_[1][c] = s * e2[c];
+            forward_[2][c] = s * e3[c];
+            // The rows are orthogonal: back by the transpose, the chroma left weighed.
+            weighed_back_[c][0] = e1[c];
+            weighed_back_[c][1] = e2[c];
+            weighed_back_[c][2] = e3[c];
+        }
+    }
+    bool active() const { return active_; }
+    void to_working(const float* rgb, float* out) const {
+        for (int k = 0; k < 3; ++k)
+            out[k] = float(forward_[k][0] * rgb[0] + forward_[k][1] * rgb[1] + forward_[k][2] * rgb[2]);
+    }
+    // The largest channel difference of two working colours, in the input's channels but
+    // with their chroma difference still weighed by sqrt(chroma_weight): a step JPEG's
+    // chroma blocks make alone is no boundary.
+    double step(const double* a, const double* b, int channels) const {
+        double largest = 0;
+        if (!active_) {
+            for (int c = 0; c < channels; ++c) largest = std::max(largest, std::abs(b[c] - a[c]));
+            return largest;
+        }
+        for (int c = 0; c < 3; ++c) {
+            double d = 0;
+            for (int k = 0; k < 3; ++k) d += weighed_back_[c][k] * (b[k] - a[k]);
+            largest = std::max(largest, std::abs(d));
+        }
+        return largest;
+    }
+
+private:
+    bool active_;
+    double forward_[3][3] = {}, weighed_back_[3][3] = {};
+};
+
+// The noise deviation from each pixel's RMS misfit of its 3 x 3 least-squares plane
+// (plane_rms, over `channels` channels pooled).
+double estimate_noise(const std::vector<float>& rms_of_planes, int channels);
+// Each pixel's RMS misfit of its 3 x 3 least-squares plane, over channels [c0, c1).
+std::vector<float> plane_rms(const Pixels& px, int c0, int c1, int threads);
+// Each pixel's step nearby: the largest channel range over the 7 x 7 block around it.
+std::vector<float> step_ranges(const Pixels& px, int threads);
+// The error lossy compression adds near strong steps, as a share of the step nearby.
+double estimate_compression(const std::vector<float>& rms, const std::vector<float>& range, double noise,
+                            double contrast);
+// How far RGB chroma is to be trusted against luma, in (0, 1]: about 1 for clean and for
+// noisy pixels, far below for JPEG's chroma. `contrast` is the least step that counts.
+double chroma_weight(const float* rgb, int width, int height, double contrast, int threads);
+
+// The pixels in the working colour basis: RGB whose chroma_weight is well below 1 converted
+// (ColourBasis), anything else as given.
+class WeighedPixels {
+public:
+    WeighedPixels(const float* pixels, int width, int height, int channels, double contrast, int threads);
+    const Pixels& pixels() const { return pixels_; }
+    const ColourBasis& basis() const { return basis_; }
+
+private:
+    ColourBasis basis_;
+    std::vector<float> working_;
+    Pixels pixels_;
+};
+
+}  // namespace bixels::pixel_error
