@@ -27,7 +27,7 @@ cmake --build "$build"
 
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-mkdir -p "$work/exr_read" "$work/evaluate_render" "$work/rasterize" "$work/detect" "$work/svg"
+mkdir -p "$work/exr_read" "$work/evaluate_render" "$work/rasterize" "$work/detect" "$work/refine" "$work/svg"
 # The SVG harnesses start from the seed drawing and every SVG that once broke the reader.
 cp tests/fuzz/seeds/svg/*.svg tests/fuzz/regressions/svg/*.svg "$work/svg/"
 # The EXR reader starts from valid files: every compression, HALF and FLOAT, with codes of
@@ -68,6 +68,7 @@ svg_seconds=$(( (seconds + 1) / 2 ))
 # harness, corpus folder, regressions folder, crash file suffix, seconds
 for run in "exr_read exr_read exr_read - $seconds" "evaluate_render evaluate_render evaluate_render - $seconds" \
            "rasterize rasterize rasterize - $seconds" "detect detect detect - $seconds" \
+           "refine refine refine - $seconds" \
            "svg_read svg svg .svg $svg_seconds"; do
   read -r name corpus regressions suffix time <<<"$run"
   if [ "$suffix" = - ]; then suffix=""; fi

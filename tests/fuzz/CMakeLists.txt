@@ -1,7 +1,7 @@
 # Fuzz harnesses. With BIXELS_FUZZ (clang) they link libFuzzer; otherwise each is built with
 # replay_main.cpp and CTest runs it over its regression inputs: every crash a fuzzer found
 # stays a test.
-set(harnesses exr_read evaluate_render rasterize detect)
+set(harnesses exr_read evaluate_render rasterize detect refine)
 if(BIXELS_SVG_READER)
   list(APPEND harnesses svg_read)
 endif()
