@@ -34,6 +34,7 @@ constexpr double kCornerCos = 0.87;  // a vertex turning more than 30 degrees is
 constexpr double kMargin = 2.0;      // points this far outside the image are still fitted
 constexpr double kMinContrast = 4.0;  // edges fainter than this many noise deviations are not fitted
 constexpr int kMinPixels = 6;
+constexpr double kSettled = 0.002;   // a point whose chain moved less is not searched again
 
 struct Vec {
     double x, y;
@@ -278,11 +279,11 @@ public:
 
     // Fits every point of `lines` in place; search: also the best move along the normal.
     std::vector<PointFit> fit(const std::vector<Polyline>& lines, const std::vector<FitPoint>& points,
-                              const std::vector<Polyline>& origin, bool search) const {
+                              const std::vector<Polyline>& origin, const std::vector<char>& search) const {
         const SegmentGrid grid(lines, w_, h_);
         std::vector<PointFit> fits(points.size());
         parallel_for(0, points.size(), opt_.threads, 16, [&](std::size_t b, std::size_t e) {
-            for (std::size_t k = b; k < e; ++k) fits[k] = fit_point(lines, grid, points[k], origin, search);
+            for (std::size_t k = b; k < e; ++k) fits[k] = fit_point(lines, grid, points[k], origin, search[k] != 0);
         });
         return fits;
     }
@@ -459,6 +460,27 @@ std::vector<Vec> smoothed_moves(const std::vector<Polyline>& lines, const std::v
     return moves;
 }
 
+// The points to search again after a sweep moved the boundaries from `before` to `after`:
+// those with a point of their geometry chain moved by more than kSettled. The others, their
+// pixels and geometry as they were, would find the same place again.
+std::vector<char> unsettled(const std::vector<Polyline>& before, const std::vector<Polyline>& after,
+                            const std::vector<FitPoint>& points) {
+    std::vector<char> out(points.size(), 0);
+    for (std::size_t k = 0; k < points.size(); ++k) {
+        const Polyline &a = before[std::size_t(points[k].line)], &b = after[std::size_t(points[k].line)];
+        const bool closed = is_closed(a);
+        const int n = int(a.size()) - (closed ? 1 : 0);
+        for (int j = -(kChainHalf + kGeometryExtra); j <= kChainHalf + kGeometryExtra && !out[k]; ++j) {
+            int i = points[k].index + j;
+            if (closed) i = ((i % n) + n) % n;
+            else if (i < 0 || i >= n) continue;
+            const Vec d = sub(b[std::size_t(i)], a[std::size_t(i)]);
+            out[k] = std::hypot(d.x, d.y) > kSettled;
+        }
+    }
+    return out;
+}
+
 // Ends of open polylines, grouped where they coincide (junctions); each arm is the
 // neighbouring point of one polyline meeting there.
 struct EndGroup {
@@ -533,7 +555,7 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
     refiner.estimate_noise();
     RefineReport rep;
     rep.noise = refiner.noise();
-    std::vector<PointFit> fits = refiner.fit(lines, points, origin, true);
+    std::vector<PointFit> fits = refiner.fit(lines, points, origin, std::vector<char>(points.size(), 1));
     rep.error_before = pooled(fits);
     double error = rep.error_before;
     const auto clamp_shift = [&](Point& p, const Point& o) {
@@ -573,7 +595,8 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
         for (std::size_t l = 0; l < next.size(); ++l)
             if (is_closed(origin[l])) next[l].back() = next[l].front();  // loops stay closed
         std::vector<PointFit> next_fits =
-            refiner.fit(next, points, origin, sweep + 1 < options.iterations);
+            refiner.fit(next, points, origin, sweep + 1 < options.iterations ? unsettled(lines, next, points)
+                                                                               : std::vector<char>(points.size(), 0));
         const double next_error = pooled(next_fits);
         if (!(next_error < error)) {
             // No better: the moves overshot together; try them halved, then stop.
