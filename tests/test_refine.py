@@ -99,6 +99,31 @@ def test_a_t_junction_moves_with_its_arms(drawn):
     assert np.hypot(*(np.array(next(iter(inner))) - c)) <= 0.1
 
 
+def test_a_loop_touched_by_a_line_keeps_the_junction():
+    """A disc whose outline one line ends on (as boundaries(img) gives it: a loop from the
+    junction back to itself): the loop opens there, and the junction stays shared."""
+    centre = np.array([SIZE / 2 + 0.3, SIZE / 2 - 0.2])
+    pixels, truth = render([disc(8.0, *centre)])
+    loop = scenes.disk(*centre, 8.0)
+    k = int(np.argmin(loop[:-1, 0]))  # the loop's leftmost point, where the line ends
+    loop = np.vstack([loop[k:-1], loop[:k + 1]])
+    line = np.array([[-1.0, loop[0][1]], loop[0]])
+    refined = bixels.refine_boundaries(shifted([loop, line], 0.25, 0.1), pixels)
+    d, _ = errors([a for a in refined if a[:, 0].min() > centre[0] - 9], truth)  # the disc's pieces
+    assert d.mean() <= 0.05
+    ends = [tuple(p) for a in refined for p in (a[0], a[-1])]
+    junction = [e for e in set(ends) if ends.count(e) == 3]
+    assert len(junction) == 1 and all(not np.array_equal(a[0], a[-1]) for a in refined)
+
+
+def test_points_far_off_the_image_are_left_alone():
+    pixels, truth = render([disc(8.0)])
+    far = [np.array([[5.0, 5.0], [5e9, 5.0]]), np.array([[-1e11, -3e11], [2e11, 1e11]])]
+    refined = bixels.refine_boundaries(far + truth, pixels)
+    assert all(np.isfinite(a).all() for a in refined)
+    assert [5e9, 5.0] in refined[0].tolist() and [-1e11, -3e11] in refined[1].tolist()
+
+
 def test_noisy_pixels_still_pull_the_edge_back():
     pixels, truth = render([disc(9.0)], noise=0.02, seed=3)
     off = shifted(truth, 0.3, 0.0)
@@ -166,5 +191,7 @@ def test_make_refine_on_the_command_line(tmp_path):
     # Detected boundaries are refined too.
     detected = run_cli("make", "in.png", "--refine", "-o", "detected.bxl", cwd=tmp_path)
     assert detected.returncode == 0, detected.stderr
-    bad = run_cli("make", "in.png", "--refine", "--no-detect", "-o", "none.bxl", cwd=tmp_path)
-    assert bad.returncode != 0 and "--refine" in bad.stderr and not (tmp_path / "none.bxl").exists()
+    for args in (["--refine", "--no-detect"], ["--refine-max-shift", "0.2"], ["--refine", "--refine-max-shift", "5"]):
+        bad = run_cli("make", "in.png", *args, "-o", "none.bxl", cwd=tmp_path)
+        assert bad.returncode != 0 and "refine" in bad.stderr and not (tmp_path / "none.bxl").exists(), args
+        assert "Traceback" not in bad.stderr

@@ -349,7 +349,7 @@ class RefineReport:
     @property
     def points(self) -> int:
         """
-        Boundary points fitted.
+        Boundary points near the image, fitted or moved with their neighbours.
         """
     @property
     def sweeps(self) -> int:
@@ -504,14 +504,15 @@ def read_svg(path: os.PathLike | str | bytes, width: typing.SupportsInt | typing
     (naming the file, and the element and its line where there is one) when it is not an SVG
     this reads, holds no boundaries, or exceeds a limit (naming it and how to raise it).
     """
-def refine(img: BixelImage, pixels: typing.Any, *, max_shift: typing.SupportsFloat | typing.SupportsIndex = 0.5, iterations: typing.SupportsInt | typing.SupportsIndex = 6, threads: typing.SupportsInt | typing.SupportsIndex = 0, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, return_report: bool = False) -> typing.Any:
+def refine(img: BixelImage, pixels: typing.Any, *, max_shift: typing.SupportsFloat | typing.SupportsIndex = 0.5, iterations: typing.SupportsInt | typing.SupportsIndex = 6, threads: typing.SupportsInt | typing.SupportsIndex = 0, method: str = 'gmres', tol: typing.SupportsFloat | typing.SupportsIndex = 1e-06, max_iter: typing.Any = None, filter: str = 'box', supersample: typing.SupportsInt | typing.SupportsIndex = 4, return_report: bool = False) -> typing.Any:
     """
     The bixel image made again from pixels (those it was made from, (H, W) or (H, W, C)) with
     its boundaries refined: its boundary graph moved by refine_boundaries, rasterised with its
     point bits (so boundaries may cross other tiles than before), and the samples solved with
     make under its display model. For fixed boundaries make reproduces the pixels exactly, so
     what refinement lowers is the misfit of the piecewise-flat scene the boundaries imply
-    (RefineReport.error_before, error_after). method, tol, filter, supersample: as in make.
+    (RefineReport.error_before, error_after). method, tol, max_iter, filter, supersample: as in
+    make.
     Returns a BixelImage, or (BixelImage, RefineReport) with return_report=True.
     max_shift: no boundary point moves farther, in samples; iterations: sweeps
     over the points at most (they stop once the misfit no longer falls); threads: 0 for all
@@ -523,9 +524,10 @@ def refine_boundaries(boundaries: collections.abc.Iterable, pixels: typing.Any, 
     area-sampled pixels (H, W) or (H, W, C) put them: near each boundary point the pixels are
     fitted as area averages of two flat colours on either side of the local boundary, under a
     robust loss, and the point moves along the boundary's normal to the best fit; junctions and
-    ends follow their arms. Points are added where the polylines' points lie farther than a
-    sample apart. Returns float64 (N, 2) polylines, or (polylines, RefineReport) with
-    return_report=True.
+    ends follow their arms. The polylines come back with about a sample between points near the
+    image (corners kept) and split at junctions (where one ends on another's vertex, or several
+    share one), so every junction ends its arms.
+    Returns float64 (N, 2) polylines, or (polylines, RefineReport) with return_report=True.
     max_shift: no boundary point moves farther, in samples; iterations: sweeps
     over the points at most (they stop once the misfit no longer falls); threads: 0 for all
     cores.

@@ -165,6 +165,8 @@ def cmd_make(args: argparse.Namespace) -> None:
                             ("--detect-min-length", args.detect_min_length)) if v is not None]
     if args.refine and args.no_detect:
         raise bixels.BixelsError("--refine moves boundaries, and --no-detect leaves none")
+    if args.refine_max_shift is not None and not args.refine:
+        raise bixels.BixelsError("--refine-max-shift tunes --refine: give both")
     if tuned and not detect:
         raise bixels.BixelsError(f"{tuned[0]} tunes detected boundaries: leave it out with -b, --labels, "
                                  "--mask or --no-detect")
@@ -190,13 +192,15 @@ def cmd_make(args: argparse.Namespace) -> None:
     if report.raster is not None:
         print_raster_report(args, report.raster)
     if args.refine:
-        img, refined = bixels.refine(img, pixels, max_shift=args.refine_max_shift, method=args.solver,
-                                     tol=args.tol, filter=args.filter, supersample=args.supersample,
+        shift = REFINE_DEFAULTS["max_shift"] if args.refine_max_shift is None else args.refine_max_shift
+        img, refined = bixels.refine(img, pixels, max_shift=shift, method=args.solver, tol=args.tol,
+                                     max_iter=args.max_iter, filter=args.filter, supersample=args.supersample,
                                      return_report=True)
         say(args, f"refined {refined.points} boundary points ({refined.moved} moved, mean "
                   f"{refined.mean_shift:.3f}, largest {refined.largest_shift:.3f} samples) in "
                   f"{refined.sweeps} sweeps: misfit {refined.error_before:.4g} -> {refined.error_after:.4g}")
         report = refined.make
+        print_raster_report(args, report.raster)
     bixels.write(args.output, img, half=args.half)
     say(args, f"solver {report.method}: final residual {report.final_residual:.3g} after "
               f"{report.iterations} iterations, {report.operator_applications} operator "
@@ -557,7 +561,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument("--refine", action="store_true",
                    help="move the boundaries (given or detected) to where the pixels put them, then "
                         "make the samples again; prints the misfit before and after")
-    p.add_argument("--refine-max-shift", type=positive_float, default=REFINE_DEFAULTS["max_shift"],
+    p.add_argument("--refine-max-shift", type=positive_float, default=None,
                    help="refinement: no boundary point moves farther, in samples "
                         f"(default {REFINE_DEFAULTS['max_shift']:g})")
     p.add_argument("-o", "--output", required=True, metavar="OUT.bxl")

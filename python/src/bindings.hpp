@@ -58,6 +58,8 @@ Rasterized mask_to_codes(const py::object& alpha, int factor, double level, cons
 Image image_from_arrays(const py::object& samples, const py::object& codes, const py::object& channel_names,
                         const std::string& model, int point_bits, const char* op = "BixelImage",
                         const char* what = "samples");
+// MakeOptions::max_iterations from max_iter: None for the method's default (0), else 1 or more.
+int parse_max_iter(const py::object& max_iter);
 // Polylines as a list of float64 (N, 2) numpy arrays of (x, y), and back (op names the
 // operation in errors).
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);

@@ -17,6 +17,14 @@
 
 namespace bixels::python {
 
+int parse_max_iter(const py::object& max_iter) {
+    if (max_iter.is_none()) return 0;
+    const int n = max_iter.cast<int>();
+    if (n < 1) throw Error("max_iter must be at least 1, got " + std::to_string(n));
+    return n;
+}
+
+
 namespace {
 
 // A map (labels, mask) of shape (H * f, W * f) for the pixels' H x W: its factor f.
@@ -87,9 +95,7 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
     opt.model = parse_model(model);
     opt.method = parse_method(method);
     opt.tolerance = tol;
-    opt.max_iterations = max_iter.is_none() ? 0 : max_iter.cast<int>();
-    if (!max_iter.is_none() && opt.max_iterations < 1)
-        throw Error("max_iter must be at least 1, got " + std::to_string(opt.max_iterations));
+    opt.max_iterations = parse_max_iter(max_iter);
     opt.filter = parse_filter(filter);
     opt.supersample = supersample;
     opt.step = step;

@@ -44,7 +44,7 @@ void bind_refine(py::module_& m) {
                "square of the Huber loss, in pixel value units).")
         .field("error_after", &RefineReport::error_after, "The same at the refined boundaries; never above error_before.")
         .field("noise", &RefineReport::noise, "The pixels' estimated noise deviation, which scales the robust loss.")
-        .field("points", &RefineReport::points, "Boundary points fitted.")
+        .field("points", &RefineReport::points, "Boundary points near the image, fitted or moved with their neighbours.")
         .field("moved", &RefineReport::moved, "Points that moved.")
         .field("mean_shift", &RefineReport::mean_shift, "Mean distance the points moved, in samples.")
         .field("largest_shift", &RefineReport::largest_shift, "Largest distance a point moved.")
@@ -84,8 +84,9 @@ Boundaries (a list of (N, 2) polylines in sample coordinates) moved to where the
 area-sampled pixels (H, W) or (H, W, C) put them: near each boundary point the pixels are
 fitted as area averages of two flat colours on either side of the local boundary, under a
 robust loss, and the point moves along the boundary's normal to the best fit; junctions and
-ends follow their arms. The polylines come back with about a sample between points (corners
-kept) and split where one ends on another's vertex, so every junction ends its arms.
+ends follow their arms. The polylines come back with about a sample between points near the
+image (corners kept) and split at junctions (where one ends on another's vertex, or several
+share one), so every junction ends its arms.
 Returns float64 (N, 2) polylines, or (polylines, RefineReport) with return_report=True.
 )doc") + kOptionsDoc)
             .c_str());
@@ -93,12 +94,13 @@ Returns float64 (N, 2) polylines, or (polylines, RefineReport) with return_repor
     m.def(
         "refine",
         [](const Image& img, const py::object& pixels_in, double max_shift, int iterations, int threads,
-           const std::string& method, double tol, const std::string& filter, int supersample,
-           bool return_report) -> py::object {
+           const std::string& method, double tol, const py::object& max_iter, const std::string& filter,
+           int supersample, bool return_report) -> py::object {
             const Image pixels = pixels_image(pixels_in, "refine");
             MakeOptions make_opt;
             make_opt.method = parse_method(method);
             make_opt.tolerance = tol;
+            make_opt.max_iterations = parse_max_iter(max_iter);
             make_opt.filter = parse_filter(filter);
             make_opt.supersample = supersample;
             make_opt.threads = threads;
@@ -115,7 +117,7 @@ Returns float64 (N, 2) polylines, or (polylines, RefineReport) with return_repor
         py::arg("img"), py::arg("pixels"), py::kw_only(), py::arg("max_shift") = defaults.max_shift,
         py::arg("iterations") = defaults.iterations, py::arg("threads") = defaults.threads,
         py::arg("method") = method_name(make_defaults.method), py::arg("tol") = make_defaults.tolerance,
-        py::arg("filter") = filter_name(make_defaults.filter), py::arg("supersample") = make_defaults.supersample,
+        py::arg("max_iter") = py::none(), py::arg("filter") = filter_name(make_defaults.filter), py::arg("supersample") = make_defaults.supersample,
         py::arg("return_report") = false,
         (kImageDoc = std::string(R"doc(
 The bixel image made again from pixels (those it was made from, (H, W) or (H, W, C)) with
@@ -123,7 +125,8 @@ its boundaries refined: its boundary graph moved by refine_boundaries, rasterise
 point bits (so boundaries may cross other tiles than before), and the samples solved with
 make under its display model. For fixed boundaries make reproduces the pixels exactly, so
 what refinement lowers is the misfit of the piecewise-flat scene the boundaries imply
-(RefineReport.error_before, error_after). method, tol, filter, supersample: as in make.
+(RefineReport.error_before, error_after). method, tol, max_iter, filter, supersample: as in
+make.
 Returns a BixelImage, or (BixelImage, RefineReport) with return_report=True.
 )doc") + kOptionsDoc)
             .c_str());

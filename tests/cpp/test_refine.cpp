@@ -28,7 +28,7 @@ Polyline circle(double cx, double cy, double r, int n = 96) {
     return line;
 }
 
-// The largest distance of the polylines' points (away from the border) from the circle.
+// The largest distance of the polylines' points from the circle.
 double worst_on_circle(const std::vector<Polyline>& lines, double cx, double cy, double r) {
     double worst = 0;
     for (const Polyline& line : lines)

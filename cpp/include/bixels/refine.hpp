@@ -37,7 +37,7 @@ struct RefineReport {
     double error_before = 0;
     double error_after = 0;
     double noise = 0;       // the pixels' estimated noise, which scales the robust loss
-    int points = 0;         // boundary points fitted
+    int points = 0;         // boundary points near the image, fitted or moved with their neighbours
     int moved = 0;          // of those, points that moved
     double mean_shift = 0;  // over the fitted points, in samples
     double largest_shift = 0;
@@ -47,9 +47,9 @@ struct RefineReport {
 };
 
 // Polylines in sample coordinates (as rasterize takes them) refined against area-sampled
-// pixels (row-major height x width x channels floats), returned with points 0.9 to 1.5
-// samples apart along smooth stretches (corners kept) and split where one ends on another's
-// vertex. Write-into and result-returning forms; throws bixels::Error for sizes or options
+// pixels (row-major height x width x channels floats), returned with points about a sample
+// apart near the image (corners kept) and split at junctions (where one ends on another's
+// vertex, or several share one), so that every junction ends its arms. Write-into and result-returning forms; throws bixels::Error for sizes or options
 // out of range and for non-finite pixels.
 void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& boundaries, const float* pixels,
                        int width, int height, int channels, const RefineOptions& options = {},

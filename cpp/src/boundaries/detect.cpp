@@ -38,7 +38,6 @@ public:
         misfit_.assign(n, 0.0f);
         slope_.assign(n, 0.0f);
         rms_.assign(n, 0.0f);
-        range_.assign(n, 0.0f);
         sigma_.assign(n, 0.0f);
         smooth_.assign(n, 0);
         label_.assign(n, -1);
@@ -72,10 +71,10 @@ private:
     // Each pixel's error (standard deviation): the noise, and the error that lossy
     // compression adds near strong steps (estimate_compression).
     void estimate_local_error() {
-        range_ = step_ranges(px_, opt_.threads);
-        const double relative = estimate_compression(rms_, range_, noise_, opt_.contrast);
+        const std::vector<float> range = step_ranges(px_, opt_.threads);
+        const double relative = estimate_compression(rms_, range, noise_, opt_.contrast);
         for (std::size_t i = 0; i < sigma_.size(); ++i)
-            sigma_[i] = float(std::hypot(noise_, relative * range_[i]));
+            sigma_[i] = float(std::hypot(noise_, relative * range[i]));
     }
 
     // Each pixel's least-squares plane over its 3 x 3 block, per channel (value, d/dx,
@@ -452,7 +451,6 @@ private:
     double noise_ = 0;
     int regions_ = 0;
     std::vector<float> plane_, misfit_, rms_, slope_;
-    std::vector<float> range_;  // each pixel's largest channel range over the 7 x 7 block
     std::vector<float> sigma_;  // each pixel's error: noise and compression (estimate_local_error)
     std::vector<std::uint8_t> smooth_;
     std::vector<double> palette_;  // each region's mean colour

@@ -6,7 +6,6 @@ namespace bixels::pixel_error {
 
 namespace {
 
-constexpr double kQuantisation = 0.5 / 255.0;  // errors below an 8-bit level's are no errors
 constexpr double kTrustChroma = 0.8;           // a chroma weight this high is taken as 1
 constexpr int kErrorReach = 3;                 // compression error is judged by the 7 x 7 block's range
 

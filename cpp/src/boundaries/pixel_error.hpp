@@ -12,6 +12,8 @@
 
 namespace bixels::pixel_error {
 
+inline constexpr double kQuantisation = 0.5 / 255.0;  // errors below an 8-bit level's are no errors
+
 // Row-major pixels, read clamped to the edge.
 class Pixels {
 public:
@@ -112,6 +114,9 @@ public:
     WeighedPixels(const float* pixels, int width, int height, int channels, double contrast, int threads);
     const Pixels& pixels() const { return pixels_; }
     const ColourBasis& basis() const { return basis_; }
+    // pixels() may point into this object.
+    WeighedPixels(const WeighedPixels&) = delete;
+    WeighedPixels& operator=(const WeighedPixels&) = delete;
 
 private:
     ColourBasis basis_;

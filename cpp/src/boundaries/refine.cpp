@@ -101,10 +101,14 @@ public:
         for (int l = 0; l < int(lines.size()); ++l)
             for (int s = 0; s + 1 < int(lines[l].size()); ++s) {
                 const Point a = lines[l][s], b = lines[l][s + 1];
-                const int cx0 = std::max(0, int(std::floor(std::min(a.x, b.x) - kForeign)) - x0_);
-                const int cx1 = std::min(w_ - 1, int(std::floor(std::max(a.x, b.x) + kForeign)) - x0_);
-                const int cy0 = std::max(0, int(std::floor(std::min(a.y, b.y) - kForeign)) - y0_);
-                const int cy1 = std::min(h_ - 1, int(std::floor(std::max(a.y, b.y) + kForeign)) - y0_);
+                // Cells clamped in floating point first: points may lie far off the image.
+                const auto cell = [](double v, int origin, int size) {
+                    return int(std::floor(std::clamp(v - origin, -1.0, double(size))));
+                };
+                const int cx0 = std::max(0, cell(std::min(a.x, b.x) - kForeign, x0_, w_));
+                const int cx1 = std::min(w_ - 1, cell(std::max(a.x, b.x) + kForeign, x0_, w_));
+                const int cy0 = std::max(0, cell(std::min(a.y, b.y) - kForeign, y0_, h_));
+                const int cy1 = std::min(h_ - 1, cell(std::max(a.y, b.y) + kForeign, y0_, h_));
                 for (int cy = cy0; cy <= cy1; ++cy)
                     for (int cx = cx0; cx <= cx1; ++cx) entries.emplace_back(cy * w_ + cx, int(segments_.size()));
                 segments_.push_back({l, s, a, b});
@@ -142,17 +146,26 @@ private:
 };
 
 
-// The polylines cut at every vertex where another one ends (a T drawn as a line and an arm
-// ending on it), so that each junction is an end of all its arms; loops through one open
-// there.
+// The polylines cut at every junction (a vertex where another polyline ends, or that
+// several share: a T drawn as a line and an arm ending on it, a figure 8), so that each
+// junction is an end of all its arms. A loop through one opens there, and one through a
+// single junction is cut at its middle too, so that no piece is closed: its two halves
+// meet at a vertex that moves as a junction of two arms.
 std::vector<Polyline> split_at_junctions(const std::vector<Polyline>& lines) {
-    std::set<std::pair<double, double>> ends;
-    for (const Polyline& line : lines)
+    std::map<std::pair<double, double>, int> owner;  // a vertex's polyline, or -1: several
+    std::set<std::pair<double, double>> junctions;
+    for (int l = 0; l < int(lines.size()); ++l) {
+        const Polyline& line = lines[std::size_t(l)];
         if (line.size() >= 2 && !is_closed(line)) {
-            ends.emplace(line.front().x, line.front().y);
-            ends.emplace(line.back().x, line.back().y);
+            junctions.emplace(line.front().x, line.front().y);
+            junctions.emplace(line.back().x, line.back().y);
         }
-    const auto junction = [&](Point p) { return ends.count({p.x, p.y}) > 0; };
+        for (const Point& p : line) {
+            const auto [it, fresh] = owner.emplace(std::make_pair(p.x, p.y), l);
+            if (!fresh && it->second != l) junctions.insert(it->first);
+        }
+    }
+    const auto junction = [&](Point p) { return junctions.count({p.x, p.y}) > 0; };
     std::vector<Polyline> out;
     for (const Polyline& line : lines) {
         Polyline walk = line;
@@ -173,6 +186,11 @@ std::vector<Polyline> split_at_junctions(const std::vector<Polyline>& lines) {
                 out.push_back(std::move(piece));
                 piece = Polyline{walk[k]};
             }
+        }
+        if (is_closed(piece) && piece.size() >= 3) {  // a loop through one junction
+            const std::size_t middle = piece.size() / 2;
+            out.emplace_back(piece.begin(), piece.begin() + std::ptrdiff_t(middle) + 1);
+            piece.erase(piece.begin(), piece.begin() + std::ptrdiff_t(middle));
         }
         out.push_back(std::move(piece));
     }
@@ -256,26 +274,14 @@ struct PointFit {
 
 class Refiner {
 public:
-    Refiner(const float* pixels, int width, int height, int channels, const RefineOptions& options)
-        : pixels_(pixels), w_(width), h_(height), c_(channels), opt_(options) {}
+    // The noise as the detector estimates it; the loss turns linear beyond 3 deviations,
+    // and never below an 8-bit step.
+    Refiner(const pixel_error::Pixels& pixels, const RefineOptions& options)
+        : px_(pixels), w_(pixels.width()), h_(pixels.height()), c_(pixels.channels()), opt_(options),
+          noise_(pixel_error::estimate_noise(pixel_error::plane_rms(pixels, 0, c_, options.threads), c_)),
+          delta_(std::max(3.0 * noise_ * std::sqrt(double(c_)), 1.0 / 255.0)) {}
 
     double noise() const { return noise_; }
-
-    void estimate_noise() {
-        // Median absolute difference of neighbours (Gaussian-consistent), over channels:
-        // flat areas dominate, boundaries are few.
-        std::vector<float> diffs;
-        diffs.reserve(std::size_t(w_) * std::size_t(h_) * std::size_t(c_));
-        for (int y = 0; y < h_; ++y)
-            for (int x = 0; x + 1 < w_; ++x)
-                for (int c = 0; c < c_; ++c) diffs.push_back(std::abs(at(x + 1, y)[c] - at(x, y)[c]));
-        if (diffs.empty()) return;
-        auto mid = diffs.begin() + std::ptrdiff_t(diffs.size() / 2);
-        std::nth_element(diffs.begin(), mid, diffs.end());
-        noise_ = double(*mid) * 1.4826 / std::sqrt(2.0);
-        // The loss turns linear beyond 3 deviations, and never below the 8-bit step.
-        delta_ = std::max(3.0 * noise_ * std::sqrt(double(c_)), 1.0 / 255.0);
-    }
 
     // Fits every point of `lines` in place; search: also the best move along the normal.
     std::vector<PointFit> fit(const std::vector<Polyline>& lines, const std::vector<FitPoint>& points,
@@ -289,10 +295,6 @@ public:
     }
 
 private:
-    const float* at(int x, int y) const {
-        return pixels_ + (std::size_t(y) * std::size_t(w_) + std::size_t(x)) * std::size_t(c_);
-    }
-
     PointFit fit_point(const std::vector<Polyline>& lines, const SegmentGrid& grid, const FitPoint& fp,
                        const std::vector<Polyline>& origin, bool search) const {
         const Polyline& line = lines[std::size_t(fp.line)];
@@ -337,8 +339,11 @@ private:
             by0 = std::min(by0, chain[std::size_t(k)].y);
             by1 = std::max(by1, chain[std::size_t(k)].y);
         }
-        const int x0 = std::max(0, int(std::ceil(bx0 - kReach))), x1 = std::min(w_ - 1, int(std::floor(bx1 + kReach)));
-        const int y0 = std::max(0, int(std::ceil(by0 - kReach))), y1 = std::min(h_ - 1, int(std::floor(by1 + kReach)));
+        // Clamped in floating point first: a chain may reach far off the image.
+        const auto first_pixel = [](double v, int size) { return int(std::ceil(std::clamp(v - kReach, 0.0, double(size)))); };
+        const auto last_pixel = [](double v, int size) { return int(std::floor(std::clamp(v + kReach, -1.0, double(size - 1)))); };
+        const int x0 = first_pixel(bx0, w_), x1 = last_pixel(bx1, w_);
+        const int y0 = first_pixel(by0, h_), y1 = last_pixel(by1, h_);
         // The chain's own boundary goes on past its ends (between the same two colours):
         // only other boundaries, and this one where it comes back, mix in a third.
         // So is a copy of it in another polyline (the side two shapes of a drawing share).
@@ -359,7 +364,7 @@ private:
                 const Point c{double(x), double(y)};
                 if (!beside(c, chain.data(), count) || grid.foreign_near(c, own)) continue;
                 centres[std::size_t(pixels)] = c;
-                values[std::size_t(pixels)] = at(x, y);
+                values[std::size_t(pixels)] = px_.at(x, y);
                 ++pixels;
             }
         if (pixels < kMinPixels) return PointFit{};
@@ -380,7 +385,8 @@ private:
         refinement::TwoColourFit here;
         out.loss = loss_at(0, &here);
         // No edge to read here: too faint against the noise, or the areas cannot part the colours.
-        if (!here.ok || here.contrast < kMinContrast * noise_ * std::sqrt(double(c_))) return PointFit{};
+        if (!here.ok || here.contrast < kMinContrast * std::max(noise_, pixel_error::kQuantisation) * std::sqrt(double(c_)))
+            return PointFit{};
         out.ok = true;
         out.pixels = pixels;
         if (!search) return out;
@@ -406,7 +412,8 @@ private:
             if (round == 3 && ll < 1e300 && lr < 1e300) {
                 const double curve = ll - 2 * best + lr;
                 if (curve > 0) {
-                    const double t = best_t + 0.5 * step * (ll - lr) / curve;
+                    const double t = std::clamp(best_t + 0.5 * step * (ll - lr) / curve, std::max(lo, left),
+                                                std::min(hi, right));
                     const double l = loss_at(t);
                     if (l < best) best = l, best_t = t;
                 }
@@ -418,10 +425,10 @@ private:
         return out;
     }
 
-    const float* pixels_;
+    const pixel_error::Pixels& px_;
     int w_, h_, c_;
     RefineOptions opt_;
-    double noise_ = 0, delta_ = 1.0 / 255.0;
+    double noise_, delta_;
 };
 
 // The pooled misfit of a set of fits: sqrt(sum of losses / pixels).
@@ -461,8 +468,9 @@ std::vector<Vec> smoothed_moves(const std::vector<Polyline>& lines, const std::v
 }
 
 // The points to search again after a sweep moved the boundaries from `before` to `after`:
-// those with a point of their geometry chain moved by more than kSettled. The others, their
-// pixels and geometry as they were, would find the same place again.
+// those with a point of their geometry chain moved by more than kSettled. The others stay
+// where they are (their misfit is still taken): they barely moved, so their last search
+// found them in place.
 std::vector<char> unsettled(const std::vector<Polyline>& before, const std::vector<Polyline>& after,
                             const std::vector<FitPoint>& points) {
     std::vector<char> out(points.size(), 0);
@@ -551,8 +559,7 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
 
     // Colours weighed as the detector weighs them: JPEG's chroma must not pull edges either.
     const pixel_error::WeighedPixels weighed(pixels, width, height, channels, DetectOptions{}.contrast, options.threads);
-    Refiner refiner(weighed.pixels().data(), width, height, channels, options);
-    refiner.estimate_noise();
+    const Refiner refiner(weighed.pixels(), options);
     RefineReport rep;
     rep.noise = refiner.noise();
     std::vector<PointFit> fits = refiner.fit(lines, points, origin, std::vector<char>(points.size(), 1));
@@ -594,12 +601,14 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
         }
         for (std::size_t l = 0; l < next.size(); ++l)
             if (is_closed(origin[l])) next[l].back() = next[l].front();  // loops stay closed
+        if (next == lines) break;  // nothing moves: settled
         std::vector<PointFit> next_fits =
             refiner.fit(next, points, origin, sweep + 1 < options.iterations ? unsettled(lines, next, points)
                                                                                : std::vector<char>(points.size(), 0));
         const double next_error = pooled(next_fits);
         if (!(next_error < error)) {
-            // No better: the moves overshot together; try them halved, then stop.
+            // No better: the moves overshot together; take half of them from now on (at
+            // most three times, then stop).
             if (damping < 0.2) break;
             damping *= 0.5;
             --sweep;

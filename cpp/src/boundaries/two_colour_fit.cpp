@@ -15,10 +15,12 @@ Point unit(double x, double y) {
 // Sutherland-Hodgman against one side of the pixel square: keep points with
 // sign * (coordinate - limit) <= 0 along axis 0 (x) or 1 (y). The subject may be concave;
 // the square is convex, which is all the method needs for the area to be right.
-int clip(const Point* in, int n, Point* out, int axis, double limit, double sign) {
+// Returns the points written to `out` (of room for `capacity`), or -1 when they do not fit.
+int clip(const Point* in, int n, Point* out, int capacity, int axis, double limit, double sign) {
     const auto inside = [&](const Point& p) { return sign * ((axis == 0 ? p.x : p.y) - limit) <= 0; };
     int m = 0;
     for (int k = 0; k < n; ++k) {
+        if (m + 2 > capacity) return -1;
         const Point& a = in[k];
         const Point& b = in[(k + 1) % n];
         const bool ia = inside(a), ib = inside(b);
@@ -79,12 +81,15 @@ SidePolygon side_polygon(const Point* chain, int count, double reach) {
 }
 
 double covered_area(const SidePolygon& side, double cx, double cy) {
-    // Each clip adds at most one point per side of the square.
-    std::array<Point, kMaxSide + 8> a, b;
-    int n = clip(side.corners.data(), side.count, a.data(), 0, cx + 0.5, 1);
-    n = clip(a.data(), n, b.data(), 0, cx - 0.5, -1);
-    n = clip(b.data(), n, a.data(), 1, cy + 0.5, 1);
-    n = clip(a.data(), n, b.data(), 1, cy - 0.5, -1);
+    // A clip adds a point for each run of corners beyond the square's side: a few for the
+    // gently turning chains refinement fits; a polygon that needs more gives no area (NaN).
+    constexpr int kRoom = 2 * kMaxSide;
+    std::array<Point, kRoom> a, b;
+    int n = clip(side.corners.data(), side.count, a.data(), kRoom, 0, cx + 0.5, 1);
+    if (n >= 0) n = clip(a.data(), n, b.data(), kRoom, 0, cx - 0.5, -1);
+    if (n >= 0) n = clip(b.data(), n, a.data(), kRoom, 1, cy + 0.5, 1);
+    if (n >= 0) n = clip(a.data(), n, b.data(), kRoom, 1, cy - 0.5, -1);
+    if (n < 0) return std::nan("");
     if (n < 3) return 0;
     const double area = side.orientation * signed_area(b.data(), n);
     return area < 0 ? 0 : (area > 1 ? 1 : area);

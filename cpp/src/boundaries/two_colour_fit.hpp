@@ -24,7 +24,8 @@ struct SidePolygon {
 };
 SidePolygon side_polygon(const Point* chain, int count, double reach);
 
-// Area of the pixel square centred on (cx, cy) inside the polygon, in [0, 1].
+// Area of the pixel square centred on (cx, cy) inside the polygon, in [0, 1]; NaN for a
+// polygon winding in and out of the square too often to clip (no fit then).
 double covered_area(const SidePolygon& side, double cx, double cy);
 
 // Pixels = a * c1 + (1 - a) * c2 per channel, by least squares under the Huber loss with
