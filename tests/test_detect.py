@@ -57,9 +57,36 @@ def test_a_t_junction_is_found_where_the_three_colours_meet():
     top = scenes.polygon(tuple(c), (c[0] + far, c[1]), (c[0] + far, c[1] - far), (c[0], c[1] - far))
     bottom = scenes.polygon(tuple(c), (c[0], c[1] + far), (c[0] + far, c[1] + far), (c[0] + far, c[1]))
     pixels, truth = render([scenes.Shape((top,), flat((0.9, 0.3, 0.3))), scenes.Shape((bottom,), flat((0.3, 0.8, 0.3)))])
-    d, missed = errors(bixels.detect_boundaries(pixels), truth)
+    found, report = bixels.detect_boundaries(pixels, return_report=True)
+    d, missed = errors(found, truth)
     assert d.mean() <= 0.02 and d.max() <= 0.5
     assert missed <= 0.02
+    # One junction, the three arms' shared end, near where the colours meet.
+    ends = [tuple(p) for a in found for p in (a[0], a[-1])]
+    shared = [e for e in set(ends) if ends.count(e) == 3]
+    assert report["junctions"] == 1 and len(shared) == 1
+    assert np.hypot(*(np.array(shared[0]) - c)) <= 0.35
+
+
+def test_arms_the_chords_leave_short_of_a_line_end_on_it():
+    """Ts at random angles: where the corner pixels mix three colours the chords of the stem
+    stop short of the bar; its end runs on to the bar. Most come out as one junction of
+    three arms near the true one (the rest as two junctions close together)."""
+    joined = 0
+    for angle in np.random.default_rng(5).uniform(-1.5, 1.5, 12):
+        c, far = np.array([SIZE / 2 + 0.3, SIZE / 2 - 0.2]), 4 * SIZE
+        n, t = np.array([math.cos(angle), math.sin(angle)]), np.array([-math.sin(angle), math.cos(angle)])
+        top = scenes.polygon(*map(tuple, [c - far * t, c + far * t, c + far * t - far * n, c - far * t - far * n]))
+        right = scenes.polygon(*map(tuple, [c, c + far * t, c + far * t + far * n, c + far * n]))
+        pixels, truth = render([scenes.Shape((top,), flat((0.9, 0.3, 0.3))),
+                                scenes.Shape((right,), flat((0.3, 0.8, 0.3)))])
+        found, report = bixels.detect_boundaries(pixels, return_report=True)
+        ends = [tuple(p) for a in found for p in (a[0], a[-1])]
+        shared = [e for e in set(ends) if ends.count(e) == 3]
+        joined += report["junctions"] == 1 and len(shared) == 1 and np.hypot(*(np.array(shared[0]) - c)) <= 0.35
+        d, missed = errors(found, truth)
+        assert d.mean() <= 0.03 and missed <= 0.02
+    assert joined >= 8
 
 
 @pytest.mark.parametrize("noise, mean, largest, missed_share", [(0.01, 0.03, 0.3, 0.1), (0.03, 0.06, 0.5, 0.5)])

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <set>
 #include <string>
 
 #include "bixels/boundary_graph.hpp"
@@ -23,6 +24,9 @@ constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
+constexpr double kTeeReach = 2.0;     // a dangling end this near another line, ahead, ends on it
+constexpr double kTeeSine = 0.5;      // and crosses it at 30 degrees or more
+constexpr double kMinArm = 3.0;       // if its arm is this long (shorter: noise, left alone)
 constexpr int kMaxPalette = 256;      // regions beyond this: no palette look-up for thin ones
 
 struct Chord {
@@ -372,9 +376,11 @@ private:
             graph.nodes[k].y /= members[k];
         }
         std::vector<int> degree(graph.nodes.size(), 0), far_end(graph.nodes.size(), -1);
+        std::vector<int> edge_of(chords.size(), -1);  // each chord's edge in the graph
         for (std::size_t i = 0; i < chords.size(); ++i) {
             const int a = node_of[2 * i], b = node_of[2 * i + 1];
             if (a == b) continue;
+            edge_of[i] = int(graph.edges.size());
             graph.edges.emplace_back(a, b);
             ++degree[std::size_t(a)];
             ++degree[std::size_t(b)];
@@ -382,13 +388,19 @@ private:
             far_end[std::size_t(b)] = a;
         }
         close_gaps(graph, degree, far_end);
+        join_ends_to_lines(graph, degree, chord_at, edge_of);
         int junctions = 0;
-        for (int d : degree) junctions += d >= 3;
+        std::set<std::pair<double, double>> junction_at;
+        for (std::size_t k = 0; k < degree.size(); ++k)
+            if (degree[k] >= 3) ++junctions, junction_at.emplace(graph.nodes[k].x, graph.nodes[k].y);
         out.report.junctions = junctions;
+        const auto junction = [&](Point p) { return junction_at.count({p.x, p.y}) > 0; };
         for (Polyline& line : chain_polylines(graph)) {
             double length = 0;
             for (std::size_t k = 1; k < line.size(); ++k) length += dist(line[k - 1], line[k]);
-            if (length >= opt_.min_length) out.polylines.push_back(std::move(line));
+            // Short pieces are noise, but for those between two junctions: the graph's own.
+            const bool linking = line.front() != line.back() && junction(line.front()) && junction(line.back());
+            if (length >= opt_.min_length || linking) out.polylines.push_back(std::move(line));
         }
         out.report.polylines = int(out.polylines.size());
     }
@@ -442,6 +454,65 @@ private:
                 continue;
             }
             degree[pr.a] = degree[pr.b] = 2;
+        }
+    }
+
+    // A dangling end that runs into another line within kTeeReach (an arm of a T or Y the
+    // chords did not meet) ends on it: the line's edge is split at the crossing, which
+    // becomes a junction. Looked for among the chords of the pixels around the end.
+    void join_ends_to_lines(PointGraph& graph, std::vector<int>& degree, const std::vector<int>& chord_at,
+                            const std::vector<int>& edge_of) const {
+        const int W = px_.width(), H = px_.height();
+        const std::size_t dangling = degree.size();
+        // Each node's neighbours, to measure an arm from its end.
+        std::vector<std::vector<int>> next(graph.nodes.size());
+        for (const auto& [a, b] : graph.edges) next[std::size_t(a)].push_back(b), next[std::size_t(b)].push_back(a);
+        const auto arm_length = [&](int end) {  // up to kMinArm
+            double length = 0;
+            for (int prev = -1, at = end; length < kMinArm;) {
+                int step = -1;
+                for (const int n : next[std::size_t(at)]) if (n != prev) step = n;
+                if (step < 0) break;
+                length += std::hypot(graph.nodes[std::size_t(step)].x - graph.nodes[std::size_t(at)].x,
+                                     graph.nodes[std::size_t(step)].y - graph.nodes[std::size_t(at)].y);
+                if (next[std::size_t(step)].size() != 2) break;
+                prev = at, at = step;
+            }
+            return length;
+        };
+        for (std::size_t k = 0; k < dangling; ++k) {
+            if (degree[k] != 1 || next[k].size() != 1 || arm_length(int(k)) < kMinArm) continue;
+            const Point p = graph.nodes[k], back = graph.nodes[std::size_t(next[k][0])];
+            const double len = std::hypot(p.x - back.x, p.y - back.y);
+            if (!(len > 1e-9)) continue;
+            const double ux = (p.x - back.x) / len, uy = (p.y - back.y) / len;
+            double best = kTeeReach;
+            int best_edge = -1;
+            const int cx = int(std::lround(p.x)), cy = int(std::lround(p.y));
+            for (int y = std::max(0, cy - 2); y <= std::min(H - 1, cy + 2); ++y)
+                for (int x = std::max(0, cx - 2); x <= std::min(W - 1, cx + 2); ++x) {
+                    const int c = chord_at[index(x, y)];
+                    if (c < 0 || edge_of[std::size_t(c)] < 0) continue;
+                    const auto [a, b] = graph.edges[std::size_t(edge_of[std::size_t(c)])];
+                    if (a == int(k) || b == int(k) || a == next[k][0] || b == next[k][0]) continue;
+                    // Where the ray from the end along its direction crosses the edge.
+                    const Point pa = graph.nodes[std::size_t(a)], pb = graph.nodes[std::size_t(b)];
+                    const double ex = pb.x - pa.x, ey = pb.y - pa.y, den = ux * ey - uy * ex;
+                    // Arms meet lines across (a T, a Y); a line alongside is another edge.
+                    if (!(std::abs(den) >= kTeeSine * std::hypot(ex, ey))) continue;
+                    const double t = ((pa.x - p.x) * ey - (pa.y - p.y) * ex) / den;   // along the ray
+                    const double u = ((pa.x - p.x) * uy - (pa.y - p.y) * ux) / den;   // along the edge
+                    if (t > 0 && t < best && u >= 0 && u <= 1) best = t, best_edge = edge_of[std::size_t(c)];
+                }
+            if (best_edge < 0) continue;
+            auto& [a, b] = graph.edges[std::size_t(best_edge)];
+            const int at = int(graph.nodes.size()), old_b = b;
+            graph.nodes.push_back({p.x + best * ux, p.y + best * uy});
+            b = at;
+            graph.edges.emplace_back(at, old_b);
+            graph.edges.emplace_back(int(k), at);
+            degree.push_back(3);
+            degree[k] = 2;
         }
     }
 
