@@ -127,6 +127,15 @@ def test_jpeg_pixels_give_boundaries_near_the_edges():
     assert np.mean(missed) <= 0.25
 
 
+def test_jpeg_edges_of_chroma_mostly_are_still_found():
+    """Chroma is weighed down in JPEG pixels, never ignored: an orange disc on blue of nearly
+    one luma is found, if less precisely than a luma edge."""
+    disc = scenes.Shape((scenes.disk(SIZE / 2 + 0.3, SIZE / 2 - 0.2, 9.0),), flat((0.6, 0.3, 0.0)))
+    pixels, truth = render([disc])  # luma 0.355 on the background's 0.304
+    d, missed = errors(bixels.detect_boundaries(jpeg_80(pixels)), truth)
+    assert np.median(d) <= 0.3 and (d <= 0.5).mean() >= 0.75 and missed <= 0.15
+
+
 def test_clean_edges_of_chroma_alone_are_found():
     """The chroma is weighed down only where it departs from the luma (JPEG); on clean pixels
     an edge between two colours of one luma is found as well as any."""

@@ -7,10 +7,13 @@ namespace bixels::pixel_error {
 namespace {
 
 constexpr double kTrustChroma = 0.8;           // a chroma weight this high is taken as 1
+// And never below this: JPEG's chroma is blurred over a pixel or two and blocky, but a
+// strong chroma step (yellow on grey) is still an edge.
+constexpr double kLeastChromaWeight = 0.1;
 constexpr int kErrorReach = 3;                 // compression error is judged by the 7 x 7 block's range
 
 // The colours' departure from a two-colour mixture across steps: at each pixel whose 3 x 3
-// block spans a luma step of at least `strong`, the RMS distance (14 degrees of freedom of
+// block spans a step of at least `strong` (in luma or chroma), the RMS distance (14 degrees of freedom of
 // 27) of the block's colours from their principal line (total least squares, so that
 // noise counts alike in every direction of colour); the median. An area-sampled step
 // between two colours mixes them by one coverage, so only noise and quantisation leave the
@@ -22,14 +25,16 @@ double mixture_departure(const Pixels& rotated, double strong, int threads) {
     parallel_for(0, std::size_t(H), threads, 8, [&](std::size_t y0, std::size_t y1) {
         for (int y = int(y0); y < int(y1); ++y)
             for (int x = 0; x < W; ++x) {
-                double lo = 1e300, hi = -1e300, mean[3] = {0, 0, 0};
+                double lo[3] = {1e300, 1e300, 1e300}, hi[3] = {-1e300, -1e300, -1e300}, mean[3] = {0, 0, 0};
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dx = -1; dx <= 1; ++dx) {
                         const float* v = rotated.at(x + dx, y + dy);
-                        lo = std::min(lo, double(v[0])), hi = std::max(hi, double(v[0]));
-                        for (int c = 0; c < 3; ++c) mean[c] += v[c] / 9.0;
+                        for (int c = 0; c < 3; ++c) {
+                            lo[c] = std::min(lo[c], double(v[c])), hi[c] = std::max(hi[c], double(v[c]));
+                            mean[c] += v[c] / 9.0;
+                        }
                     }
-                if (!(hi - lo >= strong)) continue;
+                if (!(std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2]}) >= strong)) continue;
                 double m[3][3] = {};  // the scatter matrix
                 for (int dy = -1; dy <= 1; ++dy)
                     for (int dx = -1; dx <= 1; ++dx) {
@@ -180,7 +185,7 @@ WeighedPixels::WeighedPixels(const float* pixels, int width, int height, int cha
     : basis_(channels, [&] {
           // Chroma about as trustworthy as luma (no lossy compression) keeps the plain channels.
           const double w = channels == 3 ? chroma_weight(pixels, width, height, contrast, threads) : 1.0;
-          return w >= kTrustChroma ? 1.0 : w;
+          return w >= kTrustChroma ? 1.0 : std::max(w, kLeastChromaWeight);
       }()),
       pixels_(pixels, width, height, channels) {
     if (!basis_.active()) return;
