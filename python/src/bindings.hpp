@@ -13,6 +13,7 @@
 
 #include "bixels/coordinate_map.hpp"
 #include "bixels/image.hpp"
+#include "bixels/make.hpp"
 #include "bixels/output_size.hpp"
 #include "bixels/polyline.hpp"
 #include "bixels/rasterize.hpp"
@@ -58,8 +59,10 @@ Rasterized mask_to_codes(const py::object& alpha, int factor, double level, cons
 Image image_from_arrays(const py::object& samples, const py::object& codes, const py::object& channel_names,
                         const std::string& model, int point_bits, const char* op = "BixelImage",
                         const char* what = "samples");
-// MakeOptions::max_iterations from max_iter: None for the method's default (0), else 1 or more.
-int parse_max_iter(const py::object& max_iter);
+// The make options refine shares with make, from make's arguments (max_iter: None for the
+// method's default, else 1 or more).
+MakeOptions make_options(const std::string& method, double tol, const py::object& max_iter, const std::string& filter,
+                         int supersample, int threads);
 // Polylines as a list of float64 (N, 2) numpy arrays of (x, y), and back (op names the
 // operation in errors).
 py::list polylines_to_arrays(const std::vector<Polyline>& lines);

@@ -17,11 +17,20 @@
 
 namespace bixels::python {
 
-int parse_max_iter(const py::object& max_iter) {
-    if (max_iter.is_none()) return 0;
-    const int n = max_iter.cast<int>();
-    if (n < 1) throw Error("max_iter must be at least 1, got " + std::to_string(n));
-    return n;
+MakeOptions make_options(const std::string& method, double tol, const py::object& max_iter, const std::string& filter,
+                         int supersample, int threads) {
+    MakeOptions opt;
+    opt.method = parse_method(method);
+    opt.tolerance = tol;
+    if (!max_iter.is_none()) {  // None: the method's default (0)
+        opt.max_iterations = max_iter.cast<int>();
+        if (opt.max_iterations < 1)
+            throw Error("max_iter must be at least 1, got " + std::to_string(opt.max_iterations));
+    }
+    opt.filter = parse_filter(filter);
+    opt.supersample = supersample;
+    opt.threads = threads;
+    return opt;
 }
 
 
@@ -91,15 +100,9 @@ py::object make_bixels(const py::object& pixels_in, const py::object& codes, con
     }
     if (raster) pixels.codes() = std::move(raster->codes);
 
-    MakeOptions opt;
+    MakeOptions opt = make_options(method, tol, max_iter, filter, supersample, threads);
     opt.model = parse_model(model);
-    opt.method = parse_method(method);
-    opt.tolerance = tol;
-    opt.max_iterations = parse_max_iter(max_iter);
-    opt.filter = parse_filter(filter);
-    opt.supersample = supersample;
     opt.step = step;
-    opt.threads = threads;
     if (!progress.is_none()) {
         if (!PyCallable_Check(progress.ptr())) throw Error("progress must be callable or None");
         opt.progress = [progress](int iteration, double residual) {

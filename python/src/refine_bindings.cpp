@@ -97,13 +97,7 @@ Returns float64 (N, 2) polylines, or (polylines, RefineReport) with return_repor
            const std::string& method, double tol, const py::object& max_iter, const std::string& filter,
            int supersample, bool return_report) -> py::object {
             const Image pixels = pixels_image(pixels_in, "refine");
-            MakeOptions make_opt;
-            make_opt.method = parse_method(method);
-            make_opt.tolerance = tol;
-            make_opt.max_iterations = parse_max_iter(max_iter);
-            make_opt.filter = parse_filter(filter);
-            make_opt.supersample = supersample;
-            make_opt.threads = threads;
+            const MakeOptions make_opt = make_options(method, tol, max_iter, filter, supersample, threads);
             RefineReport report;
             Image out;
             const ImageRead read(img, "refine");

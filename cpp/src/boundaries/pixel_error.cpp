@@ -166,32 +166,31 @@ double estimate_compression(const std::vector<float>& rms, const std::vector<flo
     return ratio[k] / 0.82;
 }
 
-// How far RGB chroma is to be trusted against luma: the ratio of the luma's error
-// (its noise, and an 8-bit level's quantisation) to the colours' departure from a
-// two-colour mixture across steps (mixture_departure), squared, at most 1. About 1 for clean and for noisy pixels;
-// far below for JPEG's subsampled chroma.
-double chroma_weight(const float* rgb, int width, int height, double contrast, int threads) {
-    std::vector<float> rotated(std::size_t(width) * height * 3);
-    const ColourBasis basis(3, 1.0);
-    for (std::size_t i = 0; i < std::size_t(width) * height; ++i) basis.to_working(rgb + 3 * i, rotated.data() + 3 * i);
-    const Pixels px(rotated.data(), width, height, 3);
-    const double luma_noise = estimate_noise(plane_rms(px, 0, 1, threads), 1);
+// The ratio of the luma's error (its noise, and an 8-bit level's quantisation) to the
+// colours' departure from a two-colour mixture across steps (mixture_departure), squared,
+// at most 1.
+double chroma_weight(const Pixels& rotated, double contrast, int threads) {
+    const double luma_noise = estimate_noise(plane_rms(rotated, 0, 1, threads), 1);
     const double luma_error = std::hypot(kQuantisation, luma_noise);
-    const double departure = mixture_departure(px, std::max(2.0 * contrast, 10.0 * luma_noise), threads);
+    const double departure = mixture_departure(rotated, std::max(2.0 * contrast, 10.0 * luma_noise), threads);
     return departure > 0 ? std::min(1.0, luma_error * luma_error / (departure * departure)) : 1.0;
 }
 
 WeighedPixels::WeighedPixels(const float* pixels, int width, int height, int channels, double contrast, int threads)
-    : basis_(channels, [&] {
-          // Chroma about as trustworthy as luma (no lossy compression) keeps the plain channels.
-          const double w = channels == 3 ? chroma_weight(pixels, width, height, contrast, threads) : 1.0;
-          return w >= kTrustChroma ? 1.0 : std::max(w, kLeastChromaWeight);
-      }()),
-      pixels_(pixels, width, height, channels) {
-    if (!basis_.active()) return;
-    working_.resize(std::size_t(width) * std::size_t(height) * 3);
-    for (std::size_t i = 0; i < std::size_t(width) * std::size_t(height); ++i)
-        basis_.to_working(pixels + 3 * i, working_.data() + 3 * i);
+    : basis_(channels, 1.0), pixels_(pixels, width, height, channels) {
+    if (channels != 3) return;
+    // Rotated once: the chroma weight is measured there, and the chroma weighed in place.
+    const std::size_t n = std::size_t(width) * std::size_t(height);
+    working_.resize(n * 3);
+    for (std::size_t i = 0; i < n; ++i) basis_.rotate(pixels + 3 * i, working_.data() + 3 * i);
+    const double w = chroma_weight(Pixels(working_.data(), width, height, 3), contrast, threads);
+    if (w >= kTrustChroma) {  // chroma about as trustworthy as luma (no lossy compression): the plain channels
+        std::vector<float>().swap(working_);
+        return;
+    }
+    basis_ = ColourBasis(3, std::max(w, kLeastChromaWeight));
+    const float s = float(basis_.chroma_scale());
+    for (std::size_t i = 0; i < n; ++i) working_[3 * i + 1] *= s, working_[3 * i + 2] *= s;
     pixels_ = Pixels(working_.data(), width, height, channels);
 }
 

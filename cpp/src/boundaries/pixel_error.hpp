@@ -35,14 +35,16 @@ private:
 };
 
 // Colours as the detector weighs them: for RGB, luma (the direction of Rec. 601's weights)
-// and the two directions across it, the latter scaled by sqrt(chroma_weight) so that least
-// squares trust them less (JPEG's chroma, subsampled and coarsely quantised, is blurred
-// over pixels where its luma is sharp); other channel counts as they are.
+// and the two directions across it (an orthonormal rotation), the latter scaled by
+// sqrt(chroma_weight) so that least squares trust them less (JPEG's chroma, subsampled and
+// coarsely quantised, is blurred over pixels where its luma is sharp); other channel counts
+// as they are.
 class ColourBasis {
 public:
-    // Active (pixels converted) for RGB with chroma_weight below 1; the rotation is set up
-    // for any RGB, to measure in it.
-    ColourBasis(int channels, double chroma_weight) : active_(channels == 3 && chroma_weight < 1.0) {
+    // Active (pixels weighed) for RGB with chroma_weight below 1; the rotation is set up for
+    // any RGB, to measure in it.
+    ColourBasis(int channels, double chroma_weight)
+        : active_(channels == 3 && chroma_weight < 1.0), chroma_scale_(std::sqrt(chroma_weight)) {
         if (channels != 3) return;
         const double luma[3] = {0.299, 0.587, 0.114};
         const double n = std::sqrt(luma[0] * luma[0] + luma[1] * luma[1] + luma[2] * luma[2]);
@@ -55,25 +57,18 @@ public:
         e3[0] = e1[1] * e2[2] - e1[2] * e2[1];
         e3[1] = e1[2] * e2[0] - e1[0] * e2[2];
         e3[2] = e1[0] * e2[1] - e1[1] * e2[0];
-        const double s = std::sqrt(chroma_weight);
-        for (int c = 0; c < 3; ++c) {
-            forward_[0][c] = e1[c];
-            forward_[1][c] = s * e2[c];
-            forward_[2][c] = s * e3[c];
-            // The rows are orthogonal: back by the transpose, the chroma left weighed.
-            weighed_back_[c][0] = e1[c];
-            weighed_back_[c][1] = e2[c];
-            weighed_back_[c][2] = e3[c];
-        }
+        for (int c = 0; c < 3; ++c) rotation_[0][c] = e1[c], rotation_[1][c] = e2[c], rotation_[2][c] = e3[c];
     }
     bool active() const { return active_; }
-    void to_working(const float* rgb, float* out) const {
+    double chroma_scale() const { return chroma_scale_; }
+    // RGB rotated to luma and chroma, unweighed.
+    void rotate(const float* rgb, float* out) const {
         for (int k = 0; k < 3; ++k)
-            out[k] = float(forward_[k][0] * rgb[0] + forward_[k][1] * rgb[1] + forward_[k][2] * rgb[2]);
+            out[k] = float(rotation_[k][0] * rgb[0] + rotation_[k][1] * rgb[1] + rotation_[k][2] * rgb[2]);
     }
-    // The largest channel difference of two working colours, in the input's channels but
-    // with their chroma difference still weighed by sqrt(chroma_weight): a step JPEG's
-    // chroma blocks make alone is no boundary.
+    // The largest channel difference of two working colours, in the input's channels (back
+    // by the transpose) but with their chroma difference still weighed: a step JPEG's chroma
+    // blocks make alone is no boundary.
     double step(const double* a, const double* b, int channels) const {
         double largest = 0;
         if (!active_) {
@@ -82,7 +77,7 @@ public:
         }
         for (int c = 0; c < 3; ++c) {
             double d = 0;
-            for (int k = 0; k < 3; ++k) d += weighed_back_[c][k] * (b[k] - a[k]);
+            for (int k = 0; k < 3; ++k) d += rotation_[k][c] * (b[k] - a[k]);
             largest = std::max(largest, std::abs(d));
         }
         return largest;
@@ -90,7 +85,8 @@ public:
 
 private:
     bool active_;
-    double forward_[3][3] = {}, weighed_back_[3][3] = {};
+    double chroma_scale_;
+    double rotation_[3][3] = {};
 };
 
 // The noise deviation from each pixel's RMS misfit of its 3 x 3 least-squares plane
@@ -103,9 +99,10 @@ std::vector<float> step_ranges(const Pixels& px, int threads);
 // The error lossy compression adds near strong steps, as a share of the step nearby.
 double estimate_compression(const std::vector<float>& rms, const std::vector<float>& range, double noise,
                             double contrast);
-// How far RGB chroma is to be trusted against luma, in (0, 1]: about 1 for clean and for
-// noisy pixels, far below for JPEG's chroma. `contrast` is the least step that counts.
-double chroma_weight(const float* rgb, int width, int height, double contrast, int threads);
+// How far RGB chroma is to be trusted against luma, in (0, 1], from the pixels rotated to
+// luma and chroma (ColourBasis::rotate): about 1 for clean and for noisy pixels, far below
+// for JPEG's chroma. `contrast` is the least step that counts.
+double chroma_weight(const Pixels& rotated, double contrast, int threads);
 
 // The pixels in the working colour basis: RGB whose chroma_weight is well below 1 converted
 // (ColourBasis), anything else as given.
