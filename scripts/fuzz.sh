@@ -78,10 +78,13 @@ for run in "exr_read exr_read exr_read - $seconds" "evaluate_render evaluate_ren
   TMPDIR="$work" "$build/tests/fuzz/fuzz_$name" -max_total_time="$time" -timeout=10 \
     -rss_limit_mb=2048 -artifact_prefix="$crashes" -print_final_stats=1 "$work/$corpus" >"$log" 2>&1 || true
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo 0)
+  # libFuzzer also saves inputs slower than its -report_slow_units (10 s): said, not kept.
+  slow=$(find "$crashes" -type f -name 'slow-unit-*' | wc -l)
+  find "$crashes" -type f -name 'slow-unit-*' -delete
   found=$(find "$crashes" -type f | wc -l)
-  echo "fuzz $name: $runs executions in ${time} s, $found crashes"
+  echo "fuzz $name: $runs executions in ${time} s, $found crashes, $slow slow inputs (10 s or more)"
   if [ "$found" -gt 0 ]; then
-    grep -E "ERROR|SUMMARY" "$log" | head -5
+    grep -E "ERROR|SUMMARY" "$log" | head -5 || true
     keep_crashes "$regressions" "$crashes" "$suffix"
   fi
 done
@@ -96,7 +99,7 @@ if .venv/bin/python -m pip install -q atheris 2>/dev/null; then
   found=$(find "$work/crashes-svg" -type f | wc -l)
   echo "fuzz svg (python): $runs executions in ${svg_seconds} s, $found crashes"
   if [ "$found" -gt 0 ]; then
-    grep -A3 "Uncaught" "$log" | head -8
+    grep -A3 "Uncaught" "$log" | head -8 || true
     keep_crashes svg "$work/crashes-svg" .svg
   fi
 else
