@@ -21,6 +21,7 @@ namespace {
 using namespace pixel_error;
 
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
+constexpr int kColourWindow = 4;     // and their colours from the 9 x 9 block (noise and JPEG average out)
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
@@ -188,14 +189,15 @@ private:
         }
     }
 
-    // The colour region `label` has at (x, y): its smooth pixels of the 5 x 5 block, each
-    // plane extrapolated to (x, y), averaged. False when none is there.
+    // The colour region `label` has at (x, y): its smooth pixels of the 9 x 9 block, each
+    // plane extrapolated to (x, y), averaged (over the 5 x 5 block, JPEG 80 edges were
+    // placed 10% worse, and edges in noise 0.03 15%). False when none is there.
     bool local_colour(int x, int y, int label, double* colour) const {
         const int C = px_.channels();
         std::fill(colour, colour + C, 0.0);
         int n = 0;
-        for (int dy = -kWindow; dy <= kWindow; ++dy)
-            for (int dx = -kWindow; dx <= kWindow; ++dx) {
+        for (int dy = -kColourWindow; dy <= kColourWindow; ++dy)
+            for (int dx = -kColourWindow; dx <= kColourWindow; ++dx) {
                 const int qx = x + dx, qy = y + dy;
                 if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
                 if (label_[index(qx, qy)] != label) continue;
