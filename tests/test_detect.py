@@ -10,10 +10,11 @@ import math
 import numpy as np
 import pytest
 from PIL import Image
+from scipy.spatial import cKDTree
 
 import bixels
 from bixels import scenes
-from support.edge_scenes import SIZE, errors, flat, half_plane, render
+from support.edge_scenes import SIZE, dense, errors, flat, half_plane, render
 
 
 @pytest.mark.parametrize("seed", range(8))
@@ -50,6 +51,33 @@ def test_close_parallel_edges_are_both_found(width):
     d, missed = errors(found, truth)
     assert d.mean() <= 0.015 and d.max() <= 0.05
     assert missed <= 0.01
+
+
+@pytest.mark.parametrize("seed", range(4))
+def test_both_sides_of_strokes_too_thin_for_a_line_a_block_are_found(seed):
+    """A stroke 1.2 samples wide holds both its sides in every 3 x 3 block across it, so
+    no one line fits: it is found as a band, its two sides."""
+    rng = np.random.default_rng(seed)
+    a, width = rng.uniform(0, math.pi), 1.2
+    n, t = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+    c, far = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2), 4 * SIZE
+    corners = [c + far * t, c + far * t + width * n, c - far * t + width * n, c - far * t]
+    pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.95, 0.9, 0.85)))])
+    found = bixels.detect_boundaries(pixels)
+    d, missed = errors(found, truth)
+    assert missed <= 0.02
+    assert d.mean() <= 0.1 and d.max() <= 0.3  # the stroke's colour is its most covered pixel's
+
+
+def test_small_print_is_mostly_found():
+    """Letters a few samples high leave no smooth pixels near most of their edges: the
+    colours are then looked for farther out."""
+    scene = scenes.scene("text")
+    pixels = (np.round(np.clip(scenes.render_truth(scene), 0, 1) * 255) / 255).astype(np.float32)
+    found = bixels.detect_boundaries(pixels)
+    truth = dense(scenes.boundaries(scene))
+    near, _ = cKDTree(dense(found)).query(truth)
+    assert (near > 0.5).mean() <= 0.25  # 0.43 when colours were looked for in the 5 x 5 block only
 
 
 def test_a_t_junction_is_found_where_the_three_colours_meet():

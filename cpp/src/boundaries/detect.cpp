@@ -23,6 +23,14 @@ using namespace pixel_error;
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
 constexpr int kColourWindow = 4;     // and their colours from the 9 x 9 block (noise and JPEG average out)
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
+// A stroke's sides both in the 3 x 3 block: looked for where one line misfits by more than
+// kGoodLine, taken where the band misfits by kMaxBandMisfit or less and by at most
+// kBandGain of the line's, and is at most kMaxBandWidth wide (wider strokes have a line
+// of their own on each side).
+constexpr double kGoodLine = 0.05;
+constexpr double kMaxBandMisfit = 0.1;
+constexpr double kBandGain = 0.5;
+constexpr double kMaxBandWidth = 2.0;
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
 constexpr double kTeeReach = 2.0;     // a dangling end this near another line, ahead, ends on it
@@ -229,20 +237,26 @@ private:
         return alpha;
     }
 
-    // The chord of pixel (x, y), if it holds a boundary between two regions.
-    // colours: scratch, reused from pixel to pixel.
-    bool pixel_chord(int x, int y, std::vector<double>& colours, Chord& out) const {
-        if (smooth_[index(x, y)]) return false;
+    // The chords of pixel (x, y), if it holds a boundary between two regions: one, or the
+    // sides of a stroke through it (none, one or two of them inside the pixel). Returns
+    // how many. colours: scratch, reused from pixel to pixel.
+    int pixel_chords(int x, int y, std::vector<double>& colours, Chord out[2]) const {
+        if (smooth_[index(x, y)]) return 0;
         const int C = px_.channels();
+        // In the 5 x 5 block; where none is there (small print packs edges too closely for
+        // smooth pixels), in the 9 x 9.
         int labels[8], n = 0;
-        for (int dy = -kWindow; dy <= kWindow && n < 8; ++dy)
-            for (int dx = -kWindow; dx <= kWindow && n < 8; ++dx) {
-                const int qx = x + dx, qy = y + dy;
-                if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
-                const int l = label_[index(qx, qy)];
-                if (l >= 0 && std::find(labels, labels + n, l) == labels + n) labels[n++] = l;
-            }
-        if (n == 0) return false;
+        for (const int reach : {kWindow, kColourWindow}) {
+            if (n) break;
+            for (int dy = -reach; dy <= reach && n < 8; ++dy)
+                for (int dx = -reach; dx <= reach && n < 8; ++dx) {
+                    const int qx = x + dx, qy = y + dy;
+                    if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                    const int l = label_[index(qx, qy)];
+                    if (l >= 0 && std::find(labels, labels + n, l) == labels + n) labels[n++] = l;
+                }
+        }
+        if (n == 0) return 0;
         colours.assign(std::size_t(n) * C, 0.0);
         for (int i = 0; i < n; ++i) local_colour(x, y, labels[i], colours.data() + std::size_t(i) * C);
         const int local = n;
@@ -269,7 +283,8 @@ private:
         // pixels of its own nearby (a stroke), whose colour is one of the uniform regions'
         // elsewhere, or else that of the pixel nearby farthest from it (the core of a dot
         // or a thin line).
-        if (!best_pair(1)) {
+        const bool two_regions = best_pair(1);  // else a stroke, or a region too thin for smooth pixels
+        if (!two_regions) {
             if (regions_ <= kMaxPalette)
                 for (int r = 0; r < regions_; ++r)
                     if (std::find(labels, labels + local, r) == labels + local && uniform_[std::size_t(r)])
@@ -295,29 +310,49 @@ private:
                 if (colours.size() > first) best_pair(int(first / C));
             }
         }
-        if (best_a < 0) return false;
+        if (best_a < 0) return 0;
         const double* ca = colours.data() + std::size_t(best_a) * C;
         const double* cb = colours.data() + std::size_t(best_b) * C;
         double distance = 0;
         for (int c = 0; c < C; ++c) distance += (cb[c] - ca[c]) * (cb[c] - ca[c]);
         // Noise in coverage units, and the margin it asks of a fraction.
         const double tau = std::clamp(3.0 * sigma_[index(x, y)] / std::sqrt(distance), 0.02, 0.3);
-        if (!(alpha > tau && alpha < 1.0 - tau)) return false;
-        double block[9], lo = 1, hi = 0;
+        if (!(alpha > tau && alpha < 1.0 - tau)) return 0;
+        double block[9], raw[9], lo = 1, hi = 0;
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
                 double residual;
-                const double a = std::clamp(unmix(px_.at(x + dx, y + dy), ca, cb, residual), 0.0, 1.0);
+                raw[(dy + 1) * 3 + dx + 1] = unmix(px_.at(x + dx, y + dy), ca, cb, residual);
+                const double a = std::clamp(raw[(dy + 1) * 3 + dx + 1], 0.0, 1.0);
                 block[(dy + 1) * 3 + dx + 1] = a;
                 lo = std::min(lo, a);
                 hi = std::max(hi, a);
             }
-        if (hi - lo <= 0.5) return false;  // a ramp, not a step
-        const plic::Line line = plic::fit_line(block);
-        if (!(line.rms <= kMaxMisfit)) return false;
-        out.x = x;
-        out.y = y;
-        return plic::chord(line, x, y, out.a.x, out.a.y, out.b.x, out.b.y);
+        if (hi - lo <= 0.5) return 0;  // a ramp, not a step
+        out[0].x = out[1].x = x;
+        out[0].y = out[1].y = y;
+        const double noise = sigma_[index(x, y)] / std::sqrt(distance);  // in coverage
+        const plic::Line line = plic::fit_line(block, raw, noise);
+        const auto line_chord = [&] {
+            return line.rms <= kMaxMisfit && plic::chord(line, x, y, out[0].a.x, out[0].a.y, out[0].b.x, out[0].b.y);
+        };
+        // A region with no smooth pixels nearby may be a stroke with both sides in the block:
+        // a band of colour b in a, or of a in b. Only in clean pixels: in noise and JPEG a
+        // band's third parameter fits the error of corners and junctions.
+        if (two_regions || line.rms <= kGoodLine || noise > plic::kLowNoise) return line_chord();
+        double inverse[9];
+        for (int k = 0; k < 9; ++k) inverse[k] = 1.0 - block[k];
+        plic::Band band = plic::fit_band(block);
+        const plic::Band gap = plic::fit_band(inverse);
+        if (gap.rms < band.rms) band = gap;
+        // Both sides well inside the block (a side crosses it where |t| < 1.5).
+        const bool stroke = std::max(std::abs(band.t0), std::abs(band.t1)) < 1.2;
+        if (!(stroke && band.rms <= kMaxBandMisfit && band.rms <= kBandGain * line.rms && band.width() <= kMaxBandWidth))
+            return line_chord();
+        int sides = 0;
+        for (int k = 0; k < 2; ++k)
+            sides += plic::chord(band.side(k), x, y, out[sides].a.x, out[sides].a.y, out[sides].b.x, out[sides].b.y);
+        return sides;
     }
 
     std::vector<Chord> find_chords() const {
@@ -326,8 +361,9 @@ private:
             std::vector<double> colours;
             for (std::size_t y = y0; y < y1; ++y)
                 for (int x = 0; x < px_.width(); ++x) {
-                    Chord c;
-                    if (pixel_chord(x, int(y), colours, c)) rows[y].push_back(c);
+                    Chord c[2];
+                    const int n = pixel_chords(x, int(y), colours, c);
+                    rows[y].insert(rows[y].end(), c, c + n);
                 }
         });
         std::vector<Chord> all;
@@ -339,22 +375,31 @@ private:
     // each other across a corner are joined at their lines' crossing.
     void chain(const std::vector<Chord>& chords, Detected& out) const {
         const int W = px_.width(), H = px_.height();
+        // Each pixel's chords are [chord_at, chord_at + chord_count), one after the other.
         std::vector<int> chord_at(std::size_t(W) * H, -1);
-        for (std::size_t i = 0; i < chords.size(); ++i) chord_at[index(chords[i].x, chords[i].y)] = int(i);
+        std::vector<std::uint8_t> chord_count(std::size_t(W) * H, 0);
+        for (std::size_t i = 0; i < chords.size(); ++i) {
+            const std::size_t q = index(chords[i].x, chords[i].y);
+            if (chord_at[q] < 0) chord_at[q] = int(i);
+            ++chord_count[q];
+        }
         const auto end = [&](std::size_t e) { return e % 2 ? chords[e / 2].b : chords[e / 2].a; };
         const auto dist = [](Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); };
         UnionFind uf(chords.size() * 2);
         for (std::size_t i = 0; i < chords.size(); ++i)
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dx = -1; dx <= 1; ++dx) {
+                    // The pixel's own other chord too: a stroke's sides meet at its tip.
                     const int qx = chords[i].x + dx, qy = chords[i].y + dy;
-                    if ((dx == 0 && dy == 0) || qx < 0 || qy < 0 || qx >= W || qy >= H) continue;
-                    const int j = chord_at[index(qx, qy)];
-                    if (j < int(i)) continue;
-                    for (int ei = 0; ei < 2; ++ei)
-                        for (int ej = 0; ej < 2; ++ej)
-                            if (dist(end(2 * i + ei), end(2 * std::size_t(j) + ej)) < kJoinRadius)
-                                uf.join(2 * i + ei, 2 * std::size_t(j) + ej);
+                    if (qx < 0 || qy < 0 || qx >= W || qy >= H) continue;
+                    const std::size_t q = index(qx, qy);
+                    for (int j = chord_at[q]; j >= 0 && j < chord_at[q] + chord_count[q]; ++j) {
+                        if (j <= int(i)) continue;
+                        for (int ei = 0; ei < 2; ++ei)
+                            for (int ej = 0; ej < 2; ++ej)
+                                if (dist(end(2 * i + ei), end(2 * std::size_t(j) + ej)) < kJoinRadius)
+                                    uf.join(2 * i + ei, 2 * std::size_t(j) + ej);
+                    }
                 }
         // One node per joined set, at the mean of its ends.
         PointGraph graph;
@@ -390,7 +435,7 @@ private:
             far_end[std::size_t(b)] = a;
         }
         close_gaps(graph, degree, far_end);
-        join_ends_to_lines(graph, degree, chord_at, edge_of);
+        join_ends_to_lines(graph, degree, chord_at, chord_count, edge_of);
         int junctions = 0;
         std::set<std::pair<double, double>> junction_at;
         for (std::size_t k = 0; k < degree.size(); ++k)
@@ -463,7 +508,7 @@ private:
     // chords did not meet) ends on it: the line's edge is split at the crossing, which
     // becomes a junction. Looked for among the chords of the pixels around the end.
     void join_ends_to_lines(PointGraph& graph, std::vector<int>& degree, const std::vector<int>& chord_at,
-                            const std::vector<int>& edge_of) const {
+                            const std::vector<std::uint8_t>& chord_count, const std::vector<int>& edge_of) const {
         const int W = px_.width(), H = px_.height();
         const std::size_t dangling = degree.size();
         // Each node's neighbours, to measure an arm from its end.
@@ -492,9 +537,9 @@ private:
             int best_edge = -1;
             const int cx = int(std::lround(p.x)), cy = int(std::lround(p.y));
             for (int y = std::max(0, cy - 2); y <= std::min(H - 1, cy + 2); ++y)
-                for (int x = std::max(0, cx - 2); x <= std::min(W - 1, cx + 2); ++x) {
-                    const int c = chord_at[index(x, y)];
-                    if (c < 0 || edge_of[std::size_t(c)] < 0) continue;
+                for (int x = std::max(0, cx - 2); x <= std::min(W - 1, cx + 2); ++x)
+                  for (int c = chord_at[index(x, y)]; c >= 0 && c < chord_at[index(x, y)] + chord_count[index(x, y)]; ++c) {
+                    if (edge_of[std::size_t(c)] < 0) continue;
                     const auto [a, b] = graph.edges[std::size_t(edge_of[std::size_t(c)])];
                     if (a == int(k) || b == int(k) || a == next[k][0] || b == next[k][0]) continue;
                     // Where the ray from the end along its direction crosses the edge.

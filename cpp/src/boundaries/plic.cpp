@@ -6,6 +6,10 @@
 
 namespace bixels::plic {
 
+// How far a straight line strays, per pixel, from a curved or cornered boundary over the
+// block's outer pixels (coverage).
+constexpr double kModelError = 0.05;
+
 double area_below(double alpha, double nx, double ny) {
     const double m1 = std::min(nx, ny), m2 = std::max(nx, ny);
     alpha = std::clamp(alpha, 0.0, 1.0);
@@ -48,7 +52,60 @@ bool try_normal(const double block[9], double nx, double ny, Line& out) {
 
 }  // namespace
 
-Line fit_line(const double block[9]) {
+namespace {
+
+// The line of normal angle `angle` and offset t (as Line's, along the normal scaled to
+// |nx| + |ny| = 1): its area in the pixel (dx, dy) of the block.
+double line_area(double angle, double t, int dx, int dy) {
+    const double ex = std::cos(angle), ey = std::sin(angle), norm = std::abs(ex) + std::abs(ey);
+    const double nx = ex / norm, ny = ey / norm;
+    return pixel_area(t - (nx * dx + ny * dy), nx, ny);
+}
+
+double line_error(const double values[9], const double weight[9], double angle, double t) {
+    double err = 0.0;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const int k = (dy + 1) * 3 + dx + 1;
+            const double r = line_area(angle, t, dx, dy) - values[k];
+            err += weight[k] * r * r;
+        }
+    return err;
+}
+
+// Weighted least squares of the line's angle and offset from where they are
+// (Levenberg-Marquardt, numerical derivatives).
+void fit_weighted(const double values[9], const double weight[9], double& angle, double& t) {
+    double err = line_error(values, weight, angle, t);
+    const double h = 1e-5;
+    for (int iteration = 0; iteration < 8; ++iteration) {
+        double aa = 0, at = 0, tt = 0, ar = 0, tr = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const int k = (dy + 1) * 3 + dx + 1;
+                const double r = line_area(angle, t, dx, dy) - values[k];
+                const double ja = (line_area(angle + h, t, dx, dy) - line_area(angle - h, t, dx, dy)) / (2 * h);
+                const double jt = (line_area(angle, t + h, dx, dy) - line_area(angle, t - h, dx, dy)) / (2 * h);
+                aa += weight[k] * ja * ja, at += weight[k] * ja * jt, tt += weight[k] * jt * jt;
+                ar += weight[k] * ja * r, tr += weight[k] * jt * r;
+            }
+        const double lambda = 1e-3 * (aa + tt) + 1e-12;
+        aa += lambda, tt += lambda;
+        const double det = aa * tt - at * at;
+        if (!(det > 0)) break;
+        double sa = -(tt * ar - at * tr) / det, st = -(aa * tr - at * ar) / det;
+        bool improved = false;
+        for (int k = 0; k < 8 && !improved; ++k, sa *= 0.5, st *= 0.5) {
+            const double e = line_error(values, weight, angle + sa, t + st);
+            if (e < err) angle += sa, t += st, err = e, improved = true;
+        }
+        if (!improved) break;
+    }
+}
+
+}  // namespace
+
+Line fit_line(const double block[9], const double* raw, double noise) {
     const auto at = [&](int dx, int dy) { return block[(dy + 1) * 3 + dx + 1]; };
     // Youngs: the coverage grows into the covered side, so the outward normal is -grad.
     double gx = 0, gy = 0;
@@ -80,6 +137,118 @@ Line fit_line(const double block[9]) {
     const double sy = gy < 0 ? -1.0 : 1.0, sx = gx < 0 ? -1.0 : 1.0;
     for (const double d : {cols[1] - cols[0], cols[2] - cols[1], 0.5 * (cols[2] - cols[0])}) consider(sy * d, 1.0);
     for (const double d : {rows[1] - rows[0], rows[2] - rows[1], 0.5 * (rows[2] - rows[0])}) consider(1.0, sx * d);
+    // In noise one pixel fixes the offset poorly: the whole block's raw (unclipped)
+    // coverages fit the line, the centre pixel weighed by the noise alone, the others by
+    // the noise and how far a line strays from a curved or cornered boundary over them.
+    if (!std::isfinite(best.rms) || !raw || !(noise > kLowNoise)) return best;
+    double weight[9];
+    for (int k = 0; k < 9; ++k) weight[k] = 1.0 / (noise * noise + (k == 4 ? 0.0 : kModelError * kModelError));
+    double angle = std::atan2(best.ny, best.nx), t = best.t;
+    fit_weighted(raw, weight, angle, t);
+    const double ex = std::cos(angle), ey = std::sin(angle), norm = std::abs(ex) + std::abs(ey);
+    return Line{ex / norm, ey / norm, t, best.rms};
+}
+
+namespace {
+
+// The band's misfit over the block (sum of squares).
+double band_error(const double block[9], double nx, double ny, double t0, double t1) {
+    double err = 0.0;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const double s = nx * dx + ny * dy;
+            const double v = pixel_area(t1 - s, nx, ny) - pixel_area(t0 - s, nx, ny) - block[(dy + 1) * 3 + dx + 1];
+            err += v * v;
+        }
+    return err;
+}
+
+// The best band of normal (cos a, sin a), L1-normalised, from its moments: Gauss-Newton on
+// the offsets of its sides, from the centre of the coverage along the normal and a width
+// that makes the block's total.
+Band fit_band_at(const double block[9], double angle) {
+    Band b;
+    const double c = std::cos(angle), s = std::sin(angle), norm = std::abs(c) + std::abs(s);
+    b.nx = c / norm;
+    b.ny = s / norm;
+    double mass = 0, moment = 0;
+    for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+            const double a = block[(dy + 1) * 3 + dx + 1];
+            mass += a;
+            moment += a * (b.nx * dx + b.ny * dy);
+        }
+    if (!(mass > 1e-9)) return b.rms = 1.0, b;
+    // The band's middle crosses the block over about 3 / max(|cos|, |sin|) pixels, so the
+    // block's total is about that times its width.
+    const double centre = moment / mass, width = mass * std::max(std::abs(b.nx), std::abs(b.ny)) / 3.0;
+    double t0 = centre - 0.5 * width, t1 = centre + 0.5 * width;
+    double err = band_error(block, b.nx, b.ny, t0, t1);
+    const double h = 1e-4;
+    for (int iteration = 0; iteration < 6; ++iteration) {
+        // Residuals and their derivatives in t0 and t1 (central differences).
+        double jj00 = 0, jj01 = 0, jj11 = 0, jr0 = 0, jr1 = 0;
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx) {
+                const double sh = b.nx * dx + b.ny * dy;
+                const double r = pixel_area(t1 - sh, b.nx, b.ny) - pixel_area(t0 - sh, b.nx, b.ny) -
+                                 block[(dy + 1) * 3 + dx + 1];
+                const double d1 = (pixel_area(t1 - sh + h, b.nx, b.ny) - pixel_area(t1 - sh - h, b.nx, b.ny)) / (2 * h);
+                const double d0 = -(pixel_area(t0 - sh + h, b.nx, b.ny) - pixel_area(t0 - sh - h, b.nx, b.ny)) / (2 * h);
+                jj00 += d0 * d0, jj01 += d0 * d1, jj11 += d1 * d1, jr0 += d0 * r, jr1 += d1 * r;
+            }
+        const double lambda = 1e-6 + 1e-3 * (jj00 + jj11);
+        jj00 += lambda, jj11 += lambda;
+        const double det = jj00 * jj11 - jj01 * jj01;
+        if (!(det > 1e-18)) break;
+        double s0 = -(jj11 * jr0 - jj01 * jr1) / det, s1 = -(jj00 * jr1 - jj01 * jr0) / det;
+        // Halve the step until the misfit falls; sides never cross.
+        bool improved = false;
+        for (int k = 0; k < 8 && !improved; ++k, s0 *= 0.5, s1 *= 0.5) {
+            const double n0 = t0 + s0, n1 = std::max(t0 + s0, t1 + s1);
+            const double e = band_error(block, b.nx, b.ny, n0, n1);
+            if (e < err) t0 = n0, t1 = n1, err = e, improved = true;
+        }
+        if (!improved || (std::abs(s0) + std::abs(s1)) < 1e-7) break;
+    }
+    b.t0 = t0;
+    b.t1 = t1;
+    b.rms = std::sqrt(err / 9.0);
+    return b;
+}
+
+}  // namespace
+
+Band fit_band(const double block[9]) {
+    // Bands are symmetric: normals over half a turn, coarsely, then a golden-section
+    // search around the best.
+    constexpr double kPi = 3.14159265358979323846;
+    constexpr int kAngles = 16;
+    Band best;
+    best.rms = std::numeric_limits<double>::infinity();
+    double best_angle = 0;
+    for (int k = 0; k < kAngles; ++k) {
+        const double a = kPi * k / kAngles;
+        const Band b = fit_band_at(block, a);
+        if (b.rms < best.rms) best = b, best_angle = a;
+    }
+    double lo = best_angle - kPi / kAngles, hi = best_angle + kPi / kAngles;
+    const double g = 0.5 * (std::sqrt(5.0) - 1.0);
+    double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
+    Band b1 = fit_band_at(block, x1), b2 = fit_band_at(block, x2);
+    for (int k = 0; k < 12; ++k) {
+        if (b1.rms < b2.rms) {
+            hi = x2, x2 = x1, b2 = b1;
+            x1 = hi - g * (hi - lo);
+            b1 = fit_band_at(block, x1);
+        } else {
+            lo = x1, x1 = x2, b1 = b2;
+            x2 = lo + g * (hi - lo);
+            b2 = fit_band_at(block, x2);
+        }
+    }
+    for (const Band& b : {b1, b2})
+        if (b.rms < best.rms) best = b;
     return best;
 }
 

@@ -7,6 +7,8 @@
 // exact.
 #pragma once
 
+#include <cmath>
+
 namespace bixels::plic {
 
 // Area of {u : n . u <= alpha} in the unit square [0, 1]^2 for n >= 0 with n.x + n.y = 1.
@@ -20,6 +22,11 @@ inline double pixel_area(double t, double nx, double ny) {
     return area_below(t + 0.5, nx < 0 ? -nx : nx, ny < 0 ? -ny : ny);
 }
 
+// Coverage noise (standard deviation) below which one pixel's area fixes a line's offset
+// better than a fit over the block, and a band's three parameters fit its nine pixels
+// reliably (clean and 8-bit pixels fall below it; noise and JPEG mostly above).
+inline constexpr double kLowNoise = 0.01;
+
 struct Line {
     double nx = 0, ny = 0;  // outward normal of the covered side, |nx| + |ny| = 1
     double t = 0;           // the covered side is n . (p - centre) <= t
@@ -27,8 +34,23 @@ struct Line {
 };
 
 // The line of the centre pixel of a 3 x 3 block of coverages (row-major, block[4] the
-// centre, each clamped to [0, 1]).
-Line fit_line(const double block[9]);
+// centre, each clamped to [0, 1]). With raw, the same coverages unclamped, and their noise
+// above kLowNoise, the line is fitted to the whole block (weighted least squares).
+Line fit_line(const double block[9], const double* raw = nullptr, double noise = 0.0);
+
+// A band between two parallel lines, for strokes thinner than the 3 x 3 block: covered
+// where t0 < n . (p - centre) <= t1. Its sides are the lines {n, t1} and {-n, -t0}.
+struct Band {
+    double nx = 0, ny = 0;  // |nx| + |ny| = 1
+    double t0 = 0, t1 = 0;
+    double rms = 0;         // root mean square misfit over the 3 x 3 block
+    Line side(int k) const { return k ? Line{-nx, -ny, -t0, rms} : Line{nx, ny, t1, rms}; }
+    double width() const { return (t1 - t0) / std::hypot(nx, ny); }  // in pixels
+};
+
+// The band best fitting a 3 x 3 block of coverages (as fit_line's): a stroke's cross
+// section, its sides a pixel apart or less, or both inside one pixel.
+Band fit_band(const double block[9]);
 
 // Where the line leaves the pixel square centred at (cx, cy): false when it misses it.
 bool chord(const Line& line, double cx, double cy, double& x0, double& y0, double& x1, double& y1);
