@@ -7,12 +7,16 @@
 // gently sloped plane within the noise (estimated from the quietest quarter of the
 // pixels), and smooth neighbours whose planes agree join into regions. Every other pixel is
 // unmixed against two colours: those of two regions nearby (each extrapolated from its
-// smooth pixels' planes); else, for a side too thin for smooth pixels of its own (a stroke,
-// a dot), the colour of a uniform region elsewhere or that of the pixel nearby farthest
-// from the one region there. Where the fraction lies clearly between 0 and 1 and jumps
-// across the block, the boundary through the pixel is the straight line that covers
-// exactly that fraction of the pixel, with the normal fitting the 3 x 3 block best
-// (piecewise-linear interface reconstruction, plic.hpp). The pixels' chords are joined
+// smooth pixels' planes over the 9 x 9 block; regions are looked for in the 5 x 5 block, or
+// the 9 x 9 where none is there, as in small print); else, for a side too thin for smooth
+// pixels of its own (a stroke, a dot), the colour of a uniform region elsewhere or that of
+// the pixel nearby farthest from the one region there. Where the fraction lies clearly
+// between 0 and 1 and jumps across the block, the boundary through the pixel is the
+// straight line that covers exactly that fraction of the pixel, with the normal fitting
+// the 3 x 3 block best (piecewise-linear interface reconstruction, plic.hpp); in noisy
+// pixels, the line fitting the whole block; in clean pixels of a stroke with both sides
+// in the block, the band that fits it, whose sides give the pixel two chords. The pixels'
+// chords are joined
 // where their ends meet, dangling ends facing each other across a corner at their lines'
 // crossing, into polylines; short ones are dropped.
 //
