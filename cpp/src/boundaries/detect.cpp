@@ -43,6 +43,22 @@ struct Chord {
     Point a, b;
 };
 
+// Each pixel's chords, [begin(q), end(q)) of a list where a pixel's chords follow each other.
+struct ChordsAt {
+    std::vector<int> first;
+    std::vector<std::uint8_t> count;
+    ChordsAt(const std::vector<Chord>& chords, int width, int height)
+        : first(std::size_t(width) * height, 0), count(first.size(), 0) {
+        for (std::size_t i = chords.size(); i-- > 0;) {
+            const std::size_t q = std::size_t(chords[i].y) * width + chords[i].x;
+            first[q] = int(i);
+            ++count[q];
+        }
+    }
+    int begin(std::size_t q) const { return first[q]; }
+    int end(std::size_t q) const { return first[q] + count[q]; }
+};
+
 class Detector {
 public:
     Detector(const Pixels& px, const ColourBasis& basis, const DetectOptions& opt) : px_(px), basis_(basis), opt_(opt) {
@@ -375,14 +391,7 @@ private:
     // each other across a corner are joined at their lines' crossing.
     void chain(const std::vector<Chord>& chords, Detected& out) const {
         const int W = px_.width(), H = px_.height();
-        // Each pixel's chords are [chord_at, chord_at + chord_count), one after the other.
-        std::vector<int> chord_at(std::size_t(W) * H, -1);
-        std::vector<std::uint8_t> chord_count(std::size_t(W) * H, 0);
-        for (std::size_t i = 0; i < chords.size(); ++i) {
-            const std::size_t q = index(chords[i].x, chords[i].y);
-            if (chord_at[q] < 0) chord_at[q] = int(i);
-            ++chord_count[q];
-        }
+        const ChordsAt chords_at(chords, W, H);
         const auto end = [&](std::size_t e) { return e % 2 ? chords[e / 2].b : chords[e / 2].a; };
         const auto dist = [](Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); };
         UnionFind uf(chords.size() * 2);
@@ -393,8 +402,7 @@ private:
                     const int qx = chords[i].x + dx, qy = chords[i].y + dy;
                     if (qx < 0 || qy < 0 || qx >= W || qy >= H) continue;
                     const std::size_t q = index(qx, qy);
-                    for (int j = chord_at[q]; j >= 0 && j < chord_at[q] + chord_count[q]; ++j) {
-                        if (j <= int(i)) continue;
+                    for (int j = std::max(chords_at.begin(q), int(i) + 1); j < chords_at.end(q); ++j) {
                         for (int ei = 0; ei < 2; ++ei)
                             for (int ej = 0; ej < 2; ++ej)
                                 if (dist(end(2 * i + ei), end(2 * std::size_t(j) + ej)) < kJoinRadius)
@@ -435,7 +443,7 @@ private:
             far_end[std::size_t(b)] = a;
         }
         close_gaps(graph, degree, far_end);
-        join_ends_to_lines(graph, degree, chord_at, chord_count, edge_of);
+        join_ends_to_lines(graph, degree, chords_at, edge_of);
         int junctions = 0;
         std::set<std::pair<double, double>> junction_at;
         for (std::size_t k = 0; k < degree.size(); ++k)
@@ -507,8 +515,8 @@ private:
     // A dangling end that runs into another line within kTeeReach (an arm of a T or Y the
     // chords did not meet) ends on it: the line's edge is split at the crossing, which
     // becomes a junction. Looked for among the chords of the pixels around the end.
-    void join_ends_to_lines(PointGraph& graph, std::vector<int>& degree, const std::vector<int>& chord_at,
-                            const std::vector<std::uint8_t>& chord_count, const std::vector<int>& edge_of) const {
+    void join_ends_to_lines(PointGraph& graph, std::vector<int>& degree, const ChordsAt& chords_at,
+                            const std::vector<int>& edge_of) const {
         const int W = px_.width(), H = px_.height();
         const std::size_t dangling = degree.size();
         // Each node's neighbours, to measure an arm from its end.
@@ -538,19 +546,19 @@ private:
             const int cx = int(std::lround(p.x)), cy = int(std::lround(p.y));
             for (int y = std::max(0, cy - 2); y <= std::min(H - 1, cy + 2); ++y)
                 for (int x = std::max(0, cx - 2); x <= std::min(W - 1, cx + 2); ++x)
-                  for (int c = chord_at[index(x, y)]; c >= 0 && c < chord_at[index(x, y)] + chord_count[index(x, y)]; ++c) {
-                    if (edge_of[std::size_t(c)] < 0) continue;
-                    const auto [a, b] = graph.edges[std::size_t(edge_of[std::size_t(c)])];
-                    if (a == int(k) || b == int(k) || a == next[k][0] || b == next[k][0]) continue;
-                    // Where the ray from the end along its direction crosses the edge.
-                    const Point pa = graph.nodes[std::size_t(a)], pb = graph.nodes[std::size_t(b)];
-                    const double ex = pb.x - pa.x, ey = pb.y - pa.y, den = ux * ey - uy * ex;
-                    // Arms meet lines across (a T, a Y); a line alongside is another edge.
-                    if (!(std::abs(den) >= kTeeSine * std::hypot(ex, ey))) continue;
-                    const double t = ((pa.x - p.x) * ey - (pa.y - p.y) * ex) / den;   // along the ray
-                    const double u = ((pa.x - p.x) * uy - (pa.y - p.y) * ux) / den;   // along the edge
-                    if (t > 0 && t < best && u >= 0 && u <= 1) best = t, best_edge = edge_of[std::size_t(c)];
-                }
+                    for (int c = chords_at.begin(index(x, y)); c < chords_at.end(index(x, y)); ++c) {
+                        if (edge_of[std::size_t(c)] < 0) continue;
+                        const auto [a, b] = graph.edges[std::size_t(edge_of[std::size_t(c)])];
+                        if (a == int(k) || b == int(k) || a == next[k][0] || b == next[k][0]) continue;
+                        // Where the ray from the end along its direction crosses the edge.
+                        const Point pa = graph.nodes[std::size_t(a)], pb = graph.nodes[std::size_t(b)];
+                        const double ex = pb.x - pa.x, ey = pb.y - pa.y, den = ux * ey - uy * ex;
+                        // Arms meet lines across (a T, a Y); a line alongside is another edge.
+                        if (!(std::abs(den) >= kTeeSine * std::hypot(ex, ey))) continue;
+                        const double t = ((pa.x - p.x) * ey - (pa.y - p.y) * ex) / den;   // along the ray
+                        const double u = ((pa.x - p.x) * uy - (pa.y - p.y) * ux) / den;   // along the edge
+                        if (t > 0 && t < best && u >= 0 && u <= 1) best = t, best_edge = edge_of[std::size_t(c)];
+                    }
             if (best_edge < 0) continue;
             auto& [a, b] = graph.edges[std::size_t(best_edge)];
             const int at = int(graph.nodes.size()), old_b = b;

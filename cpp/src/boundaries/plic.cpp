@@ -50,9 +50,41 @@ bool try_normal(const double block[9], double nx, double ny, Line& out) {
     return true;
 }
 
-}  // namespace
-
-namespace {
+// Levenberg-Marquardt on two parameters p over the block's nine residuals
+// residual(k, p0, p1) (numerical derivatives), weighted; stops where no step lowers the
+// weighted sum of squares, which it returns.
+template <class Residual>
+double fit_two(double p[2], const double weight[9], Residual residual) {
+    const auto error = [&](double p0, double p1) {
+        double e = 0.0;
+        for (int k = 0; k < 9; ++k) e += weight[k] * residual(k, p0, p1) * residual(k, p0, p1);
+        return e;
+    };
+    double err = error(p[0], p[1]);
+    const double h = 1e-5;
+    for (int iteration = 0; iteration < 8; ++iteration) {
+        double aa = 0, ab = 0, bb = 0, ar = 0, br = 0;
+        for (int k = 0; k < 9; ++k) {
+            const double r = residual(k, p[0], p[1]);
+            const double ja = (residual(k, p[0] + h, p[1]) - residual(k, p[0] - h, p[1])) / (2 * h);
+            const double jb = (residual(k, p[0], p[1] + h) - residual(k, p[0], p[1] - h)) / (2 * h);
+            aa += weight[k] * ja * ja, ab += weight[k] * ja * jb, bb += weight[k] * jb * jb;
+            ar += weight[k] * ja * r, br += weight[k] * jb * r;
+        }
+        const double lambda = 1e-3 * (aa + bb) + 1e-12;
+        aa += lambda, bb += lambda;
+        const double det = aa * bb - ab * ab;
+        if (!(det > 0)) break;
+        double sa = -(bb * ar - ab * br) / det, sb = -(aa * br - ab * ar) / det;
+        bool improved = false;
+        for (int k = 0; k < 8 && !improved; ++k, sa *= 0.5, sb *= 0.5) {
+            const double e = error(p[0] + sa, p[1] + sb);
+            if (e < err) p[0] += sa, p[1] += sb, err = e, improved = true;
+        }
+        if (!improved) break;
+    }
+    return err;
+}
 
 // The line of normal angle `angle` and offset t (as Line's, along the normal scaled to
 // |nx| + |ny| = 1): its area in the pixel (dx, dy) of the block.
@@ -60,47 +92,6 @@ double line_area(double angle, double t, int dx, int dy) {
     const double ex = std::cos(angle), ey = std::sin(angle), norm = std::abs(ex) + std::abs(ey);
     const double nx = ex / norm, ny = ey / norm;
     return pixel_area(t - (nx * dx + ny * dy), nx, ny);
-}
-
-double line_error(const double values[9], const double weight[9], double angle, double t) {
-    double err = 0.0;
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            const int k = (dy + 1) * 3 + dx + 1;
-            const double r = line_area(angle, t, dx, dy) - values[k];
-            err += weight[k] * r * r;
-        }
-    return err;
-}
-
-// Weighted least squares of the line's angle and offset from where they are
-// (Levenberg-Marquardt, numerical derivatives).
-void fit_weighted(const double values[9], const double weight[9], double& angle, double& t) {
-    double err = line_error(values, weight, angle, t);
-    const double h = 1e-5;
-    for (int iteration = 0; iteration < 8; ++iteration) {
-        double aa = 0, at = 0, tt = 0, ar = 0, tr = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                const int k = (dy + 1) * 3 + dx + 1;
-                const double r = line_area(angle, t, dx, dy) - values[k];
-                const double ja = (line_area(angle + h, t, dx, dy) - line_area(angle - h, t, dx, dy)) / (2 * h);
-                const double jt = (line_area(angle, t + h, dx, dy) - line_area(angle, t - h, dx, dy)) / (2 * h);
-                aa += weight[k] * ja * ja, at += weight[k] * ja * jt, tt += weight[k] * jt * jt;
-                ar += weight[k] * ja * r, tr += weight[k] * jt * r;
-            }
-        const double lambda = 1e-3 * (aa + tt) + 1e-12;
-        aa += lambda, tt += lambda;
-        const double det = aa * tt - at * at;
-        if (!(det > 0)) break;
-        double sa = -(tt * ar - at * tr) / det, st = -(aa * tr - at * ar) / det;
-        bool improved = false;
-        for (int k = 0; k < 8 && !improved; ++k, sa *= 0.5, st *= 0.5) {
-            const double e = line_error(values, weight, angle + sa, t + st);
-            if (e < err) angle += sa, t += st, err = e, improved = true;
-        }
-        if (!improved) break;
-    }
 }
 
 }  // namespace
@@ -143,76 +134,39 @@ Line fit_line(const double block[9], const double* raw, double noise) {
     if (!std::isfinite(best.rms) || !raw || !(noise > kLowNoise)) return best;
     double weight[9];
     for (int k = 0; k < 9; ++k) weight[k] = 1.0 / (noise * noise + (k == 4 ? 0.0 : kModelError * kModelError));
-    double angle = std::atan2(best.ny, best.nx), t = best.t;
-    fit_weighted(raw, weight, angle, t);
-    const double ex = std::cos(angle), ey = std::sin(angle), norm = std::abs(ex) + std::abs(ey);
-    return Line{ex / norm, ey / norm, t, best.rms};
+    double p[2] = {std::atan2(best.ny, best.nx), best.t};  // angle, offset
+    fit_two(p, weight, [&](int k, double angle, double t) { return line_area(angle, t, k % 3 - 1, k / 3 - 1) - raw[k]; });
+    const double ex = std::cos(p[0]), ey = std::sin(p[0]), norm = std::abs(ex) + std::abs(ey);
+    return Line{ex / norm, ey / norm, p[1], best.rms};  // PLIC's misfit: does one line explain the block
 }
 
 namespace {
 
-// The band's misfit over the block (sum of squares).
-double band_error(const double block[9], double nx, double ny, double t0, double t1) {
-    double err = 0.0;
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            const double s = nx * dx + ny * dy;
-            const double v = pixel_area(t1 - s, nx, ny) - pixel_area(t0 - s, nx, ny) - block[(dy + 1) * 3 + dx + 1];
-            err += v * v;
-        }
-    return err;
-}
-
-// The best band of normal (cos a, sin a), L1-normalised, from its moments: Gauss-Newton on
-// the offsets of its sides, from the centre of the coverage along the normal and a width
-// that makes the block's total.
+// The best band of normal (cos a, sin a), L1-normalised: the offsets of its sides fitted
+// from the centre of the block's coverage along the normal and a width that makes its
+// total.
 Band fit_band_at(const double block[9], double angle) {
     Band b;
     const double c = std::cos(angle), s = std::sin(angle), norm = std::abs(c) + std::abs(s);
     b.nx = c / norm;
     b.ny = s / norm;
     double mass = 0, moment = 0;
-    for (int dy = -1; dy <= 1; ++dy)
-        for (int dx = -1; dx <= 1; ++dx) {
-            const double a = block[(dy + 1) * 3 + dx + 1];
-            mass += a;
-            moment += a * (b.nx * dx + b.ny * dy);
-        }
+    for (int k = 0; k < 9; ++k) {
+        mass += block[k];
+        moment += block[k] * (b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1));
+    }
     if (!(mass > 1e-9)) return b.rms = 1.0, b;
     // The band's middle crosses the block over about 3 / max(|cos|, |sin|) pixels, so the
     // block's total is about that times its width.
     const double centre = moment / mass, width = mass * std::max(std::abs(b.nx), std::abs(b.ny)) / 3.0;
-    double t0 = centre - 0.5 * width, t1 = centre + 0.5 * width;
-    double err = band_error(block, b.nx, b.ny, t0, t1);
-    const double h = 1e-4;
-    for (int iteration = 0; iteration < 6; ++iteration) {
-        // Residuals and their derivatives in t0 and t1 (central differences).
-        double jj00 = 0, jj01 = 0, jj11 = 0, jr0 = 0, jr1 = 0;
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx) {
-                const double sh = b.nx * dx + b.ny * dy;
-                const double r = pixel_area(t1 - sh, b.nx, b.ny) - pixel_area(t0 - sh, b.nx, b.ny) -
-                                 block[(dy + 1) * 3 + dx + 1];
-                const double d1 = (pixel_area(t1 - sh + h, b.nx, b.ny) - pixel_area(t1 - sh - h, b.nx, b.ny)) / (2 * h);
-                const double d0 = -(pixel_area(t0 - sh + h, b.nx, b.ny) - pixel_area(t0 - sh - h, b.nx, b.ny)) / (2 * h);
-                jj00 += d0 * d0, jj01 += d0 * d1, jj11 += d1 * d1, jr0 += d0 * r, jr1 += d1 * r;
-            }
-        const double lambda = 1e-6 + 1e-3 * (jj00 + jj11);
-        jj00 += lambda, jj11 += lambda;
-        const double det = jj00 * jj11 - jj01 * jj01;
-        if (!(det > 1e-18)) break;
-        double s0 = -(jj11 * jr0 - jj01 * jr1) / det, s1 = -(jj00 * jr1 - jj01 * jr0) / det;
-        // Halve the step until the misfit falls; sides never cross.
-        bool improved = false;
-        for (int k = 0; k < 8 && !improved; ++k, s0 *= 0.5, s1 *= 0.5) {
-            const double n0 = t0 + s0, n1 = std::max(t0 + s0, t1 + s1);
-            const double e = band_error(block, b.nx, b.ny, n0, n1);
-            if (e < err) t0 = n0, t1 = n1, err = e, improved = true;
-        }
-        if (!improved || (std::abs(s0) + std::abs(s1)) < 1e-7) break;
-    }
-    b.t0 = t0;
-    b.t1 = t1;
+    double p[2] = {centre - 0.5 * width, centre + 0.5 * width};  // the sides' offsets, either order
+    const double unit[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
+    const double err = fit_two(p, unit, [&](int k, double t0, double t1) {
+        const double shift = b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1);
+        return std::abs(pixel_area(t1 - shift, b.nx, b.ny) - pixel_area(t0 - shift, b.nx, b.ny)) - block[k];
+    });
+    b.t0 = std::min(p[0], p[1]);
+    b.t1 = std::max(p[0], p[1]);
     b.rms = std::sqrt(err / 9.0);
     return b;
 }

@@ -4,7 +4,8 @@
 // is fixed by its normal and that fraction. The normal is the best of Youngs' gradient and
 // ELVIRA's six slopes (from column and row sums of the 3 x 3 block, exact for lines) at
 // fitting the exact areas of the 3 x 3 block; the offset makes the centre pixel's area
-// exact.
+// exact (in noise, both are fitted to the whole block). A stroke with both sides in the
+// block is a band between two parallel lines, fitted likewise.
 #pragma once
 
 #include <cmath>
@@ -49,7 +50,7 @@ struct Band {
 };
 
 // The band best fitting a 3 x 3 block of coverages (as fit_line's): a stroke's cross
-// section, its sides a pixel apart or less, or both inside one pixel.
+// section, its sides in the block, or both inside one pixel.
 Band fit_band(const double block[9]);
 
 // Where the line leaves the pixel square centred at (cx, cy): false when it misses it.
