@@ -20,7 +20,8 @@ found curve farther than 0.5 px from the truth (false), per 100 px of true curve
 detected boundaries (and those refined), next to Lanczos and to make with the true boundaries.
 (c) Refinement of given boundaries: the true boundaries of the scenes of (a) moved 0.3 px
 in a random direction, their distances from the truth before and after refine_boundaries.
-(d) Speed: detection, refinement and making for 1024 x 1024 RGB, on 1 and 2 threads.
+(d) Speed: detection, refinement and making for 1024 x 1024 RGB (shapes, and small print
+everywhere), on 1 and 2 threads.
 Prints figures; asserts nothing."""
 
 from __future__ import annotations
@@ -240,21 +241,24 @@ def refinement(seed: int = 1) -> None:
 
 
 def speed() -> None:
-    scene = scenes.scene("shapes")
-    pixels = np.round(np.clip(scenes.render_truth(scene, scale=8), 0, 1) * 255) / 255
-    pixels = pixels.astype(np.float32)
-    print(f"(d) speed on {pixels.shape[1]} x {pixels.shape[0]} RGB (the shapes scene at 8x); "
-          f"load average {os.getloadavg()[0]:.2f}")
-    for threads in (1, 2):
-        t0 = time.perf_counter()
-        lines = bixels.detect_boundaries(pixels, threads=threads)
-        t1 = time.perf_counter()
-        bixels.make(pixels, boundaries=lines, threads=threads)
-        t2 = time.perf_counter()
-        bixels.refine_boundaries(lines, pixels, threads=threads)
-        t3 = time.perf_counter()
-        print(f"    {threads} thread(s): detection {t1 - t0:.2f} s, making {t2 - t1:.2f} s, "
-              f"together {t2 - t0:.2f} s ({len(lines)} polylines); refinement {t3 - t2:.2f} s")
+    shapes = scenes.render_truth(scenes.scene("shapes"), scale=8)
+    # Small print everywhere: the text scene tiled 8 x 8, its strokes too thin for one line
+    # a block (the detector's slowest kind of picture).
+    text = np.tile(scenes.render_truth(scenes.scene("text")), (8, 8, 1))
+    print(f"(d) speed on 1024 x 1024 RGB; load average {os.getloadavg()[0]:.2f}")
+    for name, truth in (("the shapes scene at 8x", shapes), ("the text scene tiled 8 x 8", text)):
+        pixels = (np.round(np.clip(truth, 0, 1) * 255) / 255).astype(np.float32)
+        print(f"    {name}")
+        for threads in (1, 2):
+            t0 = time.perf_counter()
+            lines = bixels.detect_boundaries(pixels, threads=threads)
+            t1 = time.perf_counter()
+            bixels.make(pixels, boundaries=lines, threads=threads)
+            t2 = time.perf_counter()
+            bixels.refine_boundaries(lines, pixels, threads=threads)
+            t3 = time.perf_counter()
+            print(f"      {threads} thread(s): detection {t1 - t0:.2f} s, making {t2 - t1:.2f} s, "
+                  f"together {t2 - t0:.2f} s ({len(lines)} polylines); refinement {t3 - t2:.2f} s")
 
 
 def main() -> None:

@@ -23,13 +23,10 @@ using namespace pixel_error;
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
 constexpr int kColourWindow = 4;     // and their colours from the 9 x 9 block (noise and JPEG average out)
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
-// A stroke's sides both in the 3 x 3 block: looked for where one line misfits by more than
-// kGoodLine, taken where the band misfits by kMaxBandMisfit or less and by at most
-// kBandGain of the line's, and is at most kMaxBandWidth wide (wider strokes have a line
-// of their own on each side).
-constexpr double kGoodLine = 0.05;
+// A stroke's sides both in the 3 x 3 block, where no one line fits it: a band, taken where
+// it misfits by kMaxBandMisfit or less and is at most kMaxBandWidth wide (wider strokes
+// have a line of their own on each side).
 constexpr double kMaxBandMisfit = 0.1;
-constexpr double kBandGain = 0.5;
 constexpr double kMaxBandWidth = 2.0;
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
@@ -349,22 +346,16 @@ private:
         out[0].y = out[1].y = y;
         const double noise = sigma_[index(x, y)] / std::sqrt(distance);  // in coverage
         const plic::Line line = plic::fit_line(block, raw, noise);
-        const auto line_chord = [&] {
-            return line.rms <= kMaxMisfit && plic::chord(line, x, y, out[0].a.x, out[0].a.y, out[0].b.x, out[0].b.y);
-        };
-        // A region with no smooth pixels nearby may be a stroke with both sides in the block:
-        // a band of colour b in a, or of a in b. Only in clean pixels: in noise and JPEG a
-        // band's third parameter fits the error of corners and junctions.
-        if (two_regions || line.rms <= kGoodLine || noise > plic::kLowNoise) return line_chord();
-        double inverse[9];
-        for (int k = 0; k < 9; ++k) inverse[k] = 1.0 - block[k];
-        plic::Band band = plic::fit_band(block);
-        const plic::Band gap = plic::fit_band(inverse);
-        if (gap.rms < band.rms) band = gap;
+        if (line.rms <= kMaxMisfit) return plic::chord(line, x, y, out[0].a.x, out[0].a.y, out[0].b.x, out[0].b.y);
+        // No one line: a region with no smooth pixels nearby (b, whose colour was looked for
+        // above) may be a stroke with both sides in the block, a band of b in a. Only in
+        // clean pixels: in noise and JPEG a band's third parameter fits the error of corners
+        // and junctions.
+        if (two_regions || noise > plic::kLowNoise) return 0;
+        const plic::Band band = plic::fit_band(block);
         // Both sides well inside the block (a side crosses it where |t| < 1.5).
         const bool stroke = std::max(std::abs(band.t0), std::abs(band.t1)) < 1.2;
-        if (!(stroke && band.rms <= kMaxBandMisfit && band.rms <= kBandGain * line.rms && band.width() <= kMaxBandWidth))
-            return line_chord();
+        if (!(stroke && band.rms <= kMaxBandMisfit && band.width() <= kMaxBandWidth)) return 0;
         int sides = 0;
         for (int k = 0; k < 2; ++k)
             sides += plic::chord(band.side(k), x, y, out[sides].a.x, out[sides].a.y, out[sides].b.x, out[sides].b.y);

@@ -20,6 +20,16 @@ double area_below(double alpha, double nx, double ny) {
     return 1.0 - (1.0 - alpha) * (1.0 - alpha) / p;
 }
 
+// d area_below / d alpha: the length of the line inside the square, over |n|.
+static double area_slope(double alpha, double nx, double ny) {
+    const double m1 = std::min(nx, ny), m2 = std::max(nx, ny);
+    if (!(alpha > 0.0 && alpha < 1.0)) return 0.0;
+    if (m1 <= 0.0) return 1.0;
+    if (alpha < m1) return alpha / (m1 * m2);
+    if (alpha <= m2) return 1.0 / m2;
+    return (1.0 - alpha) / (m1 * m2);
+}
+
 double offset_of_area(double area, double nx, double ny) {
     const double m1 = std::min(nx, ny), m2 = std::max(nx, ny);
     area = std::clamp(area, 0.0, 1.0);
@@ -159,14 +169,43 @@ Band fit_band_at(const double block[9], double angle) {
     // The band's middle crosses the block over about 3 / max(|cos|, |sin|) pixels, so the
     // block's total is about that times its width.
     const double centre = moment / mass, width = mass * std::max(std::abs(b.nx), std::abs(b.ny)) / 3.0;
-    double p[2] = {centre - 0.5 * width, centre + 0.5 * width};  // the sides' offsets, either order
-    const double unit[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
-    const double err = fit_two(p, unit, [&](int k, double t0, double t1) {
-        const double shift = b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1);
-        return std::abs(pixel_area(t1 - shift, b.nx, b.ny) - pixel_area(t0 - shift, b.nx, b.ny)) - block[k];
-    });
-    b.t0 = std::min(p[0], p[1]);
-    b.t1 = std::max(p[0], p[1]);
+    // Gauss-Newton on the sides' offsets, with the areas' exact derivatives (the hot loop
+    // of a stroke's pixels), halving steps that do not lower the misfit.
+    const double ax = std::abs(b.nx), ay = std::abs(b.ny);
+    double shift[9];
+    for (int k = 0; k < 9; ++k) shift[k] = b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1);
+    const auto misfit = [&](double t0, double t1) {
+        double e = 0.0;
+        for (int k = 0; k < 9; ++k) {
+            const double r = area_below(t1 - shift[k] + 0.5, ax, ay) - area_below(t0 - shift[k] + 0.5, ax, ay) - block[k];
+            e += r * r;
+        }
+        return e;
+    };
+    double t0 = centre - 0.5 * width, t1 = centre + 0.5 * width, err = misfit(t0, t1);
+    for (int iteration = 0; iteration < 6; ++iteration) {
+        double j00 = 0, j01 = 0, j11 = 0, r0 = 0, r1 = 0;
+        for (int k = 0; k < 9; ++k) {
+            const double u0 = t0 - shift[k] + 0.5, u1 = t1 - shift[k] + 0.5;
+            const double r = area_below(u1, ax, ay) - area_below(u0, ax, ay) - block[k];
+            const double d0 = -area_slope(u0, ax, ay), d1 = area_slope(u1, ax, ay);
+            j00 += d0 * d0, j01 += d0 * d1, j11 += d1 * d1, r0 += d0 * r, r1 += d1 * r;
+        }
+        const double lambda = 1e-3 * (j00 + j11) + 1e-12;
+        j00 += lambda, j11 += lambda;
+        const double det = j00 * j11 - j01 * j01;
+        if (!(det > 0)) break;
+        double s0 = -(j11 * r0 - j01 * r1) / det, s1 = -(j00 * r1 - j01 * r0) / det;
+        bool improved = false;
+        for (int k = 0; k < 6 && !improved; ++k, s0 *= 0.5, s1 *= 0.5) {
+            const double n0 = t0 + s0, n1 = std::max(n0, t1 + s1);
+            const double e = misfit(n0, n1);
+            if (e < err) t0 = n0, t1 = n1, err = e, improved = true;
+        }
+        if (!improved) break;
+    }
+    b.t0 = t0;
+    b.t1 = t1;
     b.rms = std::sqrt(err / 9.0);
     return b;
 }
@@ -174,23 +213,33 @@ Band fit_band_at(const double block[9], double angle) {
 }  // namespace
 
 Band fit_band(const double block[9]) {
-    // Bands are symmetric: normals over half a turn, coarsely, then a golden-section
+    // Bands are symmetric: normals over half a turn. The coverage's second moments point
+    // along a stroke; that normal and four more, 45 degrees apart, then a golden-section
     // search around the best.
     constexpr double kPi = 3.14159265358979323846;
-    constexpr int kAngles = 16;
+    double mass = 0, mx = 0, my = 0;
+    for (int k = 0; k < 9; ++k) mass += block[k], mx += block[k] * (k % 3 - 1), my += block[k] * (k / 3 - 1);
+    double sxx = 0, syy = 0, sxy = 0;
+    if (mass > 1e-9) {
+        mx /= mass, my /= mass;
+        for (int k = 0; k < 9; ++k) {
+            const double dx = k % 3 - 1 - mx, dy = k / 3 - 1 - my;
+            sxx += block[k] * dx * dx, syy += block[k] * dy * dy, sxy += block[k] * dx * dy;
+        }
+    }
+    const double along = 0.5 * std::atan2(2 * sxy, sxx - syy);
     Band best;
     best.rms = std::numeric_limits<double>::infinity();
     double best_angle = 0;
-    for (int k = 0; k < kAngles; ++k) {
-        const double a = kPi * k / kAngles;
+    for (const double a : {along + 0.5 * kPi, 0.0, 0.25 * kPi, 0.5 * kPi, 0.75 * kPi}) {
         const Band b = fit_band_at(block, a);
         if (b.rms < best.rms) best = b, best_angle = a;
     }
-    double lo = best_angle - kPi / kAngles, hi = best_angle + kPi / kAngles;
+    double lo = best_angle - kPi / 8, hi = best_angle + kPi / 8;
     const double g = 0.5 * (std::sqrt(5.0) - 1.0);
     double x1 = hi - g * (hi - lo), x2 = lo + g * (hi - lo);
     Band b1 = fit_band_at(block, x1), b2 = fit_band_at(block, x2);
-    for (int k = 0; k < 12; ++k) {
+    for (int k = 0; k < 8; ++k) {
         if (b1.rms < b2.rms) {
             hi = x2, x2 = x1, b2 = b1;
             x1 = hi - g * (hi - lo);
