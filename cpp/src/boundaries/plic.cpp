@@ -60,26 +60,28 @@ bool try_normal(const double block[9], double nx, double ny, Line& out) {
     return true;
 }
 
-// Levenberg-Marquardt on two parameters p over the block's nine residuals
-// residual(k, p0, p1) (numerical derivatives), weighted; stops where no step lowers the
-// weighted sum of squares, which it returns.
+// Levenberg-Marquardt on two parameters p over the block's nine residuals, weighted:
+// residual(k, p0, p1, jacobian) gives pixel k's residual and, when jacobian is not null,
+// its two derivatives. Stops after `iterations` or where no step lowers the weighted sum
+// of squares, which it returns.
 template <class Residual>
-double fit_two(double p[2], const double weight[9], Residual residual) {
+double fit_two(double p[2], const double weight[9], int iterations, Residual residual) {
     const auto error = [&](double p0, double p1) {
         double e = 0.0;
-        for (int k = 0; k < 9; ++k) e += weight[k] * residual(k, p0, p1) * residual(k, p0, p1);
+        for (int k = 0; k < 9; ++k) {
+            const double r = residual(k, p0, p1, nullptr);
+            e += weight[k] * r * r;
+        }
         return e;
     };
     double err = error(p[0], p[1]);
-    const double h = 1e-5;
-    for (int iteration = 0; iteration < 8; ++iteration) {
+    for (int iteration = 0; iteration < iterations; ++iteration) {
         double aa = 0, ab = 0, bb = 0, ar = 0, br = 0;
         for (int k = 0; k < 9; ++k) {
-            const double r = residual(k, p[0], p[1]);
-            const double ja = (residual(k, p[0] + h, p[1]) - residual(k, p[0] - h, p[1])) / (2 * h);
-            const double jb = (residual(k, p[0], p[1] + h) - residual(k, p[0], p[1] - h)) / (2 * h);
-            aa += weight[k] * ja * ja, ab += weight[k] * ja * jb, bb += weight[k] * jb * jb;
-            ar += weight[k] * ja * r, br += weight[k] * jb * r;
+            double j[2];
+            const double r = residual(k, p[0], p[1], j);
+            aa += weight[k] * j[0] * j[0], ab += weight[k] * j[0] * j[1], bb += weight[k] * j[1] * j[1];
+            ar += weight[k] * j[0] * r, br += weight[k] * j[1] * r;
         }
         const double lambda = 1e-3 * (aa + bb) + 1e-12;
         aa += lambda, bb += lambda;
@@ -87,7 +89,7 @@ double fit_two(double p[2], const double weight[9], Residual residual) {
         if (!(det > 0)) break;
         double sa = -(bb * ar - ab * br) / det, sb = -(aa * br - ab * ar) / det;
         bool improved = false;
-        for (int k = 0; k < 8 && !improved; ++k, sa *= 0.5, sb *= 0.5) {
+        for (int k = 0; k < 6 && !improved; ++k, sa *= 0.5, sb *= 0.5) {
             const double e = error(p[0] + sa, p[1] + sb);
             if (e < err) p[0] += sa, p[1] += sb, err = e, improved = true;
         }
@@ -145,7 +147,15 @@ Line fit_line(const double block[9], const double* raw, double noise) {
     double weight[9];
     for (int k = 0; k < 9; ++k) weight[k] = 1.0 / (noise * noise + (k == 4 ? 0.0 : kModelError * kModelError));
     double p[2] = {std::atan2(best.ny, best.nx), best.t};  // angle, offset
-    fit_two(p, weight, [&](int k, double angle, double t) { return line_area(angle, t, k % 3 - 1, k / 3 - 1) - raw[k]; });
+    fit_two(p, weight, 8, [&](int k, double angle, double t, double* jacobian) {
+        const int dx = k % 3 - 1, dy = k / 3 - 1;
+        if (jacobian) {  // numerically: the angle moves the normal's L1 scaling too
+            const double h = 1e-5;
+            jacobian[0] = (line_area(angle + h, t, dx, dy) - line_area(angle - h, t, dx, dy)) / (2 * h);
+            jacobian[1] = (line_area(angle, t + h, dx, dy) - line_area(angle, t - h, dx, dy)) / (2 * h);
+        }
+        return line_area(angle, t, dx, dy) - raw[k];
+    });
     const double ex = std::cos(p[0]), ey = std::sin(p[0]), norm = std::abs(ex) + std::abs(ey);
     return Line{ex / norm, ey / norm, p[1], best.rms};  // PLIC's misfit: does one line explain the block
 }
@@ -169,43 +179,21 @@ Band fit_band_at(const double block[9], double angle) {
     // The band's middle crosses the block over about 3 / max(|cos|, |sin|) pixels, so the
     // block's total is about that times its width.
     const double centre = moment / mass, width = mass * std::max(std::abs(b.nx), std::abs(b.ny)) / 3.0;
-    // Gauss-Newton on the sides' offsets, with the areas' exact derivatives (the hot loop
-    // of a stroke's pixels), halving steps that do not lower the misfit.
+    // The sides' offsets, with the areas' exact derivatives; either may be the lower.
     const double ax = std::abs(b.nx), ay = std::abs(b.ny);
     double shift[9];
     for (int k = 0; k < 9; ++k) shift[k] = b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1);
-    const auto misfit = [&](double t0, double t1) {
-        double e = 0.0;
-        for (int k = 0; k < 9; ++k) {
-            const double r = area_below(t1 - shift[k] + 0.5, ax, ay) - area_below(t0 - shift[k] + 0.5, ax, ay) - block[k];
-            e += r * r;
-        }
-        return e;
-    };
-    double t0 = centre - 0.5 * width, t1 = centre + 0.5 * width, err = misfit(t0, t1);
-    for (int iteration = 0; iteration < 6; ++iteration) {
-        double j00 = 0, j01 = 0, j11 = 0, r0 = 0, r1 = 0;
-        for (int k = 0; k < 9; ++k) {
-            const double u0 = t0 - shift[k] + 0.5, u1 = t1 - shift[k] + 0.5;
-            const double r = area_below(u1, ax, ay) - area_below(u0, ax, ay) - block[k];
-            const double d0 = -area_slope(u0, ax, ay), d1 = area_slope(u1, ax, ay);
-            j00 += d0 * d0, j01 += d0 * d1, j11 += d1 * d1, r0 += d0 * r, r1 += d1 * r;
-        }
-        const double lambda = 1e-3 * (j00 + j11) + 1e-12;
-        j00 += lambda, j11 += lambda;
-        const double det = j00 * j11 - j01 * j01;
-        if (!(det > 0)) break;
-        double s0 = -(j11 * r0 - j01 * r1) / det, s1 = -(j00 * r1 - j01 * r0) / det;
-        bool improved = false;
-        for (int k = 0; k < 6 && !improved; ++k, s0 *= 0.5, s1 *= 0.5) {
-            const double n0 = t0 + s0, n1 = std::max(n0, t1 + s1);
-            const double e = misfit(n0, n1);
-            if (e < err) t0 = n0, t1 = n1, err = e, improved = true;
-        }
-        if (!improved) break;
-    }
-    b.t0 = t0;
-    b.t1 = t1;
+    double p[2] = {centre - 0.5 * width, centre + 0.5 * width};
+    const double unit[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
+    // From the moments' start, a few steps do (the hot loop of a stroke's pixels).
+    const double err = fit_two(p, unit, 4, [&](int k, double t0, double t1, double* jacobian) {
+        const double u0 = t0 - shift[k] + 0.5, u1 = t1 - shift[k] + 0.5;
+        const double sign = t1 >= t0 ? 1.0 : -1.0;
+        if (jacobian) jacobian[0] = -sign * area_slope(u0, ax, ay), jacobian[1] = sign * area_slope(u1, ax, ay);
+        return sign * (area_below(u1, ax, ay) - area_below(u0, ax, ay)) - block[k];
+    });
+    b.t0 = std::min(p[0], p[1]);
+    b.t1 = std::max(p[0], p[1]);
     b.rms = std::sqrt(err / 9.0);
     return b;
 }
