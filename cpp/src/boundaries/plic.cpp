@@ -20,16 +20,6 @@ double area_below(double alpha, double nx, double ny) {
     return 1.0 - (1.0 - alpha) * (1.0 - alpha) / p;
 }
 
-// d area_below / d alpha: the length of the line inside the square, over |n|.
-static double area_slope(double alpha, double nx, double ny) {
-    const double m1 = std::min(nx, ny), m2 = std::max(nx, ny);
-    if (!(alpha > 0.0 && alpha < 1.0)) return 0.0;
-    if (m1 <= 0.0) return 1.0;
-    if (alpha < m1) return alpha / (m1 * m2);
-    if (alpha <= m2) return 1.0 / m2;
-    return (1.0 - alpha) / (m1 * m2);
-}
-
 double offset_of_area(double area, double nx, double ny) {
     const double m1 = std::min(nx, ny), m2 = std::max(nx, ny);
     area = std::clamp(area, 0.0, 1.0);
@@ -41,6 +31,16 @@ double offset_of_area(double area, double nx, double ny) {
 }
 
 namespace {
+
+// d area_below / d alpha: the length of the line inside the square, over |n|.
+double area_slope(double alpha, double nx, double ny) {
+    const double m1 = std::min(nx, ny), m2 = std::max(nx, ny);
+    if (!(alpha > 0.0 && alpha < 1.0)) return 0.0;
+    if (m1 <= 0.0) return 1.0;
+    if (alpha < m1) return alpha / (m1 * m2);
+    if (alpha <= m2) return 1.0 / m2;
+    return (1.0 - alpha) / (m1 * m2);
+}
 
 // The line with normal (nx, ny) through the centre pixel with its exact area, and its
 // misfit over the block; false for a degenerate normal.
@@ -170,19 +170,19 @@ Band fit_band_at(const double block[9], double angle) {
     const double c = std::cos(angle), s = std::sin(angle), norm = std::abs(c) + std::abs(s);
     b.nx = c / norm;
     b.ny = s / norm;
-    double mass = 0, moment = 0;
+    // Each pixel's centre along the normal.
+    double shift[9], mass = 0, moment = 0;
     for (int k = 0; k < 9; ++k) {
+        shift[k] = b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1);
         mass += block[k];
-        moment += block[k] * (b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1));
+        moment += block[k] * shift[k];
     }
     if (!(mass > 1e-9)) return b.rms = 1.0, b;
     // The band's middle crosses the block over about 3 / max(|cos|, |sin|) pixels, so the
     // block's total is about that times its width.
-    const double centre = moment / mass, width = mass * std::max(std::abs(b.nx), std::abs(b.ny)) / 3.0;
-    // The sides' offsets, with the areas' exact derivatives; either may be the lower.
     const double ax = std::abs(b.nx), ay = std::abs(b.ny);
-    double shift[9];
-    for (int k = 0; k < 9; ++k) shift[k] = b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1);
+    const double centre = moment / mass, width = mass * std::max(ax, ay) / 3.0;
+    // The sides' offsets, with the areas' exact derivatives; either may be the lower.
     double p[2] = {centre - 0.5 * width, centre + 0.5 * width};
     const double unit[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
     // From the moments' start, a few steps do (the hot loop of a stroke's pixels).
