@@ -33,11 +33,28 @@ constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined 
 constexpr double kTeeReach = 2.0;     // a dangling end this near another line, ahead, ends on it
 constexpr double kTeeSine = 0.5;      // and crosses it at 30 degrees or more
 constexpr double kMinArm = 3.0;       // if its arm is this long (shorter: noise, left alone)
+constexpr double kPositionChroma = 0.1;  // see unmix
 constexpr int kMaxPalette = 256;      // regions beyond this: no palette look-up for thin ones
+// A chord's curvature, from those around it (bend_chords): they run along it within 45
+// degrees, reach a sample or more to either side, and lie on a parabola within 0.15 px RMS;
+// radii under 1.5 px are taken as 1.5.
+constexpr double kAlongCosine = 0.7;
+constexpr double kMinReach = 1.0;
+constexpr double kMaxBendMisfit = 0.15;
+constexpr double kMaxCurvature = 1.0 / 1.5;
 
 struct Chord {
     int x, y;  // the pixel
     Point a, b;
+};
+
+// A chord's line fitted in noise, with what it was fitted to: fitted again, bent as the
+// chords around it bend (bend_chords), it no longer cuts curves short.
+struct NoisyFit {
+    int chord;  // in find_chords' list
+    plic::Line line;
+    double raw[9];  // the block's coverages, unclipped
+    double noise;   // in coverage
 };
 
 // Each pixel's chords, [begin(q), end(q)) of a list where a pixel's chords follow each other.
@@ -55,6 +72,23 @@ struct ChordsAt {
     int begin(std::size_t q) const { return first[q]; }
     int end(std::size_t q) const { return first[q] + count[q]; }
 };
+
+// Solves m x = r (Cramer's rule); false when m is singular.
+bool solve3(const double m[3][3], const double r[3], double x[3]) {
+    const auto det = [](const double a[3][3]) {
+        return a[0][0] * (a[1][1] * a[2][2] - a[1][2] * a[2][1]) - a[0][1] * (a[1][0] * a[2][2] - a[1][2] * a[2][0]) +
+               a[0][2] * (a[1][0] * a[2][1] - a[1][1] * a[2][0]);
+    };
+    const double d = det(m);
+    if (!(std::abs(d) > 1e-12)) return false;
+    for (int k = 0; k < 3; ++k) {
+        double a[3][3];
+        for (int i = 0; i < 3; ++i)
+            for (int j = 0; j < 3; ++j) a[i][j] = j == k ? r[i] : m[i][j];
+        x[k] = det(a) / d;
+    }
+    return true;
+}
 
 class Detector {
 public:
@@ -86,7 +120,9 @@ public:
         }
         out.report.regions = find_regions();
         make_palette();
-        const std::vector<Chord> chords = find_chords();
+        std::vector<NoisyFit> fits;
+        std::vector<Chord> chords = find_chords(fits);
+        bend_chords(chords, fits);
         out.report.edge_pixels = int(chords.size());
         chain(chords, out);
     }
@@ -232,14 +268,52 @@ private:
         return true;
     }
 
+    // The colour of a thin region's core, from the pixel nearby farthest from colours[0, C)
+    // (at colours[first], replaced where it can be bettered): the mean of the unlabelled
+    // pixels of the 5 x 5 block inside the region, more than half of its colour, with their
+    // four neighbours too. Where none is there (a thin line, a dot) the farthest stays; in
+    // noise and JPEG it overshoots (discs of radius 3 came out 0.2 px small).
+    void core_colour(int x, int y, std::vector<double>& colours, std::size_t first) const {
+        const int C = px_.channels();
+        double d2 = 0;
+        for (int c = 0; c < C; ++c) d2 += (colours[first + c] - colours[c]) * (colours[first + c] - colours[c]);
+        if (!(d2 > 0)) return;
+        const auto mostly = [&](int qx, int qy) {  // more than half the core's colour, and unlabelled
+            if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height() || label_[index(qx, qy)] >= 0) return false;
+            const float* q = px_.at(qx, qy);
+            double along = 0;
+            for (int c = 0; c < C; ++c) along += (q[c] - colours[c]) * (colours[first + c] - colours[c]);
+            return along > 0.5 * d2;
+        };
+        const std::size_t sum = colours.size();
+        colours.resize(sum + C, 0.0);
+        int n = 0;
+        for (int dy = -kWindow; dy <= kWindow; ++dy)
+            for (int dx = -kWindow; dx <= kWindow; ++dx) {
+                const int qx = x + dx, qy = y + dy;
+                bool inside = mostly(qx, qy);
+                for (int k = 1; k < 9 && inside; k += 2) inside = mostly(qx + k % 3 - 1, qy + k / 3 - 1);
+                if (!inside) continue;
+                const float* q = px_.at(qx, qy);
+                for (int c = 0; c < C; ++c) colours[sum + c] += q[c];
+                ++n;
+            }
+        if (n >= 2)
+            for (int c = 0; c < C; ++c) colours[first + c] = colours[sum + c] / n;
+        colours.resize(sum);
+    }
+
     // The fraction of colour b in value v against colour a (least squares, unclipped), and
-    // the squared residual.
-    double unmix(const float* v, const double* a, const double* b, double& residual) const {
+    // the squared residual. For a block's coverages (position), lossy chroma weighs less
+    // again: JPEG's 4:2:0 chroma is blurred over two pixels, and a blur moves curved edges.
+    double unmix(const float* v, const double* a, const double* b, double& residual, bool position = false) const {
+        const bool luma_first = position && basis_.active();
         double num = 0, den = 0;
         for (int c = 0; c < px_.channels(); ++c) {
+            const double w = luma_first && c > 0 ? kPositionChroma : 1.0;
             const double d = b[c] - a[c];
-            num += (v[c] - a[c]) * d;
-            den += d * d;
+            num += w * (v[c] - a[c]) * d;
+            den += w * d * d;
         }
         const double alpha = den > 0 ? num / den : 0.0;
         residual = 0;
@@ -252,8 +326,10 @@ private:
 
     // The chords of pixel (x, y), if it holds a boundary between two regions: one, or the
     // sides of a stroke through it (none, one or two of them inside the pixel). Returns
-    // how many. colours: scratch, reused from pixel to pixel.
-    int pixel_chords(int x, int y, std::vector<double>& colours, Chord out[2]) const {
+    // how many. A line fitted in noise is kept in fit (its chord, 0, else -1). colours:
+    // scratch, reused from pixel to pixel.
+    int pixel_chords(int x, int y, std::vector<double>& colours, Chord out[2], NoisyFit& fit) const {
+        fit.chord = -1;
         if (smooth_[index(x, y)]) return 0;
         const int C = px_.channels();
         // In the 5 x 5 block; where none is there (small print packs edges too closely for
@@ -320,7 +396,10 @@ private:
                             colours.insert(colours.end(), q, q + C);
                         }
                     }
-                if (colours.size() > first) best_pair(int(first / C));
+                if (colours.size() > first) {
+                    core_colour(x, y, colours, first);
+                    best_pair(int(first / C));
+                }
             }
         }
         if (best_a < 0) return 0;
@@ -335,7 +414,7 @@ private:
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
                 double residual;
-                raw[(dy + 1) * 3 + dx + 1] = unmix(px_.at(x + dx, y + dy), ca, cb, residual);
+                raw[(dy + 1) * 3 + dx + 1] = unmix(px_.at(x + dx, y + dy), ca, cb, residual, true);
                 const double a = std::clamp(raw[(dy + 1) * 3 + dx + 1], 0.0, 1.0);
                 block[(dy + 1) * 3 + dx + 1] = a;
                 lo = std::min(lo, a);
@@ -346,7 +425,14 @@ private:
         out[0].y = out[1].y = y;
         const double noise = sigma_[index(x, y)] / std::sqrt(distance);  // in coverage
         const plic::Line line = plic::fit_line(block, raw, noise);
-        if (line.rms <= kMaxMisfit) return plic::chord(line, x, y, out[0].a.x, out[0].a.y, out[0].b.x, out[0].b.y);
+        if (line.rms <= kMaxMisfit) {
+            if (!plic::chord(line, x, y, out[0].a.x, out[0].a.y, out[0].b.x, out[0].b.y)) return 0;
+            if (noise > plic::kLowNoise) {
+                fit.chord = 0, fit.line = line, fit.noise = noise;
+                std::copy(raw, raw + 9, fit.raw);
+            }
+            return 1;
+        }
         // No one line: a region with no smooth pixels nearby (b, whose colour was looked for
         // above) may be a stroke with both sides in the block, a band of b in a. Only in
         // clean pixels: in noise and JPEG a band's third parameter fits the error of corners
@@ -362,20 +448,105 @@ private:
         return sides;
     }
 
-    std::vector<Chord> find_chords() const {
+    // Every pixel's chords, row by row, and the lines fitted in noise among them.
+    std::vector<Chord> find_chords(std::vector<NoisyFit>& fits) const {
         std::vector<std::vector<Chord>> rows(std::size_t(px_.height()));
+        std::vector<std::vector<NoisyFit>> row_fits(rows.size());
         parallel_for(0, rows.size(), opt_.threads, 4, [&](std::size_t y0, std::size_t y1) {
             std::vector<double> colours;
             for (std::size_t y = y0; y < y1; ++y)
                 for (int x = 0; x < px_.width(); ++x) {
                     Chord c[2];
-                    const int n = pixel_chords(x, int(y), colours, c);
+                    NoisyFit fit;
+                    const int n = pixel_chords(x, int(y), colours, c, fit);
+                    if (fit.chord >= 0) fit.chord = int(rows[y].size()), row_fits[y].push_back(fit);
                     rows[y].insert(rows[y].end(), c, c + n);
                 }
         });
         std::vector<Chord> all;
-        for (auto& r : rows) all.insert(all.end(), r.begin(), r.end());
+        fits.clear();
+        for (std::size_t y = 0; y < rows.size(); ++y) {
+            for (NoisyFit& fit : row_fits[y]) fit.chord += int(all.size()), fits.push_back(fit);
+            all.insert(all.end(), rows[y].begin(), rows[y].end());
+        }
         return all;
+    }
+
+    // In noise a line is fitted to the whole 3 x 3 block, and so cuts a curve short (a disc
+    // of radius 3 came out 0.2 px small in JPEG), and one pixel's error moves it: each such
+    // line is fitted again, bent as a parabola through the middles of the chords around it
+    // bends; then moved onto the parabola through the middles of the bent chords around it.
+    void bend_chords(std::vector<Chord>& chords, const std::vector<NoisyFit>& fits) const {
+        std::vector<plic::Line> lines(fits.size());
+        for (const bool smooth : {false, true}) {
+            const ChordsAt chords_at(chords, px_.width(), px_.height());
+            std::vector<Chord> moved(chords);
+            parallel_for(0, fits.size(), opt_.threads, 64, [&](std::size_t f0, std::size_t f1) {
+                for (std::size_t f = f0; f < f1; ++f) {
+                    const NoisyFit& fit = fits[f];
+                    const Chord& c = chords[std::size_t(fit.chord)];
+                    plic::Line& line = lines[f];
+                    if (!smooth) line = fit.line;
+                    const double norm = std::hypot(line.nx, line.ny), ex = line.nx / norm, ey = line.ny / norm;
+                    double h[3];  // the parabola h = h0 + h1 s + h2 s^2, along (ex, ey)
+                    if (!neighbours_parabola(chords, chords_at, c.x, c.y, ex, ey, h)) continue;
+                    plic::Line next = line;
+                    if (!smooth) {
+                        next = plic::fit_line_in_noise(fit.line, fit.raw, fit.noise,
+                                                       std::clamp(2.0 * h[2], -kMaxCurvature, kMaxCurvature));
+                    } else {
+                        const double mx = 0.5 * (c.a.x + c.b.x) - c.x, my = 0.5 * (c.a.y + c.b.y) - c.y;
+                        const double s = -ey * mx + ex * my, along = ex * mx + ey * my;
+                        // The offset's unit is the normal's L1 scaling.
+                        next.t += (h[0] + h[1] * s + h[2] * s * s - along) * (std::abs(ex) + std::abs(ey));
+                    }
+                    Chord out = c;
+                    if (plic::chord(next, c.x, c.y, out.a.x, out.a.y, out.b.x, out.b.y))
+                        moved[std::size_t(fit.chord)] = out, line = next;
+                }
+            });
+            chords = std::move(moved);
+        }
+    }
+
+    // The parabola through the middles of the chords of the 5 x 5 block around pixel (x, y)
+    // that run along the unit normal (ex, ey)'s line, in its frame: h along the normal from
+    // the pixel's centre, s along the line. False where too few of them spread along it, or
+    // they do not lie on one (a corner).
+    bool neighbours_parabola(const std::vector<Chord>& chords, const ChordsAt& chords_at, int x, int y, double ex,
+                             double ey, double coef[3]) const {
+        // Normal equations of h = a + b s + c s^2.
+        double m[3][3] = {}, r[3] = {}, s_lo = 0, s_hi = 0;
+        double hs[25], ss[25];
+        int n = 0;
+        for (int dy = -2; dy <= 2; ++dy)
+            for (int dx = -2; dx <= 2; ++dx) {
+                const int qx = x + dx, qy = y + dy;
+                if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                const std::size_t q = index(qx, qy);
+                if (chords_at.end(q) - chords_at.begin(q) != 1) continue;  // a stroke's two sides: not one curve
+                const Chord& c = chords[std::size_t(chords_at.begin(q))];
+                const double ux = c.b.x - c.a.x, uy = c.b.y - c.a.y, length = std::hypot(ux, uy);
+                if (!(length > 1e-6) || std::abs(-ey * ux + ex * uy) < kAlongCosine * length) continue;
+                const double mx = 0.5 * (c.a.x + c.b.x) - x, my = 0.5 * (c.a.y + c.b.y) - y;
+                const double s = -ey * mx + ex * my, h = ex * mx + ey * my;
+                if (std::abs(h) > 1.5) continue;
+                const double basis[3] = {1.0, s, s * s};
+                for (int i = 0; i < 3; ++i) {
+                    for (int j = 0; j < 3; ++j) m[i][j] += basis[i] * basis[j];
+                    r[i] += basis[i] * h;
+                }
+                s_lo = std::min(s_lo, s), s_hi = std::max(s_hi, s);
+                hs[n] = h, ss[n] = s, ++n;
+            }
+        if (n < 5 || s_lo > -kMinReach || s_hi < kMinReach) return false;
+        if (!solve3(m, r, coef)) return false;
+        double squares = 0;
+        for (int i = 0; i < n; ++i) {
+            const double e = hs[i] - (coef[0] + coef[1] * ss[i] + coef[2] * ss[i] * ss[i]);
+            squares += e * e;
+        }
+        return squares / (n - 3) <= kMaxBendMisfit * kMaxBendMisfit;
     }
 
     // Chord ends of neighbouring pixels that meet become one point; dangling ends that face

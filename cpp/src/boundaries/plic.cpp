@@ -99,11 +99,13 @@ double fit_two(double p[2], const double weight[9], int iterations, Residual res
 }
 
 // The line of normal angle `angle` and offset t (as Line's, along the normal scaled to
-// |nx| + |ny| = 1): its area in the pixel (dx, dy) of the block.
-double line_area(double angle, double t, int dx, int dy) {
+// |nx| + |ny| = 1), bent by `curvature`: its area in the pixel (dx, dy) of the block. A
+// curved boundary is taken as a line over each pixel, moved by its parabola's height at the
+// pixel's place along the line (unit normal e, tangent (-ey, ex)).
+double line_area(double angle, double t, double curvature, int dx, int dy) {
     const double ex = std::cos(angle), ey = std::sin(angle), norm = std::abs(ex) + std::abs(ey);
-    const double nx = ex / norm, ny = ey / norm;
-    return pixel_area(t - (nx * dx + ny * dy), nx, ny);
+    const double nx = ex / norm, ny = ey / norm, s = -ey * dx + ex * dy;
+    return pixel_area(t + 0.5 * curvature * s * s / norm - (nx * dx + ny * dy), nx, ny);
 }
 
 }  // namespace
@@ -140,24 +142,28 @@ Line fit_line(const double block[9], const double* raw, double noise) {
     const double sy = gy < 0 ? -1.0 : 1.0, sx = gx < 0 ? -1.0 : 1.0;
     for (const double d : {cols[1] - cols[0], cols[2] - cols[1], 0.5 * (cols[2] - cols[0])}) consider(sy * d, 1.0);
     for (const double d : {rows[1] - rows[0], rows[2] - rows[1], 0.5 * (rows[2] - rows[0])}) consider(1.0, sx * d);
-    // In noise one pixel fixes the offset poorly: the whole block's raw (unclipped)
-    // coverages fit the line, the centre pixel weighed by the noise alone, the others by
-    // the noise and how far a line strays from a curved or cornered boundary over them.
+    // In noise one pixel fixes the offset poorly: the whole block's raw coverages fit it.
     if (!std::isfinite(best.rms) || !raw || !(noise > kLowNoise)) return best;
+    return fit_line_in_noise(best, raw, noise, 0.0);
+}
+
+Line fit_line_in_noise(const Line& start, const double raw[9], double noise, double curvature) {
+    // The centre pixel weighed by the noise alone, the others by the noise and how far the
+    // model strays from a cornered boundary (or a curved one, unbent) over them.
     double weight[9];
     for (int k = 0; k < 9; ++k) weight[k] = 1.0 / (noise * noise + (k == 4 ? 0.0 : kModelError * kModelError));
-    double p[2] = {std::atan2(best.ny, best.nx), best.t};  // angle, offset
+    double p[2] = {std::atan2(start.ny, start.nx), start.t};  // angle, offset
     fit_two(p, weight, 8, [&](int k, double angle, double t, double* jacobian) {
         const int dx = k % 3 - 1, dy = k / 3 - 1;
         if (jacobian) {  // numerically: the angle moves the normal's L1 scaling too
             const double h = 1e-5;
-            jacobian[0] = (line_area(angle + h, t, dx, dy) - line_area(angle - h, t, dx, dy)) / (2 * h);
-            jacobian[1] = (line_area(angle, t + h, dx, dy) - line_area(angle, t - h, dx, dy)) / (2 * h);
+            jacobian[0] = (line_area(angle + h, t, curvature, dx, dy) - line_area(angle - h, t, curvature, dx, dy)) / (2 * h);
+            jacobian[1] = (line_area(angle, t + h, curvature, dx, dy) - line_area(angle, t - h, curvature, dx, dy)) / (2 * h);
         }
-        return line_area(angle, t, dx, dy) - raw[k];
+        return line_area(angle, t, curvature, dx, dy) - raw[k];
     });
     const double ex = std::cos(p[0]), ey = std::sin(p[0]), norm = std::abs(ex) + std::abs(ey);
-    return Line{ex / norm, ey / norm, p[1], best.rms};  // PLIC's misfit: does one line explain the block
+    return Line{ex / norm, ey / norm, p[1], start.rms};  // PLIC's misfit: does one line explain the block
 }
 
 namespace {

@@ -39,6 +39,13 @@ struct Line {
 // above kLowNoise, the line is fitted to the whole block (weighted least squares).
 Line fit_line(const double block[9], const double* raw = nullptr, double noise = 0.0);
 
+// The line fitted to the whole block's raw coverages (weighted least squares, the centre
+// pixel the most), from `start`, for a boundary of the given curvature: along the line's
+// unit normal e it lies at D + curvature / 2 s^2, s along the line from the centre pixel,
+// so a positive curvature bends it away from the covered side. The line returned is the
+// centre pixel's: of the bent boundary's area there.
+Line fit_line_in_noise(const Line& start, const double raw[9], double noise, double curvature);
+
 // A band between two parallel lines, for strokes thinner than the 3 x 3 block: covered
 // where t0 < n . (p - centre) <= t1. Its sides are the lines {n, t1} and {-n, -t0}.
 struct Band {
