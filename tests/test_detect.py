@@ -80,6 +80,42 @@ def test_small_print_is_mostly_found():
     assert (near > 0.5).mean() <= 0.25  # 0.43 when colours were looked for in the 5 x 5 block only
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_corners_and_needle_tips_are_found_where_their_sides_meet(seed):
+    """A pixel's chord cuts straight across a corner inside it, and a needle's chords stop
+    short of its tip: the straight sides, continued, put the corner back (they were up to
+    0.65 px off on squares, and tips 2 px short)."""
+    rng = np.random.default_rng(seed)
+    a = rng.uniform(0, math.pi / 2)
+    u, v = 8 * np.array([math.cos(a), math.sin(a)]), 8 * np.array([-math.sin(a), math.cos(a)])
+    c = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2)
+    square = [c + u + v, c - u + v, c - u - v, c + u - v]
+    a, half, length = rng.uniform(0, 2 * math.pi), math.radians(rng.uniform(10, 25)), 16
+    tip = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2) - length / 2 * np.array([math.cos(a), math.sin(a)])
+    needle = [tip] + [tip + length * np.array([math.cos(a + s * half), math.sin(a + s * half)]) for s in (-1, 1)]
+    for corners, near in ((square, 0.35), (needle[:1], 0.3)):
+        shape = square if corners is square else needle
+        pixels, _ = render([scenes.Shape((scenes.polygon(*map(tuple, shape)),), flat((0.9, 0.8, 0.3)))])
+        points = np.concatenate([np.asarray(line) for line in bixels.detect_boundaries(pixels)])
+        for corner in corners:
+            assert np.hypot(*(points - corner).T).min() <= near
+
+
+def test_a_thin_stroke_takes_its_own_colour_not_another_regions():
+    """A wedge's thin end is far from its inside, and its colour varies along it: another
+    region's colour that does not explain its pixels is not taken for it (half of the
+    thin end was missed)."""
+    for seed in range(4):
+        rng = np.random.default_rng(seed)
+        tip = (4.0, SIZE / 2 + rng.uniform(-2, 2))
+        loop = scenes.wedge(tip, rng.uniform(-0.05, 0.05), 44.0, math.radians(8))
+        wedge = scenes.Shape((loop,), scenes.Gradient(tip, tuple(loop[1:3].mean(0)), (0.65, 0.45, 0.05), (0.35, 0.20, 0.02)))
+        other = scenes.Shape((scenes.disk(36, 8, 4),), flat((0.47, 0.07, 0.06)))
+        pixels, truth = render([wedge, other])
+        d, missed = errors(bixels.detect_boundaries(pixels), truth)
+        assert missed <= 0.12 and d.mean() <= 0.08
+
+
 def test_a_t_junction_is_found_where_the_three_colours_meet():
     c, far = np.array([SIZE / 2 + 0.3, SIZE / 2 - 0.2]), 4 * SIZE
     top = scenes.polygon(tuple(c), (c[0] + far, c[1]), (c[0] + far, c[1] - far), (c[0], c[1] - far))
@@ -153,6 +189,19 @@ def test_jpeg_pixels_give_boundaries_near_the_edges():
     d = np.concatenate(distances)
     assert np.median(d) <= 0.06 and np.percentile(d, 90) <= 0.3 and (d <= 0.5).mean() >= 0.97
     assert np.mean(missed) <= 0.25
+
+
+def test_small_discs_in_jpeg_are_not_found_small():
+    """JPEG's 4:2:0 chroma is blurred, and a blur draws a curved edge in: positions come
+    from the luma first (discs of radius 4 and 6 were 0.16 and 0.09 px small). A disc too
+    small for smooth pixels inside takes its colour from its inside pixels, not its
+    farthest one, which ringing lifts (radius 3 was 0.26 px small)."""
+    for radius, least in ((3.0, -0.2), (4.0, -0.08), (6.0, -0.08)):
+        for k in range(4):
+            cx, cy = SIZE / 2 + 0.3 + 0.17 * k, SIZE / 2 - 0.2 + 0.11 * k
+            pixels, _ = render([scenes.Shape((scenes.disk(cx, cy, radius),), flat((0.9, 0.4, 0.2)))])
+            p = dense(bixels.detect_boundaries(jpeg_80(pixels)))
+            assert np.mean(np.hypot(p[:, 0] - cx, p[:, 1] - cy) - radius) >= least
 
 
 def test_jpeg_edges_of_chroma_mostly_are_still_found():

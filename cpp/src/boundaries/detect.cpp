@@ -10,6 +10,7 @@
 #include "bixels/error.hpp"
 #include "bixels/output_size.hpp"
 #include "bixels/parallel.hpp"
+#include "boundaries/corners.hpp"
 #include "boundaries/pixel_error.hpp"
 #include "boundaries/plic.hpp"
 #include "detail/union_find.hpp"
@@ -30,6 +31,7 @@ constexpr double kMaxBandMisfit = 0.1;
 constexpr double kMaxBandWidth = 2.0;
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
+constexpr double kArmGapRadius = 3.0; // and this close, at the crossing of straight arms
 constexpr double kTeeReach = 2.0;     // a dangling end this near another line, ahead, ends on it
 constexpr double kTeeSine = 0.5;      // and crosses it at 30 degrees or more
 constexpr double kMinArm = 3.0;       // if its arm is this long (shorter: noise, left alone)
@@ -352,6 +354,7 @@ private:
         // The pair explaining the pixel best (least squares residual), with a step of at
         // least the contrast, among the pairs of colours [0, local) x [j0, count).
         const float* v = px_.at(x, y);
+        const double sigma = sigma_[index(x, y)];
         int best_a = -1, best_b = -1;
         double best_residual = 0, alpha = 0;
         const auto best_pair = [&](int j0) {
@@ -364,6 +367,10 @@ private:
                     double residual;
                     const double a = unmix(v, ca, cb, residual);
                     if (a < -0.25 || a > 1.25) continue;
+                    // A colour from elsewhere (a stroke's) must explain the pixel, within its
+                    // error and a tenth of the step (a gradient's).
+                    if (j >= local && residual > 9.0 * C * sigma * sigma + 0.01 * basis_.step(ca, cb, C) * basis_.step(ca, cb, C))
+                        continue;
                     if (best_a < 0 || residual < best_residual) best_a = i, best_b = j, best_residual = residual, alpha = a;
                 }
             return best_a >= 0;
@@ -461,6 +468,7 @@ private:
                     const int n = pixel_chords(x, int(y), colours, c, fit);
                     if (fit.chord >= 0) fit.chord = int(rows[y].size()), row_fits[y].push_back(fit);
                     rows[y].insert(rows[y].end(), c, c + n);
+
                 }
         });
         std::vector<Chord> all;
@@ -613,6 +621,7 @@ private:
         out.report.junctions = junctions;
         const auto junction = [&](Point p) { return junction_at.count({p.x, p.y}) > 0; };
         for (Polyline& line : chain_polylines(graph)) {
+            corners::sharpen(line);
             double length = 0;
             for (std::size_t k = 1; k < line.size(); ++k) length += dist(line[k - 1], line[k]);
             // Short pieces are noise, but for those between two junctions: the graph's own.
@@ -622,9 +631,10 @@ private:
         out.report.polylines = int(out.polylines.size());
     }
 
-    // Joins pairs of dangling ends closer than kGapRadius, nearest first: at the crossing of
-    // their lines when it lies ahead of both within a sample (a corner PLIC cut), else
-    // straight.
+    // Joins pairs of dangling ends, nearest first, at the crossing of their lines when it
+    // lies ahead of both (a corner PLIC cut, a needle's tip its chords stop short of): of
+    // their straight arms within kArmGapRadius, of their last chords within kGapRadius; else
+    // straight, within 0.8.
     void close_gaps(PointGraph& graph, std::vector<int>& degree, const std::vector<int>& far_end) const {
         std::vector<int> ends;
         for (std::size_t k = 0; k < degree.size(); ++k)
@@ -639,39 +649,89 @@ private:
         for (std::size_t i = 0; i < ends.size(); ++i)
             for (std::size_t j = i + 1; j < ends.size(); ++j) {
                 const Point p = graph.nodes[ends[i]], q = graph.nodes[ends[j]];
-                if (q.x - p.x > kGapRadius) break;
+                if (q.x - p.x > kArmGapRadius) break;
                 const double d = std::hypot(p.x - q.x, p.y - q.y);
-                if (d < kGapRadius && far_end[ends[i]] != ends[j]) pairs.push_back({d, ends[i], ends[j]});
+                if (d < kArmGapRadius && far_end[ends[i]] != ends[j]) pairs.push_back({d, ends[i], ends[j]});
             }
         std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+        std::vector<std::vector<int>> next(graph.nodes.size());
+        for (const auto& [a, b] : graph.edges) next[std::size_t(a)].push_back(b), next[std::size_t(b)].push_back(a);
         for (const Pair& pr : pairs) {
             if (degree[pr.a] != 1 || degree[pr.b] != 1) continue;
             const Point p = graph.nodes[pr.a], q = graph.nodes[pr.b];
-            const Point pa = graph.nodes[far_end[pr.a]], qb = graph.nodes[far_end[pr.b]];
-            // Directions out of each end, and where the two lines cross.
-            const double ux = p.x - pa.x, uy = p.y - pa.y, vx = q.x - qb.x, vy = q.y - qb.y;
-            const double den = ux * vy - uy * vx;
-            int via = -1;
-            if (std::abs(den) > 1e-9) {
-                const double s = ((q.x - p.x) * vy - (q.y - p.y) * vx) / den;
-                const double t = ((q.x - p.x) * uy - (q.y - p.y) * ux) / den;
-                const double lu = std::hypot(ux, uy), lv = std::hypot(vx, vy);
-                if (s > 0 && t > 0 && s * lu <= 1.0 && t * lv <= 1.0) {
-                    via = int(graph.nodes.size());
-                    graph.nodes.push_back({p.x + s * ux, p.y + s * uy});
-                    degree.push_back(2);
+            // Directions out of each end: of its last chord, crossing within a sample; of
+            // its straight arm, within corners' reach.
+            Point pa, u, qb, w, at;
+            bool crossed = false;
+            for (int skip = 0; skip < 3 && !crossed; ++skip)
+                if (straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w))
+                    crossed = corners::crossing(pa, u, qb, w, at);
+            if (!crossed && pr.d < kGapRadius) {
+                const Point pa = graph.nodes[far_end[pr.a]], qb = graph.nodes[far_end[pr.b]];
+                const double ux = p.x - pa.x, uy = p.y - pa.y, vx = q.x - qb.x, vy = q.y - qb.y;
+                const double den = ux * vy - uy * vx;
+                if (std::abs(den) > 1e-9) {
+                    const double s = ((q.x - p.x) * vy - (q.y - p.y) * vx) / den;
+                    const double t = ((q.x - p.x) * uy - (q.y - p.y) * ux) / den;
+                    const double lu = std::hypot(ux, uy), lv = std::hypot(vx, vy);
+                    if (s > 0 && t > 0 && s * lu <= 1.0 && t * lv <= 1.0) crossed = true, at = {p.x + s * ux, p.y + s * uy};
                 }
             }
-            if (via >= 0) {
+            // Joined, the arms run on through (the next pair's may).
+            if (crossed) {
+                const int via = int(graph.nodes.size());
+                graph.nodes.push_back(at);
+                degree.push_back(2);
                 graph.edges.emplace_back(pr.a, via);
                 graph.edges.emplace_back(via, pr.b);
+                next[std::size_t(pr.a)].push_back(via), next[std::size_t(pr.b)].push_back(via);
+                next.push_back({pr.a, pr.b});
             } else if (pr.d <= 0.8) {
                 graph.edges.emplace_back(pr.a, pr.b);
+                next[std::size_t(pr.a)].push_back(pr.b), next[std::size_t(pr.b)].push_back(pr.a);
             } else {
                 continue;
             }
             degree[pr.a] = degree[pr.b] = 2;
         }
+    }
+
+    // The line of dangling end `end`'s arm: through its node `skip` nodes behind the end,
+    // at, and on through nodes of degree 2 for corners::kMinArm or more, its nodes that near
+    // one line; u, its unit direction out of the end. (The end's own chord may bend towards
+    // a corner its block holds: skip 1.)
+    bool straight_arm(const PointGraph& graph, const std::vector<std::vector<int>>& next, int end, int skip,
+                      Point& at, Point& u) const {
+        int prev = -1, node = end;
+        const auto step = [&]() {  // on to the node after `node`, false at a junction or an end
+            const auto& around = next[std::size_t(node)];
+            if (prev >= 0 && around.size() != 2) return false;
+            if (prev < 0 && around.size() != 1) return false;
+            const int following = around[0] == prev ? around.back() : around[0];
+            prev = node, node = following;
+            return true;
+        };
+        for (int k = 0; k < skip; ++k)
+            if (!step()) return false;
+        at = graph.nodes[std::size_t(node)];
+        Point back = at;
+        double length = 0;
+        int passed[8], n = 0;  // the nodes between
+        while (length < corners::kMinArm) {
+            if (n == 8 || !step()) return false;
+            const Point q = graph.nodes[std::size_t(node)];
+            length += std::hypot(q.x - back.x, q.y - back.y);
+            back = q;
+            if (length < corners::kMinArm) passed[n++] = node;
+        }
+        const double d = std::hypot(at.x - back.x, at.y - back.y);
+        if (!(d > 1e-9)) return false;
+        u = {(at.x - back.x) / d, (at.y - back.y) / d};
+        for (int k = 0; k < n; ++k) {
+            const Point q = graph.nodes[std::size_t(passed[k])];
+            if (std::abs(-u.y * (q.x - at.x) + u.x * (q.y - at.y)) > corners::kStraight) return false;
+        }
+        return true;
     }
 
     // A dangling end that runs into another line within kTeeReach (an arm of a T or Y the

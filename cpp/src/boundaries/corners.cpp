@@ -1,0 +1,114 @@
+#include "boundaries/corners.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace bixels::corners {
+
+namespace {
+
+constexpr double kMaxCut = 2.5;  // px of path between the arms: a corner pixel's chord, and its neighbours' the corner bends
+constexpr double kMaxReach = 5.0;     // px from each arm's end to the crossing
+constexpr double kMaxCosine = 0.866;  // arms' directions at least 30 degrees apart
+
+double distance(Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); }
+
+// Whether points [a, b] of v all lie within kStraight of the line through v[a] and v[b].
+bool straight(const Polyline& v, std::size_t a, std::size_t b) {
+    const double length = distance(v[a], v[b]);
+    if (!(length > 1e-9)) return false;
+    const double ux = (v[b].x - v[a].x) / length, uy = (v[b].y - v[a].y) / length;
+    for (std::size_t k = a + 1; k < b; ++k)
+        if (std::abs(-uy * (v[k].x - v[a].x) + ux * (v[k].y - v[a].y)) > kStraight) return false;
+    return true;
+}
+
+// Maximal straight pieces [first, last] of an open polyline, greedily from its start; a
+// piece shares its last point with the next one's first.
+struct Piece {
+    std::size_t first, last;
+};
+
+std::vector<Piece> straight_pieces(const Polyline& v) {
+    std::vector<Piece> pieces;
+    for (std::size_t a = 0; a + 1 < v.size();) {
+        std::size_t b = a + 1;
+        while (b + 1 < v.size() && straight(v, a, b + 1)) ++b;
+        pieces.push_back({a, b});
+        a = b;
+    }
+    return pieces;
+}
+
+double path_length(const Polyline& v, std::size_t a, std::size_t b) {
+    double length = 0;
+    for (std::size_t k = a; k < b; ++k) length += distance(v[k], v[k + 1]);
+    return length;
+}
+
+void sharpen_open(Polyline& v) {
+    const std::vector<Piece> pieces = straight_pieces(v);
+    Polyline out;
+    std::size_t copied = 0;  // points of v before this are in out
+    for (std::size_t i = 0; i < pieces.size(); ++i) {
+        const Piece arm = pieces[i];
+        if (path_length(v, arm.first, arm.last) < kMinArm) continue;
+        // The next long straight piece within kMaxCut of path.
+        for (std::size_t j = i + 1; j < pieces.size(); ++j) {
+            const Piece next = pieces[j];
+            if (path_length(v, arm.last, next.first) > kMaxCut) break;
+            if (path_length(v, next.first, next.last) < kMinArm) continue;
+            if (next.first == arm.last) break;  // already a sharp corner
+            const Point a0 = v[arm.first], a1 = v[arm.last], b0 = v[next.first], b1 = v[next.last];
+            const double la = distance(a0, a1), lb = distance(b0, b1);
+            Point at;
+            if (!crossing(a1, {(a1.x - a0.x) / la, (a1.y - a0.y) / la}, b0, {(b0.x - b1.x) / lb, (b0.y - b1.y) / lb}, at))
+                break;
+            out.insert(out.end(), v.begin() + std::ptrdiff_t(copied), v.begin() + std::ptrdiff_t(arm.last) + 1);
+            out.push_back(at);
+            copied = next.first;
+            i = j - 1;  // the next arm may turn a corner of its own
+            break;
+        }
+    }
+    if (!copied) return;
+    out.insert(out.end(), v.begin() + std::ptrdiff_t(copied), v.end());
+    v = std::move(out);
+}
+
+}  // namespace
+
+bool crossing(Point a, Point u, Point b, Point w, Point& at) {
+    if (-(u.x * w.x + u.y * w.y) > kMaxCosine) return false;  // nearly straight on: no corner
+    // a + s u = b + t w.
+    const double den = u.y * w.x - u.x * w.y;
+    if (!(std::abs(den) > 1e-9)) return false;
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const double s = (dy * w.x - dx * w.y) / den, t = (u.x * dy - u.y * dx) / den;
+    if (!(s > 0 && t > 0 && s <= kMaxReach && t <= kMaxReach)) return false;
+    at = {a.x + s * u.x, a.y + s * u.y};
+    return true;
+}
+
+void sharpen(Polyline& line) {
+    if (line.size() < 4) return;
+    const bool closed = line.front().x == line.back().x && line.front().y == line.back().y;
+    if (!closed) return sharpen_open(line);
+    // Taken round from its straightest point, which no cut holds.
+    const std::size_t n = line.size() - 1;
+    std::size_t start = 0;
+    double least = INFINITY;
+    for (std::size_t k = 0; k < n; ++k) {
+        const Point p = line[(k + n - 1) % n], q = line[k], r = line[(k + 1) % n];
+        const double length = distance(p, r);
+        if (!(length > 1e-9)) continue;
+        const double off = std::abs((r.x - p.x) * (q.y - p.y) - (r.y - p.y) * (q.x - p.x)) / length;
+        if (off < least) least = off, start = k;
+    }
+    Polyline round(line.begin() + std::ptrdiff_t(start), line.end() - 1);
+    round.insert(round.end(), line.begin(), line.begin() + std::ptrdiff_t(start) + 1);
+    sharpen_open(round);
+    line = std::move(round);
+}
+
+}  // namespace bixels::corners

@@ -1,0 +1,22 @@
+// Sharp corners for detected boundaries: a pixel's chord cuts straight across a corner that
+// lies inside it, and the chords of a needle's tip stop short of it (it came out 2 px short).
+// A corner between two straight arms is put back where the arms, continued, cross.
+#pragma once
+
+#include "bixels/polyline.hpp"
+
+namespace bixels::corners {
+
+inline constexpr double kMinArm = 2.0;    // px of path: an arm this long
+inline constexpr double kStraight = 0.05;  // px: its points this near one line (a disc of radius 10 bends 0.05 over 2 px)
+
+// Where two arms ending at a and b, running on along the unit directions u and w, cross:
+// ahead of both within 5 px, the arms at least 30 degrees from straight on. False if not.
+bool crossing(Point a, Point u, Point b, Point w, Point& at);
+
+// Replaces each short cut (at most 2.5 px of path) between two straight arms (as above)
+// with their crossing. The line's ends stay (junctions share them); a closed line (front
+// == back) is taken round.
+void sharpen(Polyline& line);
+
+}  // namespace bixels::corners
