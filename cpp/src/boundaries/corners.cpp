@@ -8,7 +8,6 @@ namespace bixels::corners {
 namespace {
 
 constexpr double kMaxCut = 2.5;  // px of path between the arms: a corner pixel's chord, and its neighbours' the corner bends
-constexpr double kMaxReach = 5.0;     // px from each arm's end to the crossing
 constexpr double kMaxCosine = 0.866;  // arms' directions at least 30 degrees apart
 
 double distance(Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); }
@@ -61,9 +60,9 @@ void sharpen_open(Polyline& v) {
             if (next.first == arm.last) break;  // already a sharp corner
             const Point a0 = v[arm.first], a1 = v[arm.last], b0 = v[next.first], b1 = v[next.last];
             const double la = distance(a0, a1), lb = distance(b0, b1);
+            const Point u{(a1.x - a0.x) / la, (a1.y - a0.y) / la}, w{(b0.x - b1.x) / lb, (b0.y - b1.y) / lb};
             Point at;
-            if (!crossing(a1, {(a1.x - a0.x) / la, (a1.y - a0.y) / la}, b0, {(b0.x - b1.x) / lb, (b0.y - b1.y) / lb}, at))
-                break;
+            if (!turns(u, w) || !crossing(a1, u, b0, w, kMaxReach, at)) break;
             out.insert(out.end(), v.begin() + std::ptrdiff_t(copied), v.begin() + std::ptrdiff_t(arm.last) + 1);
             out.push_back(at);
             copied = next.first;
@@ -78,14 +77,15 @@ void sharpen_open(Polyline& v) {
 
 }  // namespace
 
-bool crossing(Point a, Point u, Point b, Point w, Point& at) {
-    if (-(u.x * w.x + u.y * w.y) > kMaxCosine) return false;  // nearly straight on: no corner
+bool turns(Point u, Point w) { return -(u.x * w.x + u.y * w.y) <= kMaxCosine; }
+
+bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at) {
     // a + s u = b + t w.
     const double den = u.y * w.x - u.x * w.y;
     if (!(std::abs(den) > 1e-9)) return false;
     const double dx = b.x - a.x, dy = b.y - a.y;
     const double s = (dy * w.x - dx * w.y) / den, t = (u.x * dy - u.y * dx) / den;
-    if (!(s > 0 && t > 0 && s <= kMaxReach && t <= kMaxReach)) return false;
+    if (!(s > 0 && t > 0 && s <= reach && t <= reach)) return false;
     at = {a.x + s * u.x, a.y + s * u.y};
     return true;
 }

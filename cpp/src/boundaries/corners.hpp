@@ -7,15 +7,18 @@
 
 namespace bixels::corners {
 
-inline constexpr double kMinArm = 2.0;    // px of path: an arm this long
+inline constexpr double kMinArm = 2.0;     // px of path: a straight arm this long
 inline constexpr double kStraight = 0.05;  // px: its points this near one line (a disc of radius 10 bends 0.05 over 2 px)
+inline constexpr double kMaxReach = 5.0;   // px from a straight arm's end to where it meets another
 
 // Where two arms ending at a and b, running on along the unit directions u and w, cross:
-// ahead of both within 5 px, the arms at least 30 degrees from straight on. False if not.
-bool crossing(Point a, Point u, Point b, Point w, Point& at);
+// ahead of both within `reach`. False if not.
+bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at);
+// Whether arms running on along u and w make a corner: 30 degrees or more from straight on.
+bool turns(Point u, Point w);
 
 // Replaces each short cut (at most 2.5 px of path) between two straight arms (as above)
-// with their crossing. The line's ends stay (junctions share them); a closed line (front
+// that turn with their crossing. The line's ends stay (junctions share them); a closed line (front
 // == back) is taken round.
 void sharpen(Polyline& line);
 

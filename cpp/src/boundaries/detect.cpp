@@ -35,7 +35,6 @@ constexpr double kArmGapRadius = 3.0; // and this close, at the crossing of stra
 constexpr double kTeeReach = 2.0;     // a dangling end this near another line, ahead, ends on it
 constexpr double kTeeSine = 0.5;      // and crosses it at 30 degrees or more
 constexpr double kMinArm = 3.0;       // if its arm is this long (shorter: noise, left alone)
-constexpr double kPositionChroma = 0.1;  // see unmix
 constexpr int kMaxPalette = 256;      // regions beyond this: no palette look-up for thin ones
 // A chord's curvature, from those around it (bend_chords): they run along it within 45
 // degrees, reach a sample or more to either side, and lie on a parabola within 0.15 px RMS;
@@ -307,7 +306,7 @@ private:
 
     // The fraction of colour b in value v against colour a (least squares, unclipped), and
     // the squared residual. For a block's coverages (position), lossy chroma weighs less
-    // again: JPEG's 4:2:0 chroma is blurred over two pixels, and a blur moves curved edges.
+    // again (kPositionChroma).
     double unmix(const float* v, const double* a, const double* b, double& residual, bool position = false) const {
         const bool luma_first = position && basis_.active();
         double num = 0, den = 0;
@@ -468,7 +467,6 @@ private:
                     const int n = pixel_chords(x, int(y), colours, c, fit);
                     if (fit.chord >= 0) fit.chord = int(rows[y].size()), row_fits[y].push_back(fit);
                     rows[y].insert(rows[y].end(), c, c + n);
-
                 }
         });
         std::vector<Chord> all;
@@ -659,23 +657,19 @@ private:
         for (const Pair& pr : pairs) {
             if (degree[pr.a] != 1 || degree[pr.b] != 1) continue;
             const Point p = graph.nodes[pr.a], q = graph.nodes[pr.b];
-            // Directions out of each end: of its last chord, crossing within a sample; of
-            // its straight arm, within corners' reach.
+            // Directions out of each end: of its straight arm, crossing within corners'
+            // reach; of its last chord, within a sample.
             Point pa, u, qb, w, at;
             bool crossed = false;
             for (int skip = 0; skip < 3 && !crossed; ++skip)
                 if (straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w))
-                    crossed = corners::crossing(pa, u, qb, w, at);
+                    crossed = corners::turns(u, w) && corners::crossing(pa, u, qb, w, corners::kMaxReach, at);
             if (!crossed && pr.d < kGapRadius) {
                 const Point pa = graph.nodes[far_end[pr.a]], qb = graph.nodes[far_end[pr.b]];
-                const double ux = p.x - pa.x, uy = p.y - pa.y, vx = q.x - qb.x, vy = q.y - qb.y;
-                const double den = ux * vy - uy * vx;
-                if (std::abs(den) > 1e-9) {
-                    const double s = ((q.x - p.x) * vy - (q.y - p.y) * vx) / den;
-                    const double t = ((q.x - p.x) * uy - (q.y - p.y) * ux) / den;
-                    const double lu = std::hypot(ux, uy), lv = std::hypot(vx, vy);
-                    if (s > 0 && t > 0 && s * lu <= 1.0 && t * lv <= 1.0) crossed = true, at = {p.x + s * ux, p.y + s * uy};
-                }
+                const double lu = std::hypot(p.x - pa.x, p.y - pa.y), lw = std::hypot(q.x - qb.x, q.y - qb.y);
+                if (lu > 1e-9 && lw > 1e-9)
+                    crossed = corners::crossing(p, {(p.x - pa.x) / lu, (p.y - pa.y) / lu}, q,
+                                                {(q.x - qb.x) / lw, (q.y - qb.y) / lw}, 1.0, at);
             }
             // Joined, the arms run on through (the next pair's may).
             if (crossed) {

@@ -176,7 +176,8 @@ double chroma_weight(const Pixels& rotated, double contrast, int threads) {
     return departure > 0 ? std::min(1.0, luma_error * luma_error / (departure * departure)) : 1.0;
 }
 
-WeighedPixels::WeighedPixels(const float* pixels, int width, int height, int channels, double contrast, int threads)
+WeighedPixels::WeighedPixels(const float* pixels, int width, int height, int channels, double contrast, int threads,
+                             bool for_positions)
     : basis_(channels, 1.0), pixels_(pixels, width, height, channels) {
     if (channels != 3) return;
     // Rotated once: the chroma weight is measured there, and the chroma weighed in place.
@@ -189,7 +190,7 @@ WeighedPixels::WeighedPixels(const float* pixels, int width, int height, int cha
         return;
     }
     basis_ = ColourBasis(3, std::max(w, kLeastChromaWeight));
-    const float s = float(basis_.chroma_scale());
+    const float s = float(basis_.chroma_scale() * (for_positions ? std::sqrt(kPositionChroma) : 1.0));
     for (std::size_t i = 0; i < n; ++i) working_[3 * i + 1] *= s, working_[3 * i + 2] *= s;
     pixels_ = Pixels(working_.data(), width, height, channels);
 }

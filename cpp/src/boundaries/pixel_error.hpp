@@ -106,9 +106,16 @@ double chroma_weight(const Pixels& rotated, double contrast, int threads);
 
 // The pixels in the working colour basis: RGB whose chroma_weight is well below 1 converted
 // (ColourBasis), anything else as given.
+// Where boundaries are placed (a block's coverages in detection, refinement's fits), lossy
+// chroma weighs this much less again: JPEG's 4:2:0 chroma is blurred over two pixels, and a
+// blur draws curved edges in (discs of radius 4 came out 0.16 px small).
+inline constexpr double kPositionChroma = 0.1;
+
 class WeighedPixels {
 public:
-    WeighedPixels(const float* pixels, int width, int height, int channels, double contrast, int threads);
+    // for_positions: lossy chroma weighed down by kPositionChroma more.
+    WeighedPixels(const float* pixels, int width, int height, int channels, double contrast, int threads,
+                  bool for_positions = false);
     const Pixels& pixels() const { return pixels_; }
     const ColourBasis& basis() const { return basis_; }
     // pixels() may point into this object.

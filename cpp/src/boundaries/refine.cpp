@@ -557,8 +557,10 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
     }
     const std::vector<EndGroup> groups = end_groups(lines, fitted);
 
-    // Colours weighed as the detector weighs them: JPEG's chroma must not pull edges either.
-    const pixel_error::WeighedPixels weighed(pixels, width, height, channels, DetectOptions{}.contrast, options.threads);
+    // Colours weighed as the detector weighs them to place boundaries: JPEG's chroma must
+    // not pull edges either.
+    const pixel_error::WeighedPixels weighed(pixels, width, height, channels, DetectOptions{}.contrast, options.threads,
+                                             true);
     const Refiner refiner(weighed.pixels(), options);
     RefineReport rep;
     rep.noise = refiner.noise();
