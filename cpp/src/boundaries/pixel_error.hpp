@@ -104,13 +104,13 @@ double estimate_compression(const std::vector<float>& rms, const std::vector<flo
 // for JPEG's chroma. `contrast` is the least step that counts.
 double chroma_weight(const Pixels& rotated, double contrast, int threads);
 
-// The pixels in the working colour basis: RGB whose chroma_weight is well below 1 converted
-// (ColourBasis), anything else as given.
 // Where boundaries are placed (a block's coverages in detection, refinement's fits), lossy
 // chroma weighs this much less again: JPEG's 4:2:0 chroma is blurred over two pixels, and a
 // blur draws curved edges in (discs of radius 4 came out 0.16 px small).
 inline constexpr double kPositionChroma = 0.1;
 
+// The pixels in the working colour basis: RGB whose chroma_weight is well below 1 converted
+// (ColourBasis), anything else as given.
 class WeighedPixels {
 public:
     // for_positions: lossy chroma weighed down by kPositionChroma more.
