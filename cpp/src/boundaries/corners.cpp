@@ -12,16 +12,6 @@ constexpr double kMaxCosine = 0.866;  // arms' directions at least 30 degrees ap
 
 double distance(Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); }
 
-// Whether points [a, b] of v all lie within kStraight of the line through v[a] and v[b].
-bool straight(const Polyline& v, std::size_t a, std::size_t b) {
-    const double length = distance(v[a], v[b]);
-    if (!(length > 1e-9)) return false;
-    const double ux = (v[b].x - v[a].x) / length, uy = (v[b].y - v[a].y) / length;
-    for (std::size_t k = a + 1; k < b; ++k)
-        if (std::abs(-uy * (v[k].x - v[a].x) + ux * (v[k].y - v[a].y)) > kStraight) return false;
-    return true;
-}
-
 // Maximal straight pieces [first, last] of an open polyline, greedily from its start; a
 // piece shares its last point with the next one's first.
 struct Piece {
@@ -32,7 +22,7 @@ std::vector<Piece> straight_pieces(const Polyline& v) {
     std::vector<Piece> pieces;
     for (std::size_t a = 0; a + 1 < v.size();) {
         std::size_t b = a + 1;
-        while (b + 1 < v.size() && straight(v, a, b + 1)) ++b;
+        while (b + 1 < v.size() && straight(&v[a], b + 2 - a)) ++b;
         pieces.push_back({a, b});
         a = b;
     }
@@ -76,6 +66,16 @@ void sharpen_open(Polyline& v) {
 }
 
 }  // namespace
+
+bool straight(const Point* points, std::size_t count) {
+    const Point a = points[0], b = points[count - 1];
+    const double length = distance(a, b);
+    if (!(length > 1e-9)) return false;
+    const double ux = (b.x - a.x) / length, uy = (b.y - a.y) / length;
+    for (std::size_t k = 1; k + 1 < count; ++k)
+        if (std::abs(-uy * (points[k].x - a.x) + ux * (points[k].y - a.y)) > kStraight) return false;
+    return true;
+}
 
 bool turns(Point u, Point w) { return -(u.x * w.x + u.y * w.y) <= kMaxCosine; }
 

@@ -11,6 +11,10 @@ inline constexpr double kMinArm = 2.0;     // px of path: a straight arm this lo
 inline constexpr double kStraight = 0.05;  // px: its points this near one line (a disc of radius 10 bends 0.05 over 2 px)
 inline constexpr double kMaxReach = 5.0;   // px from a straight arm's end to where it meets another
 
+// Whether the count points all lie within kStraight of the line through the first and the
+// last (false where those coincide).
+bool straight(const Point* points, std::size_t count);
+
 // Where two arms ending at a and b, running on along the unit directions u and w, cross:
 // ahead of both within `reach`. False if not.
 bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at);

@@ -362,14 +362,14 @@ private:
                 for (int j = std::max(j0, i + 1); j < count; ++j) {
                     const double* ca = colours.data() + std::size_t(i) * C;
                     const double* cb = colours.data() + std::size_t(j) * C;
-                    if (basis_.step(ca, cb, C) < opt_.contrast) continue;
+                    const double step = basis_.step(ca, cb, C);
+                    if (step < opt_.contrast) continue;
                     double residual;
                     const double a = unmix(v, ca, cb, residual);
                     if (a < -0.25 || a > 1.25) continue;
                     // A colour from elsewhere (a stroke's) must explain the pixel, within its
                     // error and a tenth of the step (a gradient's).
-                    if (j >= local && residual > 9.0 * C * sigma * sigma + 0.01 * basis_.step(ca, cb, C) * basis_.step(ca, cb, C))
-                        continue;
+                    if (j >= local && residual > 9.0 * C * sigma * sigma + 0.01 * step * step) continue;
                     if (best_a < 0 || residual < best_residual) best_a = i, best_b = j, best_residual = residual, alpha = a;
                 }
             return best_a >= 0;
@@ -598,7 +598,8 @@ private:
             graph.nodes[k].x /= members[k];
             graph.nodes[k].y /= members[k];
         }
-        std::vector<int> degree(graph.nodes.size(), 0), far_end(graph.nodes.size(), -1);
+        std::vector<int> degree(graph.nodes.size(), 0);
+        std::vector<std::vector<int>> next(graph.nodes.size());  // each node's neighbours
         std::vector<int> edge_of(chords.size(), -1);  // each chord's edge in the graph
         for (std::size_t i = 0; i < chords.size(); ++i) {
             const int a = node_of[2 * i], b = node_of[2 * i + 1];
@@ -607,11 +608,11 @@ private:
             graph.edges.emplace_back(a, b);
             ++degree[std::size_t(a)];
             ++degree[std::size_t(b)];
-            far_end[std::size_t(a)] = b;
-            far_end[std::size_t(b)] = a;
+            next[std::size_t(a)].push_back(b);
+            next[std::size_t(b)].push_back(a);
         }
-        close_gaps(graph, degree, far_end);
-        join_ends_to_lines(graph, degree, chords_at, edge_of);
+        close_gaps(graph, degree, next);
+        join_ends_to_lines(graph, degree, next, chords_at, edge_of);
         int junctions = 0;
         std::set<std::pair<double, double>> junction_at;
         for (std::size_t k = 0; k < degree.size(); ++k)
@@ -633,7 +634,8 @@ private:
     // lies ahead of both (a corner PLIC cut, a needle's tip its chords stop short of): of
     // their straight arms within kArmGapRadius, of their last chords within kGapRadius; else
     // straight, within 0.8.
-    void close_gaps(PointGraph& graph, std::vector<int>& degree, const std::vector<int>& far_end) const {
+    // next: each node's neighbours, kept up to date.
+    void close_gaps(PointGraph& graph, std::vector<int>& degree, std::vector<std::vector<int>>& next) const {
         std::vector<int> ends;
         for (std::size_t k = 0; k < degree.size(); ++k)
             if (degree[k] == 1) ends.push_back(int(k));
@@ -649,11 +651,9 @@ private:
                 const Point p = graph.nodes[ends[i]], q = graph.nodes[ends[j]];
                 if (q.x - p.x > kArmGapRadius) break;
                 const double d = std::hypot(p.x - q.x, p.y - q.y);
-                if (d < kArmGapRadius && far_end[ends[i]] != ends[j]) pairs.push_back({d, ends[i], ends[j]});
+                if (d < kArmGapRadius && next[ends[i]][0] != ends[j]) pairs.push_back({d, ends[i], ends[j]});
             }
         std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
-        std::vector<std::vector<int>> next(graph.nodes.size());
-        for (const auto& [a, b] : graph.edges) next[std::size_t(a)].push_back(b), next[std::size_t(b)].push_back(a);
         for (const Pair& pr : pairs) {
             if (degree[pr.a] != 1 || degree[pr.b] != 1) continue;
             const Point p = graph.nodes[pr.a], q = graph.nodes[pr.b];
@@ -665,7 +665,7 @@ private:
                 if (straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w))
                     crossed = corners::turns(u, w) && corners::crossing(pa, u, qb, w, corners::kMaxReach, at);
             if (!crossed && pr.d < kGapRadius) {
-                const Point pa = graph.nodes[far_end[pr.a]], qb = graph.nodes[far_end[pr.b]];
+                const Point pa = graph.nodes[next[pr.a][0]], qb = graph.nodes[next[pr.b][0]];
                 const double lu = std::hypot(p.x - pa.x, p.y - pa.y), lw = std::hypot(q.x - qb.x, q.y - qb.y);
                 if (lu > 1e-9 && lw > 1e-9)
                     crossed = corners::crossing(p, {(p.x - pa.x) / lu, (p.y - pa.y) / lu}, q,
@@ -707,37 +707,29 @@ private:
         };
         for (int k = 0; k < skip; ++k)
             if (!step()) return false;
-        at = graph.nodes[std::size_t(node)];
-        Point back = at;
-        double length = 0;
-        int passed[8], n = 0;  // the nodes between
-        while (length < corners::kMinArm) {
-            if (n == 8 || !step()) return false;
-            const Point q = graph.nodes[std::size_t(node)];
-            length += std::hypot(q.x - back.x, q.y - back.y);
-            back = q;
-            if (length < corners::kMinArm) passed[n++] = node;
+        Point arm[10] = {graph.nodes[std::size_t(node)]};  // from `at` back
+        int n = 1;
+        for (double length = 0; length < corners::kMinArm; ++n) {
+            if (n == 10 || !step()) return false;
+            arm[n] = graph.nodes[std::size_t(node)];
+            length += std::hypot(arm[n].x - arm[n - 1].x, arm[n].y - arm[n - 1].y);
         }
+        at = arm[0];
+        const Point back = arm[n - 1];
         const double d = std::hypot(at.x - back.x, at.y - back.y);
-        if (!(d > 1e-9)) return false;
+        if (!(d > 1e-9) || !corners::straight(arm, std::size_t(n))) return false;
         u = {(at.x - back.x) / d, (at.y - back.y) / d};
-        for (int k = 0; k < n; ++k) {
-            const Point q = graph.nodes[std::size_t(passed[k])];
-            if (std::abs(-u.y * (q.x - at.x) + u.x * (q.y - at.y)) > corners::kStraight) return false;
-        }
         return true;
     }
 
     // A dangling end that runs into another line within kTeeReach (an arm of a T or Y the
     // chords did not meet) ends on it: the line's edge is split at the crossing, which
     // becomes a junction. Looked for among the chords of the pixels around the end.
-    void join_ends_to_lines(PointGraph& graph, std::vector<int>& degree, const ChordsAt& chords_at,
-                            const std::vector<int>& edge_of) const {
+    // next: each node's neighbours (as close_gaps left them), to measure an arm from its end.
+    void join_ends_to_lines(PointGraph& graph, std::vector<int>& degree, const std::vector<std::vector<int>>& next,
+                            const ChordsAt& chords_at, const std::vector<int>& edge_of) const {
         const int W = px_.width(), H = px_.height();
         const std::size_t dangling = degree.size();
-        // Each node's neighbours, to measure an arm from its end.
-        std::vector<std::vector<int>> next(graph.nodes.size());
-        for (const auto& [a, b] : graph.edges) next[std::size_t(a)].push_back(b), next[std::size_t(b)].push_back(a);
         const auto arm_length = [&](int end) {  // up to kMinArm
             double length = 0;
             for (int prev = -1, at = end; length < kMinArm;) {
