@@ -230,3 +230,14 @@ def test_make_takes_the_rasterisers_work_limits():
     with pytest.raises(bixels.BixelsError, match="max_crossings"):
         bixels.make(np.zeros((12, 14)), boundaries=line, max_crossings=3)
     assert bixels.make(np.zeros((12, 14)), boundaries=line, max_crossings=100).has_boundaries()
+
+
+@pytest.mark.parametrize("method", methods)
+def test_the_samples_do_not_depend_on_the_thread_count(method):
+    """The solver's sums run over blocks fixed by the size, not by the threads (a large
+    image: its vectors split over both threads)."""
+    pixels, lines = disk_scene(size=320, seed=4)
+    one, report = bixels.make(pixels, boundaries=lines, method=method, threads=1, return_report=True)
+    two = bixels.make(pixels, boundaries=lines, method=method, threads=2)
+    assert report.unknowns > 2 * 8192 * 4 and len(report.residuals) > 2
+    np.testing.assert_array_equal(one.samples, two.samples)

@@ -18,6 +18,7 @@
 #include "make/band_system.hpp"
 #include "bixels/display_operator.hpp"
 #include "bixels/error.hpp"
+#include "bixels/parallel.hpp"
 
 namespace bixels {
 
@@ -29,19 +30,46 @@ double max_abs(const std::vector<double>& v) {
     return m;
 }
 
-// Per channel dot products of unknown-major vectors.
-void channel_dots(const std::vector<double>& a, const std::vector<double>& b, std::size_t C,
-                  double* out) {
+// The vectors' operations below run over blocks of this many unknowns, on the threads;
+// the blocks do not depend on the thread count, so neither do the sums.
+constexpr std::size_t kBlock = 8192;
+
+// Per channel dot products of unknown-major vectors, summed block by block in order.
+void channel_dots(const std::vector<double>& a, const std::vector<double>& b, std::size_t C, double* out,
+                  int threads) {
+    const std::size_t blocks = (a.size() / C + kBlock - 1) / kBlock;
+    std::vector<double> partial(blocks * C, 0.0);
+    parallel_for(0, blocks, threads, 4, [&](std::size_t b0, std::size_t b1) {
+        for (std::size_t k = b0; k < b1; ++k) {
+            double* sum = &partial[k * C];
+            const std::size_t end = std::min(a.size(), (k + 1) * kBlock * C);
+            for (std::size_t i = k * kBlock * C; i < end; i += C)
+                for (std::size_t c = 0; c < C; ++c) sum[c] += a[i + c] * b[i + c];
+        }
+    });
     std::fill(out, out + C, 0.0);
-    for (std::size_t i = 0; i < a.size(); i += C)
-        for (std::size_t c = 0; c < C; ++c) out[c] += a[i + c] * b[i + c];
+    for (std::size_t k = 0; k < blocks; ++k)
+        for (std::size_t c = 0; c < C; ++c) out[c] += partial[k * C + c];
 }
 
-// y = x * scale[c] + y * keep, channel by channel (keep 0 overwrites y).
-void channel_axpy(const double* scale, const std::vector<double>& x, double keep,
-                  std::vector<double>& y, std::size_t C) {
-    for (std::size_t i = 0; i < x.size(); i += C)
-        for (std::size_t c = 0; c < C; ++c) y[i + c] = keep * y[i + c] + scale[c] * x[i + c];
+// y = sum over j of x_j * scale_j[c], plus y * keep, channel by channel (keep 0
+// overwrites y); scale_j is scale + j * C.
+void channel_combine(const double* scale, const std::vector<double>* x, std::size_t count, double keep,
+                     std::vector<double>& y, std::size_t C, int threads) {
+    parallel_for(0, y.size() / C, threads, kBlock, [&](std::size_t u0, std::size_t u1) {
+        for (std::size_t i = u0 * C; i < u1 * C; i += C)
+            for (std::size_t c = 0; c < C; ++c) {
+                double sum = keep * y[i + c];
+                for (std::size_t j = 0; j < count; ++j) sum += scale[j * C + c] * x[j][i + c];
+                y[i + c] = sum;
+            }
+    });
+}
+
+// y = x * scale[c] + y * keep.
+void channel_axpy(const double* scale, const std::vector<double>& x, double keep, std::vector<double>& y,
+                  std::size_t C, int threads) {
+    channel_combine(scale, &x, 1, keep, y, C, threads);
 }
 
 constexpr int kGmresRestart = 30;
@@ -115,33 +143,33 @@ private:
         auto H = [&](int i, int k, std::size_t c) -> double& { return h[(std::size_t(i) * m + k) * C + c]; };
         int it = 0;
         while (it < max_iter_) {
-            channel_dots(r, r, C, dots.data());
+            channel_dots(r, r, C, dots.data(), opt_.threads);
             for (std::size_t c = 0; c < C; ++c) {
                 const double beta = std::sqrt(dots[c]);
                 g[c] = beta;
                 dots[c] = beta > 0 ? 1.0 / beta : 0.0;
             }
-            channel_axpy(dots.data(), r, 0.0, v[0], C);
+            channel_axpy(dots.data(), r, 0.0, v[0], C, opt_.threads);
             int k = 0;
             bool done = false;
             for (; k < m && it < max_iter_ && !done; ++k) {
                 sys_.multiply(v[std::size_t(k)], w, opt_.threads);
                 ++report_.operator_applications;
                 for (int i = 0; i <= k; ++i) {  // modified Gram-Schmidt
-                    channel_dots(w, v[std::size_t(i)], C, dots.data());
+                    channel_dots(w, v[std::size_t(i)], C, dots.data(), opt_.threads);
                     for (std::size_t c = 0; c < C; ++c) {
                         H(i, k, c) = dots[c];
                         dots[c] = -dots[c];
                     }
-                    channel_axpy(dots.data(), v[std::size_t(i)], 1.0, w, C);
+                    channel_axpy(dots.data(), v[std::size_t(i)], 1.0, w, C, opt_.threads);
                 }
-                channel_dots(w, w, C, dots.data());
+                channel_dots(w, w, C, dots.data(), opt_.threads);
                 for (std::size_t c = 0; c < C; ++c) {
                     const double norm = std::sqrt(dots[c]);
                     H(k + 1, k, c) = norm;
                     dots[c] = norm > 0 ? 1.0 / norm : 0.0;
                 }
-                channel_axpy(dots.data(), w, 0.0, v[std::size_t(k + 1)], C);
+                channel_axpy(dots.data(), w, 0.0, v[std::size_t(k + 1)], C, opt_.threads);
                 for (std::size_t c = 0; c < C; ++c) {
                     for (int i = 0; i < k; ++i) {  // earlier rotations on the new column
                         const double a = H(i, k, c), b = H(i + 1, k, c);
@@ -164,8 +192,7 @@ private:
                         z[std::size_t(i + 1) * C + c] = sn[std::size_t(i) * C + c] * top + cs[std::size_t(i) * C + c] * bottom;
                     }
                 }
-                std::fill(r.begin(), r.end(), 0.0);
-                for (int i = 0; i <= k + 1; ++i) channel_axpy(&z[std::size_t(i) * C], v[std::size_t(i)], 1.0, r, C);
+                channel_combine(z.data(), v.data(), std::size_t(k + 2), 0.0, r, C, opt_.threads);
                 done = record(++it, r);
             }
             // x += V y with R y = g.
@@ -175,7 +202,7 @@ private:
                     for (int j = i + 1; j < k; ++j) sum -= H(i, j, c) * y[std::size_t(j) * C + c];
                     y[std::size_t(i) * C + c] = H(i, i, c) != 0 ? sum / H(i, i, c) : 0.0;
                 }
-            for (int i = 0; i < k; ++i) channel_axpy(&y[std::size_t(i) * C], v[std::size_t(i)], 1.0, x, C);
+            channel_combine(y.data(), v.data(), std::size_t(k), 1.0, x, C, opt_.threads);
             if (done) break;
             r = residual(x);  // restart from the true residual
         }
@@ -189,19 +216,19 @@ private:
         ++report_.operator_applications;
         std::vector<double> p = s;
         std::vector<double> gamma(C), next(C), delta(C);
-        channel_dots(s, s, C, gamma.data());
+        channel_dots(s, s, C, gamma.data(), opt_.threads);
         for (int it = 1; it <= max_iter_; ++it) {
             sys_.multiply(p, q, opt_.threads);
             ++report_.operator_applications;
-            channel_dots(q, q, C, delta.data());
+            channel_dots(q, q, C, delta.data(), opt_.threads);
             for (std::size_t c = 0; c < C; ++c) delta[c] = delta[c] > 0 ? gamma[c] / delta[c] : 0.0;
-            channel_axpy(delta.data(), p, 1.0, x, C);
+            channel_axpy(delta.data(), p, 1.0, x, C, opt_.threads);
             for (std::size_t c = 0; c < C; ++c) delta[c] = -delta[c];
-            channel_axpy(delta.data(), q, 1.0, r, C);
+            channel_axpy(delta.data(), q, 1.0, r, C, opt_.threads);
             if (record(it, r)) break;
             sys_.multiply_transpose(r, s, opt_.threads);
             ++report_.operator_applications;
-            channel_dots(s, s, C, next.data());
+            channel_dots(s, s, C, next.data(), opt_.threads);
             for (std::size_t c = 0; c < C; ++c) {
                 gamma[c] = gamma[c] > 0 ? next[c] / gamma[c] : 0.0;  // beta, for the update
                 std::swap(gamma[c], next[c]);
