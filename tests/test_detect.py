@@ -4,17 +4,15 @@ them."""
 
 from __future__ import annotations
 
-import io
 import math
 
 import numpy as np
 import pytest
-from PIL import Image
 from scipy.spatial import cKDTree
 
 import bixels
 from bixels import scenes
-from support.edge_scenes import SIZE, dense, errors, flat, half_plane, render
+from support.edge_scenes import SIZE, dense, errors, flat, half_plane, jpeg_80, render
 
 
 @pytest.mark.parametrize("seed", range(8))
@@ -164,13 +162,6 @@ def test_noise_moves_edges_little_and_adds_no_boundaries(seed, noise, mean, larg
     d, missed = errors(found, truth)
     assert d.mean() <= mean and d.max() <= largest  # nothing far from the edge
     assert missed <= missed_share
-
-
-def jpeg_80(pixels: np.ndarray) -> np.ndarray:
-    """JPEG quality 80 with 4:2:0 chroma, as Pillow writes it."""
-    buffer = io.BytesIO()
-    Image.fromarray(np.round(pixels * 255).astype(np.uint8)).save(buffer, "JPEG", quality=80, subsampling=2)
-    return (np.asarray(Image.open(buffer).convert("RGB")) / 255).astype(np.float32)
 
 
 def test_jpeg_pixels_give_boundaries_near_the_edges():

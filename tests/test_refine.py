@@ -15,7 +15,7 @@ from hypothesis import strategies as st
 
 import bixels
 from bixels import scenes
-from support.edge_scenes import SIZE, errors, flat, half_plane, render
+from support.edge_scenes import SIZE, errors, flat, half_plane, jpeg_80, render
 
 ORANGE = (0.9, 0.4, 0.2)
 
@@ -129,6 +129,23 @@ def test_noisy_pixels_still_pull_the_edge_back():
     off = shifted(truth, 0.3, 0.0)
     refined = bixels.refine_boundaries(off, pixels)
     assert errors(refined, truth)[0].mean() < 0.5 * errors(off, truth)[0].mean()
+
+
+def test_edges_detected_in_jpeg_are_not_moved_farther_off():
+    """Compression's errors are alike in neighbouring pixels, so a fit follows them: a move
+    must lower the misfit by more than they could alone."""
+    rng = np.random.default_rng(2)
+    shapes = [half_plane(rng.uniform(0, 2 * math.pi), rng.uniform(-0.5, 0.5)) for _ in range(4)]
+    shapes += [disc(r) for r in (5.0, 9.0, 14.0)] + [rotated_square(rng.uniform(0, math.pi / 2))]
+    before, after = [], []
+    for shape in shapes:
+        pixels, truth = render([shape])
+        pixels = jpeg_80(pixels)
+        lines = bixels.detect_boundaries(pixels)
+        before.append(errors(lines, truth)[0])
+        after.append(errors(bixels.refine_boundaries(lines, pixels), truth)[0])
+    b, a = np.concatenate(before).mean(), np.concatenate(after).mean()
+    assert a <= 1.05 * b, (b, a)
 
 
 @settings(max_examples=25, deadline=None)

@@ -4,9 +4,11 @@ refinement tests."""
 
 from __future__ import annotations
 
+import io
 import math
 
 import numpy as np
+from PIL import Image
 from scipy.spatial import cKDTree
 
 from bixels import scenes
@@ -24,6 +26,13 @@ def render(shapes, noise: float = 0.0, seed: int = 0) -> np.ndarray:
     if noise:
         pixels = pixels + np.random.default_rng(seed).normal(0, noise, pixels.shape)
     return (np.round(np.clip(pixels, 0, 1) * 255) / 255).astype(np.float32), scenes.boundaries(scene)
+
+
+def jpeg_80(pixels: np.ndarray) -> np.ndarray:
+    """JPEG quality 80 with 4:2:0 chroma, as Pillow writes it."""
+    buffer = io.BytesIO()
+    Image.fromarray(np.round(pixels * 255).astype(np.uint8)).save(buffer, "JPEG", quality=80, subsampling=2)
+    return (np.asarray(Image.open(buffer).convert("RGB")) / 255).astype(np.float32)
 
 
 def half_plane(angle: float, offset: float) -> scenes.Shape:

@@ -6,7 +6,9 @@
 // averages of two colours on either side of the local boundary (the point and its
 // neighbours along the polyline), and the point moves along the boundary's normal to where
 // that two-colour fit is best, under a robust (Huber) loss so that JPEG blocks and ringing
-// do not pull edges. Sweeps repeat while the pooled misfit falls. Junctions and ends follow
+// do not pull edges; a move must gain more than the compression's errors could alone
+// (pixel_error::compression_error), which neighbouring pixels share, so that no fit
+// follows them. Sweeps repeat while the pooled misfit falls. Junctions and ends follow
 // the arms meeting there; polylines leaving the image keep their ends on its edge.
 // The image form then rasterises the refined polylines (so the tiles they cross may
 // change, not only the points inside them) and solves the samples again with make.

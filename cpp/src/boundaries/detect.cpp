@@ -132,12 +132,10 @@ private:
     std::size_t index(int x, int y) const { return std::size_t(y) * px_.width() + x; }
 
     // Each pixel's error (standard deviation): the noise, and the error that lossy
-    // compression adds near strong steps (estimate_compression).
+    // compression adds near strong steps.
     void estimate_local_error() {
-        const std::vector<float> range = step_ranges(px_, opt_.threads);
-        const double relative = estimate_compression(rms_, range, noise_, opt_.contrast);
-        for (std::size_t i = 0; i < sigma_.size(); ++i)
-            sigma_[i] = float(std::hypot(noise_, relative * range[i]));
+        const std::vector<float> compression = compression_error(px_, rms_, noise_, opt_.contrast, opt_.threads);
+        for (std::size_t i = 0; i < sigma_.size(); ++i) sigma_[i] = float(std::hypot(noise_, compression[i]));
     }
 
     // Each pixel's least-squares plane over its 3 x 3 block, per channel (value, d/dx,

@@ -109,6 +109,8 @@ std::vector<float> plane_rms(const Pixels& px, int c0, int c1, int threads) {
     return rms;
 }
 
+namespace {
+
 // Each pixel's step nearby: the largest channel range over its (2 kErrorReach + 1)^2 block
 // (over columns, then over rows).
 std::vector<float> step_ranges(const Pixels& px, int threads) {
@@ -164,6 +166,16 @@ double estimate_compression(const std::vector<float>& rms, const std::vector<flo
     const std::size_t k = ratio.size() / 4;
     std::nth_element(ratio.begin(), ratio.begin() + k, ratio.end());
     return ratio[k] / 0.82;
+}
+
+}  // namespace
+
+std::vector<float> compression_error(const Pixels& px, const std::vector<float>& rms, double noise, double contrast,
+                                     int threads) {
+    std::vector<float> range = step_ranges(px, threads);
+    const double relative = estimate_compression(rms, range, noise, contrast);
+    for (float& r : range) r = float(relative * r);
+    return range;
 }
 
 // The ratio of the luma's error (its noise, and an 8-bit level's quantisation) to the

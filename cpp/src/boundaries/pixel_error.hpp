@@ -94,11 +94,13 @@ private:
 double estimate_noise(const std::vector<float>& rms_of_planes, int channels);
 // Each pixel's RMS misfit of its 3 x 3 least-squares plane, over channels [c0, c1).
 std::vector<float> plane_rms(const Pixels& px, int c0, int c1, int threads);
-// Each pixel's step nearby: the largest channel range over the 7 x 7 block around it.
-std::vector<float> step_ranges(const Pixels& px, int threads);
-// The error lossy compression adds near strong steps, as a share of the step nearby.
-double estimate_compression(const std::vector<float>& rms, const std::vector<float>& range, double noise,
-                            double contrast);
+// Each pixel's error (a standard deviation) that lossy compression adds near strong steps,
+// from the plane misfits (plane_rms over all channels) beyond the noise: a share of the
+// step nearby (the largest channel range over the 7 x 7 block around the pixel). 0 for
+// clean and for noisy pixels. Unlike noise, it is alike in neighbouring pixels, so fitting
+// more of them does not average it away. `contrast` is the least step that counts.
+std::vector<float> compression_error(const Pixels& px, const std::vector<float>& rms, double noise, double contrast,
+                                     int threads);
 // How far RGB chroma is to be trusted against luma, in (0, 1], from the pixels rotated to
 // luma and chroma (ColourBasis::rotate): about 1 for clean and for noisy pixels, far below
 // for JPEG's chroma. `contrast` is the least step that counts.

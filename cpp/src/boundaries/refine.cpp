@@ -35,6 +35,10 @@ constexpr double kMargin = 2.0;      // points this far outside the image are st
 constexpr double kMinContrast = 4.0;  // edges fainter than this many noise deviations are not fitted
 constexpr int kMinPixels = 6;
 constexpr double kSettled = 0.002;   // a point whose chain moved less is not searched again
+// A move lowering the loss by no more than this many times a pixel's squared compression
+// error (over the channels) is none: compression's errors are alike in neighbouring
+// pixels, so a fit follows them (edges detected in JPEG moved 0.041 -> 0.053 px off).
+constexpr double kSignificance = 4.0;
 
 struct Vec {
     double x, y;
@@ -276,10 +280,13 @@ class Refiner {
 public:
     // The noise as the detector estimates it; the loss turns linear beyond 3 deviations,
     // and never below an 8-bit step.
-    Refiner(const pixel_error::Pixels& pixels, const RefineOptions& options)
-        : px_(pixels), w_(pixels.width()), h_(pixels.height()), c_(pixels.channels()), opt_(options),
-          noise_(pixel_error::estimate_noise(pixel_error::plane_rms(pixels, 0, c_, options.threads), c_)),
-          delta_(std::max(3.0 * noise_ * std::sqrt(double(c_)), 1.0 / 255.0)) {}
+    Refiner(const pixel_error::Pixels& pixels, const RefineOptions& options, double contrast)
+        : px_(pixels), w_(pixels.width()), h_(pixels.height()), c_(pixels.channels()), opt_(options) {
+        const std::vector<float> rms = pixel_error::plane_rms(pixels, 0, c_, options.threads);
+        noise_ = pixel_error::estimate_noise(rms, c_);
+        delta_ = std::max(3.0 * noise_ * std::sqrt(double(c_)), 1.0 / 255.0);
+        compression_ = pixel_error::compression_error(pixels, rms, noise_, contrast, options.threads);
+    }
 
     double noise() const { return noise_; }
 
@@ -332,6 +339,7 @@ private:
         std::array<Point, kMaxPixels> centres;
         std::array<const float*, kMaxPixels> values;
         int pixels = 0;
+        double chance = 0;  // the pixels' squared compression errors, summed
         double bx0 = chain[0].x, bx1 = bx0, by0 = chain[0].y, by1 = by0;
         for (int k = 1; k < count; ++k) {
             bx0 = std::min(bx0, chain[std::size_t(k)].x);
@@ -365,6 +373,8 @@ private:
                 if (!beside(c, chain.data(), count) || grid.foreign_near(c, own)) continue;
                 centres[std::size_t(pixels)] = c;
                 values[std::size_t(pixels)] = px_.at(x, y);
+                const double e = compression_[std::size_t(y) * w_ + x];
+                chance += e * e;
                 ++pixels;
             }
         if (pixels < kMinPixels) return PointFit{};
@@ -421,7 +431,8 @@ private:
             if (ll < best) best = ll, best_t = left;
             if (lr < best) best = lr, best_t = right;
         }
-        out.shift = best_t;
+        // A move must lower the loss by more than compression's errors could alone.
+        out.shift = out.loss - best > kSignificance * c_ * chance / pixels ? best_t : 0.0;
         return out;
     }
 
@@ -429,6 +440,7 @@ private:
     int w_, h_, c_;
     RefineOptions opt_;
     double noise_, delta_;
+    std::vector<float> compression_;  // each pixel's compression error (pixel_error::compression_error)
 };
 
 // The pooled misfit of a set of fits: sqrt(sum of losses / pixels).
@@ -561,7 +573,7 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
     // not pull edges either.
     const pixel_error::WeighedPixels weighed(pixels, width, height, channels, DetectOptions{}.contrast, options.threads,
                                              true);
-    const Refiner refiner(weighed.pixels(), options);
+    const Refiner refiner(weighed.pixels(), options, DetectOptions{}.contrast);
     RefineReport rep;
     rep.noise = refiner.noise();
     std::vector<PointFit> fits = refiner.fit(lines, points, origin, std::vector<char>(points.size(), 1));
