@@ -99,6 +99,45 @@ def test_corners_and_needle_tips_are_found_where_their_sides_meet(seed):
             assert np.hypot(*(points - corner).T).min() <= near
 
 
+@pytest.mark.parametrize("seed", range(4))
+def test_sides_on_pixel_sides_are_found_there(seed):
+    """A rectangle whose top and bottom lie within a fiftieth of a pixel side (stems and bars
+    snapped to the pixel grid): its pixels there are pure, and the boundary between two
+    pure pixels is the side between them (the top was missing, the corners rounded)."""
+    rng = np.random.default_rng(seed)
+    x0, x1 = 14 + rng.uniform(0, 1), 33 + rng.uniform(0, 1)
+    y0, y1 = 15.5 + rng.uniform(0, 0.02), 30.5 + rng.uniform(-0.02, 0)
+    shape = scenes.Shape((scenes.polygon((x0, y0), (x1, y0), (x1, y1), (x0, y1)),), flat((0.25, 0.1, 0.4)))
+    pixels, truth = render([shape])
+    found = bixels.detect_boundaries(pixels)
+    d, missed = errors(found, truth)
+    assert len(found) == 1 and np.array_equal(found[0][0], found[0][-1])  # one closed loop
+    assert missed == 0 and d.max() <= 0.05, (missed, d.max())
+    points = np.asarray(found[0])
+    for corner in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
+        assert np.hypot(*(points - corner).T).min() <= 0.1
+
+
+@pytest.mark.parametrize("radius", [1.5, 2.0, 2.5])
+def test_rounded_corners_are_not_put_back_sharp(radius):
+    """A rounded corner's chords cut it much as a sharp corner's do; the pixels near it tell
+    them apart (misfit of two flat colours either side, sharp against as found)."""
+    rng = np.random.default_rng(int(radius * 10))
+    distances = []
+    for _ in range(3):
+        c, a = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2), rng.uniform(0, math.pi / 2)
+        loop = []
+        for k, (sx, sy) in enumerate([(1, 1), (-1, 1), (-1, -1), (1, -1)]):
+            t = np.linspace(k * math.pi / 2, (k + 1) * math.pi / 2, 24)
+            loop += list(zip(sx * (12 - radius) + radius * np.cos(t), sy * (8 - radius) + radius * np.sin(t)))
+        rot = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        loop = [tuple(c + rot @ p) for p in loop]
+        pixels, truth = render([scenes.Shape((scenes.polygon(*loop),), flat((0.9, 0.8, 0.3)))])
+        distances.append(errors(bixels.detect_boundaries(pixels), truth)[0])
+    d = np.concatenate(distances)
+    assert d.mean() <= 0.02 and np.percentile(d, 99) <= 0.3, (d.mean(), np.percentile(d, 99))
+
+
 def test_a_thin_stroke_takes_its_own_colour_not_another_regions():
     """A wedge's thin end is far from its inside, and its colour varies along it: another
     region's colour that does not explain its pixels is not taken for it (half of the

@@ -7,7 +7,8 @@ namespace bixels::corners {
 
 namespace {
 
-constexpr double kMaxCut = 2.5;  // px of path between the arms: a corner pixel's chord, and its neighbours' the corner bends
+constexpr double kMaxCut = 3.5;  // px of path between the arms: a corner pixel's chord, and its neighbours' the corner bends
+constexpr int kJudged = 2;       // points of each arm the judge sees
 constexpr double kMaxCosine = 0.866;  // arms' directions at least 30 degrees apart
 
 double distance(Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); }
@@ -35,7 +36,27 @@ double path_length(const Polyline& v, std::size_t a, std::size_t b) {
     return length;
 }
 
-void sharpen_open(Polyline& v) {
+// The judge's view of replacing the cut between v[last] and v[next] with `at`.
+bool judged_sharp(const Polyline& v, std::size_t first, std::size_t last, std::size_t next, std::size_t next_last,
+                  Point& at, const Judge& judge) {
+    if (!judge) return true;
+    constexpr int kRoom = 16;
+    Point cut[kRoom], sharp[kRoom];
+    int nc = 0, ns = 0, corner = 0;
+    const std::size_t from = last + 1 >= first + kJudged ? last + 1 - kJudged : first;
+    const std::size_t to = std::min(next_last, next + kJudged - 1);
+    if (to - from + 1 > kRoom) return false;
+    for (std::size_t k = from; k <= to; ++k) {
+        cut[nc++] = v[k];
+        if (k <= last || k >= next) sharp[ns++] = v[k];
+        if (k == last) corner = ns, sharp[ns++] = at;
+    }
+    if (!judge(cut, nc, sharp, ns, corner)) return false;
+    at = sharp[corner];
+    return true;
+}
+
+void sharpen_open(Polyline& v, const Judge& judge) {
     const std::vector<Piece> pieces = straight_pieces(v);
     Polyline out;
     std::size_t copied = 0;  // points of v before this are in out
@@ -53,6 +74,7 @@ void sharpen_open(Polyline& v) {
             const Point u{(a1.x - a0.x) / la, (a1.y - a0.y) / la}, w{(b0.x - b1.x) / lb, (b0.y - b1.y) / lb};
             Point at;
             if (!turns(u, w) || !crossing(a1, u, b0, w, kMaxReach, at)) break;
+            if (!judged_sharp(v, arm.first, arm.last, next.first, next.last, at, judge)) break;
             out.insert(out.end(), v.begin() + std::ptrdiff_t(copied), v.begin() + std::ptrdiff_t(arm.last) + 1);
             out.push_back(at);
             copied = next.first;
@@ -90,10 +112,10 @@ bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at) {
     return true;
 }
 
-void sharpen(Polyline& line) {
+void sharpen(Polyline& line, const Judge& judge) {
     if (line.size() < 4) return;
     const bool closed = line.front().x == line.back().x && line.front().y == line.back().y;
-    if (!closed) return sharpen_open(line);
+    if (!closed) return sharpen_open(line, judge);
     // Taken round from its straightest point, which no cut holds.
     const std::size_t n = line.size() - 1;
     std::size_t start = 0;
@@ -107,7 +129,7 @@ void sharpen(Polyline& line) {
     }
     Polyline round(line.begin() + std::ptrdiff_t(start), line.end() - 1);
     round.insert(round.end(), line.begin(), line.begin() + std::ptrdiff_t(start) + 1);
-    sharpen_open(round);
+    sharpen_open(round, judge);
     line = std::move(round);
 }
 

@@ -3,6 +3,8 @@
 // A corner between two straight arms is put back where the arms, continued, cross.
 #pragma once
 
+#include <functional>
+
 #include "bixels/polyline.hpp"
 
 namespace bixels::corners {
@@ -21,9 +23,15 @@ bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at);
 // Whether arms running on along u and w make a corner: 30 degrees or more from straight on.
 bool turns(Point u, Point w);
 
-// Replaces each short cut (at most 2.5 px of path) between two straight arms (as above)
-// that turn with their crossing. The line's ends stay (junctions share them); a closed line (front
-// == back) is taken round.
-void sharpen(Polyline& line);
+// Whether the pixels take a corner: given the same stretch of boundary as it is (the cut)
+// and with the cut replaced by the crossing, sharp[corner] (sharp), each with the arms' two
+// points either side of it. It may move the corner to where the pixels put it.
+using Judge = std::function<bool(const Point* cut, int cut_count, Point* sharp, int sharp_count, int corner)>;
+
+// Replaces each short cut (at most 3.5 px of path) between two straight arms (as above)
+// that turn with their crossing, where `judge` (if given) agrees: a rounded corner has
+// such a cut too. The line's ends stay (junctions share them); a closed line (front ==
+// back) is taken round.
+void sharpen(Polyline& line, const Judge& judge = {});
 
 }  // namespace bixels::corners

@@ -1,6 +1,7 @@
 #include "bixels/detect.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <set>
@@ -13,6 +14,7 @@
 #include "boundaries/corners.hpp"
 #include "boundaries/pixel_error.hpp"
 #include "boundaries/plic.hpp"
+#include "boundaries/two_colour_fit.hpp"
 #include "detail/union_find.hpp"
 
 namespace bixels {
@@ -29,6 +31,10 @@ constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverag
 // have a line of their own on each side).
 constexpr double kMaxBandMisfit = 0.1;
 constexpr double kMaxBandWidth = 2.0;
+constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell whether it is one
+constexpr double kMaxJudgedTurn = 2.2;  // radians: corners turning more are not judged (see chain)
+constexpr double kCornerStep = 0.1;     // px: the grid a corner is placed on, around its arms' crossing
+constexpr int kCornerSteps = 3;         // steps each way
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
 constexpr double kArmGapRadius = 3.0; // and this close, at the crossing of straight arms
@@ -47,6 +53,15 @@ constexpr double kMaxCurvature = 1.0 / 1.5;
 struct Chord {
     int x, y;  // the pixel
     Point a, b;
+};
+
+// A pixel of one region beside a step to another, with no mixture of the two to place a
+// boundary by: its region, the other, and the other's share in it (at most the noise's
+// margin). Two such pixels side by side, each the other's region, have their boundary on
+// the pixel side between them (aliased drawing, stems snapped to the pixel grid).
+struct Pure {
+    int self = -1, other = -1;
+    double share = 0;
 };
 
 // A chord's line fitted in noise, with what it was fitted to: fitted again, bent as the
@@ -327,8 +342,9 @@ private:
     // sides of a stroke through it (none, one or two of them inside the pixel). Returns
     // how many. A line fitted in noise is kept in fit (its chord, 0, else -1). colours:
     // scratch, reused from pixel to pixel.
-    int pixel_chords(int x, int y, std::vector<double>& colours, Chord out[2], NoisyFit& fit) const {
+    int pixel_chords(int x, int y, std::vector<double>& colours, Chord out[2], NoisyFit& fit, Pure& pure) const {
         fit.chord = -1;
+        pure = Pure{};
         if (smooth_[index(x, y)]) return 0;
         const int C = px_.channels();
         // In the 5 x 5 block; where none is there (small print packs edges too closely for
@@ -413,7 +429,17 @@ private:
         for (int c = 0; c < C; ++c) distance += (cb[c] - ca[c]) * (cb[c] - ca[c]);
         // Noise in coverage units, and the margin it asks of a fraction.
         const double tau = std::clamp(3.0 * sigma_[index(x, y)] / std::sqrt(distance), 0.02, 0.3);
-        if (!(alpha > tau && alpha < 1.0 - tau)) return 0;
+        if (!(alpha > tau && alpha < 1.0 - tau)) {
+            // Only in clean pixels: in noise, pixels this near pure are mostly those of
+            // edges near a pixel side, whose mixture the noise hides.
+            if (two_regions && sigma / std::sqrt(distance) <= plic::kLowNoise) {
+                const bool in_a = alpha <= tau;
+                pure.self = labels[in_a ? best_a : best_b];
+                pure.other = labels[in_a ? best_b : best_a];
+                pure.share = std::clamp(in_a ? alpha : 1.0 - alpha, 0.0, tau);
+            }
+            return 0;
+        }
         double block[9], raw[9], lo = 1, hi = 0;
         for (int dy = -1; dy <= 1; ++dy)
             for (int dx = -1; dx <= 1; ++dx) {
@@ -452,21 +478,24 @@ private:
         return sides;
     }
 
-    // Every pixel's chords, row by row, and the lines fitted in noise among them.
+    // Every pixel's chords, row by row, and the lines fitted in noise among them; then
+    // the pixel sides between pure pixels of two regions (side_chords).
     std::vector<Chord> find_chords(std::vector<NoisyFit>& fits) const {
         std::vector<std::vector<Chord>> rows(std::size_t(px_.height()));
         std::vector<std::vector<NoisyFit>> row_fits(rows.size());
+        std::vector<Pure> pure(std::size_t(px_.width()) * px_.height());
         parallel_for(0, rows.size(), opt_.threads, 4, [&](std::size_t y0, std::size_t y1) {
             std::vector<double> colours;
             for (std::size_t y = y0; y < y1; ++y)
                 for (int x = 0; x < px_.width(); ++x) {
                     Chord c[2];
                     NoisyFit fit;
-                    const int n = pixel_chords(x, int(y), colours, c, fit);
+                    const int n = pixel_chords(x, int(y), colours, c, fit, pure[index(x, int(y))]);
                     if (fit.chord >= 0) fit.chord = int(rows[y].size()), row_fits[y].push_back(fit);
                     rows[y].insert(rows[y].end(), c, c + n);
                 }
         });
+        side_chords(pure, rows);
         std::vector<Chord> all;
         fits.clear();
         for (std::size_t y = 0; y < rows.size(); ++y) {
@@ -474,6 +503,32 @@ private:
             all.insert(all.end(), rows[y].begin(), rows[y].end());
         }
         return all;
+    }
+
+    // A step between two pixels side by side, each pure in the region the other is pure
+    // in, lies on the side between them: moved off it by the shares of the other region
+    // in each (the column-sum identity for a boundary along the side). A chord of the
+    // left or upper pixel.
+    void side_chords(const std::vector<Pure>& pure, std::vector<std::vector<Chord>>& rows) const {
+        const int W = px_.width(), H = px_.height();
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const Pure& p = pure[index(x, y)];
+                if (p.self < 0) continue;
+                for (const bool across : {true, false}) {  // the right neighbour, the one below
+                    const int qx = x + (across ? 1 : 0), qy = y + (across ? 0 : 1);
+                    if (qx >= W || qy >= H) continue;
+                    const Pure& q = pure[index(qx, qy)];
+                    if (q.self != p.other || q.other != p.self) continue;
+                    const double at = 0.5 + q.share - p.share;  // from the pixel's centre
+                    Chord c{x, y, {}, {}};
+                    if (across)
+                        c.a = {x + at, y - 0.5}, c.b = {x + at, y + 0.5};
+                    else
+                        c.a = {x - 0.5, y + at}, c.b = {x + 0.5, y + at};
+                    rows[std::size_t(y)].push_back(c);
+                }
+            }
     }
 
     // In noise a line is fitted to the whole 3 x 3 block, and so cuts a curve short (a disc
@@ -618,7 +673,14 @@ private:
         out.report.junctions = junctions;
         const auto junction = [&](Point p) { return junction_at.count({p.x, p.y}) > 0; };
         for (Polyline& line : chain_polylines(graph)) {
-            corners::sharpen(line);
+            corners::sharpen(line, [this](const Point* cut, int nc, Point* sharp, int ns, int corner) {
+                // A needle's tip turns too far for one side polygon (its arms, continued,
+                // cross): taken as it is, as its arms' length and straightness tell.
+                const Point u{sharp[1].x - sharp[0].x, sharp[1].y - sharp[0].y};
+                const Point w{sharp[ns - 1].x - sharp[ns - 2].x, sharp[ns - 1].y - sharp[ns - 2].y};
+                if (std::abs(std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y)) > kMaxJudgedTurn) return true;
+                return place_corner(cut, nc, sharp, ns, corner);
+            });
             double length = 0;
             for (std::size_t k = 1; k < line.size(); ++k) length += dist(line[k - 1], line[k]);
             // Short pieces are noise, but for those between two junctions: the graph's own.
@@ -626,6 +688,48 @@ private:
             if (length >= opt_.min_length || linking) out.polylines.push_back(std::move(line));
         }
         out.report.polylines = int(out.polylines.size());
+    }
+
+    // A corner put back at sharp[corner], where its arms cross, moved to where the pixels
+    // within kCornerReach of it put it (the arms' last chords bend towards the corner, and
+    // so their crossing is off): the two flat colours either side of the chain (as
+    // refinement fits them, by plain least squares) misfit least there, over a grid of
+    // kCornerStep. True when that misfits less than the cut: a rounded corner's cut
+    // between straight arms is no cut corner.
+    bool place_corner(const Point* cut, int nc, Point* sharp, int ns, int corner) const {
+        using namespace refinement;
+        if (nc > kMaxChain || ns > kMaxChain) return false;
+        const Point at = sharp[corner];
+        std::array<Point, kMaxPixels> centres;
+        std::array<const float*, kMaxPixels> values;
+        int count = 0;
+        for (int y = int(std::ceil(at.y - kCornerReach)); y <= int(std::floor(at.y + kCornerReach)); ++y)
+            for (int x = int(std::ceil(at.x - kCornerReach)); x <= int(std::floor(at.x + kCornerReach)); ++x) {
+                if (x < 0 || y < 0 || x >= px_.width() || y >= px_.height() || count == kMaxPixels) continue;
+                if (std::hypot(x - at.x, y - at.y) > kCornerReach) continue;
+                centres[std::size_t(count)] = {double(x), double(y)};
+                values[std::size_t(count++)] = px_.at(x, y);
+            }
+        const auto misfit = [&](const Point* chain, int n) -> double {
+            const SidePolygon side = side_polygon(chain, n, kCornerReach + 1.0);
+            std::array<double, kMaxPixels> area;
+            for (int i = 0; i < count; ++i) {
+                area[std::size_t(i)] = covered_area(side, centres[std::size_t(i)].x, centres[std::size_t(i)].y);
+                if (!std::isfinite(area[std::size_t(i)])) return INFINITY;
+            }
+            const TwoColourFit fit = fit_two_colours(area.data(), values.data(), count, px_.channels(), 0.0);
+            return fit.ok ? fit.loss : INFINITY;
+        };
+        double best = INFINITY;
+        Point best_at = at;
+        for (int j = -kCornerSteps; j <= kCornerSteps; ++j)
+            for (int i = -kCornerSteps; i <= kCornerSteps; ++i) {
+                sharp[corner] = {at.x + i * kCornerStep, at.y + j * kCornerStep};
+                const double m = misfit(sharp, ns);
+                if (m < best) best = m, best_at = sharp[corner];
+            }
+        sharp[corner] = best_at;
+        return best < misfit(cut, nc);
     }
 
     // Joins pairs of dangling ends, nearest first, at the crossing of their lines when it
