@@ -131,6 +131,23 @@ def test_noisy_pixels_still_pull_the_edge_back():
     assert errors(refined, truth)[0].mean() < 0.5 * errors(off, truth)[0].mean()
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_detected_corners_and_junctions_stay_where_they_are(seed):
+    """Where two flat colours do not explain the pixels even at the best move (a corner the
+    local chain rounds, a junction's third colour), no point moves: refining clean
+    detected boundaries moved corners up to 0.3 px off."""
+    rng = np.random.default_rng(seed)
+    c = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2)
+    far = 4 * SIZE
+    top = scenes.polygon(tuple(c), (c[0] + far, c[1]), (c[0] + far, c[1] - far), (c[0], c[1] - far))
+    shapes = [rotated_square(rng.uniform(0, math.pi / 2), half=6.0), scenes.Shape((top,), flat((0.9, 0.3, 0.3)))]
+    pixels, truth = render(shapes)
+    lines = bixels.detect_boundaries(pixels)
+    refined, report = bixels.refine_boundaries(lines, pixels, return_report=True)
+    before, after = errors(lines, truth)[0], errors(refined, truth)[0]
+    assert report.largest_shift <= 0.1 and after.max() <= before.max() + 0.05, (report.largest_shift, before.max(), after.max())
+
+
 def test_edges_detected_in_jpeg_are_not_moved_farther_off():
     """Compression's errors are alike in neighbouring pixels, so a fit follows them: a move
     must lower the misfit by more than they could alone."""

@@ -8,7 +8,9 @@
 // that two-colour fit is best, under a robust (Huber) loss so that JPEG blocks and ringing
 // do not pull edges; a move must gain more than the compression's errors could alone
 // (pixel_error::compression_error), which neighbouring pixels share, so that no fit
-// follows them. Sweeps repeat while the pooled misfit falls. Junctions and ends follow
+// follows them, and must leave a misfit the pixels' errors explain (where two flat
+// colours do not hold, at a corner the chain rounds or a junction, points stay). Sweeps
+// repeat while the pooled misfit falls. Junctions and ends follow
 // the arms meeting there; polylines leaving the image keep their ends on its edge.
 // The image form then rasterises the refined polylines (so the tiles they cross may
 // change, not only the points inside them) and solves the samples again with make.

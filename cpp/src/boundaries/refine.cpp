@@ -39,6 +39,10 @@ constexpr double kSettled = 0.002;   // a point whose chain moved less is not se
 // error (over the channels) is none: compression's errors are alike in neighbouring
 // pixels, so a fit follows them (edges detected in JPEG moved 0.041 -> 0.053 px off).
 constexpr double kSignificance = 4.0;
+// Nor is a move whose best fit still misfits by more than this many times the pixels'
+// errors (RMS): two flat colours do not hold there (a corner the chain rounds, a third
+// colour, shading), and following them moved detected corners up to 0.3 px off.
+constexpr double kValid = 5.0;
 
 struct Vec {
     double x, y;
@@ -431,8 +435,12 @@ private:
             if (ll < best) best = ll, best_t = left;
             if (lr < best) best = lr, best_t = right;
         }
-        // A move must lower the loss by more than compression's errors could alone.
-        out.shift = out.loss - best > kSignificance * c_ * chance / pixels ? best_t : 0.0;
+        // A move must lower the loss by more than compression's errors could alone, and
+        // leave a misfit the pixels' errors explain.
+        const double error = std::max(noise_, pixel_error::kQuantisation);
+        const bool gains = out.loss - best > kSignificance * c_ * chance / pixels;
+        const bool explained = best <= kValid * kValid * c_ * (pixels * error * error + chance);
+        out.shift = gains && explained ? best_t : 0.0;
         return out;
     }
 
