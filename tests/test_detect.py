@@ -118,6 +118,26 @@ def test_sides_on_pixel_sides_are_found_there(seed):
         assert np.hypot(*(points - corner).T).min() <= 0.1
 
 
+def test_the_ends_of_strokes_a_pixel_or_two_wide_are_capped():
+    """A stroke's sides' chords stop short of its end (the end pixels mix the stroke with
+    the ground on three sides): the sides, running on side by side, are joined by a cap
+    as far on as the pixels put it (the stems of small print were open at their ends)."""
+    found_all = []
+    for seed in range(6):
+        rng = np.random.default_rng(100 + seed)
+        width, a = rng.uniform(1.2, 2.0), rng.uniform(0, 2 * math.pi)
+        t, n = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+        c = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2)
+        stroke = [c - 9 * t - width / 2 * n, c + 9 * t - width / 2 * n, c + 9 * t + width / 2 * n, c - 9 * t + width / 2 * n]
+        pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, stroke)),), flat((0.25, 0.1, 0.4)))])
+        found = bixels.detect_boundaries(pixels)
+        d, missed = errors(found, truth)
+        assert len(found) == 1 and missed == 0, (seed, len(found), missed)
+        found_all.append(d)
+    d = np.concatenate(found_all)
+    assert d.mean() <= 0.03 and d.max() <= 0.3, (d.mean(), d.max())
+
+
 @pytest.mark.parametrize("radius", [1.5, 2.0, 2.5])
 def test_rounded_corners_are_not_put_back_sharp(radius):
     """A rounded corner's chords cut it much as a sharp corner's do; the pixels near it tell

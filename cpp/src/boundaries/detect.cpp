@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <set>
 #include <string>
+#include <tuple>
 
 #include "bixels/boundary_graph.hpp"
 #include "bixels/error.hpp"
@@ -35,6 +36,10 @@ constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell
 constexpr double kMaxJudgedTurn = 2.2;  // radians: corners turning more are not judged (see chain)
 constexpr double kCornerStep = 0.1;     // px: the grid a corner is placed on, around its arms' crossing
 constexpr int kCornerSteps = 3;         // steps each way
+constexpr double kCapCosine = 0.94;     // a stroke's sides run on within 20 degrees of each other to its end
+constexpr double kMinCapWidth = 0.5;    // and end at least this far apart
+constexpr double kCapError = 2.0 / 255;  // in pixels whose error is at most this (two 8-bit levels)
+constexpr int kCapStepsBack = 5, kCapSteps = 20;  // a cap is placed from half a pixel behind the farther end to 2 px on
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
 constexpr double kArmGapRadius = 3.0; // and this close, at the crossing of straight arms
@@ -690,46 +695,75 @@ private:
         out.report.polylines = int(out.polylines.size());
     }
 
-    // A corner put back at sharp[corner], where its arms cross, moved to where the pixels
-    // within kCornerReach of it put it (the arms' last chords bend towards the corner, and
-    // so their crossing is off): the two flat colours either side of the chain (as
-    // refinement fits them, by plain least squares) misfit least there, over a grid of
-    // kCornerStep. True when that misfits less than the cut: a rounded corner's cut
-    // between straight arms is no cut corner.
-    bool place_corner(const Point* cut, int nc, Point* sharp, int ns, int corner) const {
+    // How well two flat colours either side of `chain` explain the pixels within
+    // kCornerReach of `centre`: their misfit as refinement fits them (plain least squares),
+    // infinite where the areas cannot part the colours.
+    double chain_misfit(const Point* chain, int n, Point centre) const {
         using namespace refinement;
-        if (nc > kMaxChain || ns > kMaxChain) return false;
-        const Point at = sharp[corner];
-        std::array<Point, kMaxPixels> centres;
+        if (n > kMaxChain) return INFINITY;
+        const SidePolygon side = side_polygon(chain, n, kCornerReach + 1.0);
+        std::array<double, kMaxPixels> area;
         std::array<const float*, kMaxPixels> values;
         int count = 0;
-        for (int y = int(std::ceil(at.y - kCornerReach)); y <= int(std::floor(at.y + kCornerReach)); ++y)
-            for (int x = int(std::ceil(at.x - kCornerReach)); x <= int(std::floor(at.x + kCornerReach)); ++x) {
+        for (int y = int(std::ceil(centre.y - kCornerReach)); y <= int(std::floor(centre.y + kCornerReach)); ++y)
+            for (int x = int(std::ceil(centre.x - kCornerReach)); x <= int(std::floor(centre.x + kCornerReach)); ++x) {
                 if (x < 0 || y < 0 || x >= px_.width() || y >= px_.height() || count == kMaxPixels) continue;
-                if (std::hypot(x - at.x, y - at.y) > kCornerReach) continue;
-                centres[std::size_t(count)] = {double(x), double(y)};
+                if (std::hypot(x - centre.x, y - centre.y) > kCornerReach) continue;
+                area[std::size_t(count)] = covered_area(side, x, y);
+                if (!std::isfinite(area[std::size_t(count)])) return INFINITY;
                 values[std::size_t(count++)] = px_.at(x, y);
             }
-        const auto misfit = [&](const Point* chain, int n) -> double {
-            const SidePolygon side = side_polygon(chain, n, kCornerReach + 1.0);
-            std::array<double, kMaxPixels> area;
-            for (int i = 0; i < count; ++i) {
-                area[std::size_t(i)] = covered_area(side, centres[std::size_t(i)].x, centres[std::size_t(i)].y);
-                if (!std::isfinite(area[std::size_t(i)])) return INFINITY;
-            }
-            const TwoColourFit fit = fit_two_colours(area.data(), values.data(), count, px_.channels(), 0.0);
-            return fit.ok ? fit.loss : INFINITY;
-        };
+        const TwoColourFit fit = fit_two_colours(area.data(), values.data(), count, px_.channels(), 0.0);
+        return fit.ok ? fit.loss : INFINITY;
+    }
+
+    // A corner put back at sharp[corner], where its arms cross, moved to where the pixels
+    // near it put it (the arms' last chords bend towards the corner, and so their crossing
+    // is off): where chain_misfit is least, over a grid of kCornerStep. True when that
+    // misfits less than the cut: a rounded corner's cut between straight arms is no cut
+    // corner.
+    bool place_corner(const Point* cut, int nc, Point* sharp, int ns, int corner) const {
+        const Point at = sharp[corner];
         double best = INFINITY;
         Point best_at = at;
         for (int j = -kCornerSteps; j <= kCornerSteps; ++j)
             for (int i = -kCornerSteps; i <= kCornerSteps; ++i) {
                 sharp[corner] = {at.x + i * kCornerStep, at.y + j * kCornerStep};
-                const double m = misfit(sharp, ns);
+                const double m = chain_misfit(sharp, ns, at);
                 if (m < best) best = m, best_at = sharp[corner];
             }
         sharp[corner] = best_at;
-        return best < misfit(cut, nc);
+        return best < chain_misfit(cut, nc, at);
+    }
+
+    // The end of a stroke whose sides' chords stop short of it: dangling ends p and q of
+    // straight arms running on side by side (from pa along u, from qb along w) are joined
+    // by a cap across them, two corners as far on as the pixels put it (chain_misfit over
+    // steps of kCornerStep from the farther end). False when the pixels cannot part the
+    // colours there.
+    bool place_cap(Point pa, Point u, Point qb, Point w, Point& cap_a, Point& cap_b) const {
+        Point m{u.x + w.x, u.y + w.y};
+        const double lm = std::hypot(m.x, m.y);
+        m = {m.x / lm, m.y / lm};
+        const double du = u.x * m.x + u.y * m.y, dw = w.x * m.x + w.y * m.y;
+        const double from = std::max(pa.x * m.x + pa.y * m.y, qb.x * m.x + qb.y * m.y);
+        const auto on = [&](double along, Point& a, Point& b) {  // the corners `along` m
+            const double su = (along - (pa.x * m.x + pa.y * m.y)) / du, sw = (along - (qb.x * m.x + qb.y * m.y)) / dw;
+            a = {pa.x + su * u.x, pa.y + su * u.y}, b = {qb.x + sw * w.x, qb.y + sw * w.y};
+            return su >= 0 && sw >= 0;  // else the cap is behind an end
+        };
+        // The same pixels for every place: those around the middle of the farthest caps.
+        Point a, b;
+        on(from + 0.5 * kCapSteps * kCornerStep, a, b);
+        const Point centre{0.5 * (a.x + b.x), 0.5 * (a.y + b.y)};
+        double best = INFINITY;
+        for (int k = -kCapStepsBack; k <= kCapSteps; ++k) {
+            if (!on(from + k * kCornerStep, a, b)) continue;
+            const Point chain[6] = {{pa.x - u.x, pa.y - u.y}, pa, a, b, qb, {qb.x - w.x, qb.y - w.y}};
+            const double misfit = chain_misfit(chain, 6, centre);
+            if (misfit < best) best = misfit, cap_a = a, cap_b = b;
+        }
+        return best < INFINITY;
     }
 
     // Joins pairs of dangling ends, nearest first, at the crossing of their lines when it
@@ -756,6 +790,11 @@ private:
                 if (d < kArmGapRadius && next[ends[i]][0] != ends[j]) pairs.push_back({d, ends[i], ends[j]});
             }
         std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
+        // Caps only in clean pixels: in noise, the ends of broken lines side by side are capped falsely.
+        const auto clean = [&](Point e) {
+            const int x = std::clamp(int(std::lround(e.x)), 0, px_.width() - 1), y = std::clamp(int(std::lround(e.y)), 0, px_.height() - 1);
+            return sigma_[index(x, y)] <= kCapError;
+        };
         for (const Pair& pr : pairs) {
             if (degree[pr.a] != 1 || degree[pr.b] != 1) continue;
             const Point p = graph.nodes[pr.a], q = graph.nodes[pr.b];
@@ -773,8 +812,35 @@ private:
                     crossed = corners::crossing(p, {(p.x - pa.x) / lu, (p.y - pa.y) / lu}, q,
                                                 {(q.x - qb.x) / lw, (q.y - qb.y) / lw}, 1.0, at);
             }
-            // Joined, the arms run on through (the next pair's may).
-            if (crossed) {
+            // Side by side and a stroke's width apart, the arms end in a cap.
+            Point cap_a, cap_b;
+            bool capped = false;
+            int skipped = 0;
+            if (!crossed && pr.d >= kMinCapWidth && clean(p) && clean(q))
+                for (; skipped < 3 && !capped; ++skipped)
+                    if (straight_arm(graph, next, pr.a, skipped, pa, u) && straight_arm(graph, next, pr.b, skipped, qb, w) &&
+                        u.x * w.x + u.y * w.y >= kCapCosine)
+                        capped = place_cap(pa, u, qb, w, cap_a, cap_b);
+            if (capped) {
+                // The skipped nodes, bent towards the corners, are put evenly on the arms.
+                for (const auto& [end, from, to] : {std::tuple{pr.a, pa, cap_a}, std::tuple{pr.b, qb, cap_b}}) {
+                    int prev = -1, node = end;
+                    for (int k = 0; k + 1 < skipped; ++k) {
+                        const double f = 1.0 - double(k + 1) / skipped;
+                        graph.nodes[std::size_t(node)] = {from.x + f * (to.x - from.x), from.y + f * (to.y - from.y)};
+                        const auto& around = next[std::size_t(node)];
+                        const int following = around[0] == prev ? around.back() : around[0];
+                        prev = node, node = following;
+                    }
+                }
+                const int a = int(graph.nodes.size()), b = a + 1;
+                graph.nodes.push_back(cap_a), graph.nodes.push_back(cap_b);
+                degree.push_back(2), degree.push_back(2);
+                graph.edges.emplace_back(pr.a, a), graph.edges.emplace_back(a, b), graph.edges.emplace_back(b, pr.b);
+                next[std::size_t(pr.a)].push_back(a), next[std::size_t(pr.b)].push_back(b);
+                next.push_back({pr.a, b}), next.push_back({a, pr.b});
+            } else if (crossed) {
+                // Joined, the arms run on through (the next pair's may).
                 const int via = int(graph.nodes.size());
                 graph.nodes.push_back(at);
                 degree.push_back(2);
