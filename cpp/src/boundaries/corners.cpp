@@ -36,10 +36,10 @@ double path_length(const Polyline& v, std::size_t a, std::size_t b) {
     return length;
 }
 
-// The judge's view of replacing the cut between v[last] and v[next] with `at`.
+// Whether the judge takes the cut between v[last] and v[next] (arms [first, last] and
+// [next, next_last]) replaced by a corner at `at`, which it may move.
 bool judged_sharp(const Polyline& v, std::size_t first, std::size_t last, std::size_t next, std::size_t next_last,
                   Point& at, const Judge& judge) {
-    if (!judge) return true;
     constexpr int kRoom = 16;
     Point cut[kRoom], sharp[kRoom];
     int nc = 0, ns = 0, corner = 0;

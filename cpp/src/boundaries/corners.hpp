@@ -29,9 +29,9 @@ bool turns(Point u, Point w);
 using Judge = std::function<bool(const Point* cut, int cut_count, Point* sharp, int sharp_count, int corner)>;
 
 // Replaces each short cut (at most 3.5 px of path) between two straight arms (as above)
-// that turn with their crossing, where `judge` (if given) agrees: a rounded corner has
-// such a cut too. The line's ends stay (junctions share them); a closed line (front ==
-// back) is taken round.
-void sharpen(Polyline& line, const Judge& judge = {});
+// that turn with their crossing, where `judge` agrees (a rounded corner has such a cut
+// too), at the place it gives. The line's ends stay (junctions share them); a closed line
+// (front == back) is taken round.
+void sharpen(Polyline& line, const Judge& judge);
 
 }  // namespace bixels::corners

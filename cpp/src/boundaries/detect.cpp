@@ -792,7 +792,8 @@ private:
         std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
         // Caps only in clean pixels: in noise, the ends of broken lines side by side are capped falsely.
         const auto clean = [&](Point e) {
-            const int x = std::clamp(int(std::lround(e.x)), 0, px_.width() - 1), y = std::clamp(int(std::lround(e.y)), 0, px_.height() - 1);
+            const int x = std::clamp(int(std::lround(e.x)), 0, px_.width() - 1);
+            const int y = std::clamp(int(std::lround(e.y)), 0, px_.height() - 1);
             return sigma_[index(x, y)] <= kCapError;
         };
         for (const Pair& pr : pairs) {
@@ -815,18 +816,18 @@ private:
             // Side by side and a stroke's width apart, the arms end in a cap.
             Point cap_a, cap_b;
             bool capped = false;
-            int skipped = 0;
+            int skip = 0;
             if (!crossed && pr.d >= kMinCapWidth && clean(p) && clean(q))
-                for (; skipped < 3 && !capped; ++skipped)
-                    if (straight_arm(graph, next, pr.a, skipped, pa, u) && straight_arm(graph, next, pr.b, skipped, qb, w) &&
-                        u.x * w.x + u.y * w.y >= kCapCosine)
-                        capped = place_cap(pa, u, qb, w, cap_a, cap_b);
+                for (; skip < 3 && !capped; skip += capped ? 0 : 1)
+                    capped = straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w) &&
+                             u.x * w.x + u.y * w.y >= kCapCosine && place_cap(pa, u, qb, w, cap_a, cap_b);
             if (capped) {
-                // The skipped nodes, bent towards the corners, are put evenly on the arms.
+                // The skipped nodes, bent towards the corners, are put evenly on the arms
+                // (from the end back).
                 for (const auto& [end, from, to] : {std::tuple{pr.a, pa, cap_a}, std::tuple{pr.b, qb, cap_b}}) {
                     int prev = -1, node = end;
-                    for (int k = 0; k + 1 < skipped; ++k) {
-                        const double f = 1.0 - double(k + 1) / skipped;
+                    for (int k = 0; k < skip; ++k) {
+                        const double f = 1.0 - double(k + 1) / (skip + 1);
                         graph.nodes[std::size_t(node)] = {from.x + f * (to.x - from.x), from.y + f * (to.y - from.y)};
                         const auto& around = next[std::size_t(node)];
                         const int following = around[0] == prev ? around.back() : around[0];

@@ -282,8 +282,9 @@ struct PointFit {
 
 class Refiner {
 public:
-    // The noise as the detector estimates it; the loss turns linear beyond 3 deviations,
-    // and never below an 8-bit step.
+    // The noise and each pixel's compression error as the detector estimates them (steps
+    // below `contrast` do not count); the loss turns linear beyond 3 noise deviations, and
+    // never below an 8-bit step.
     Refiner(const pixel_error::Pixels& pixels, const RefineOptions& options, double contrast)
         : px_(pixels), w_(pixels.width()), h_(pixels.height()), c_(pixels.channels()), opt_(options) {
         const std::vector<float> rms = pixel_error::plane_rms(pixels, 0, c_, options.threads);
