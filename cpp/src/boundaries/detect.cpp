@@ -55,6 +55,12 @@ constexpr double kMinReach = 1.0;
 constexpr double kMaxBendMisfit = 0.15;
 constexpr double kMaxCurvature = 1.0 / 1.5;
 
+// The neighbour of `node` that is not `prev` (its first, from an end: prev -1).
+int node_after(const std::vector<std::vector<int>>& next, int prev, int node) {
+    const std::vector<int>& around = next[std::size_t(node)];
+    return around[0] == prev ? around.back() : around[0];
+}
+
 struct Chord {
     int x, y;  // the pixel
     Point a, b;
@@ -829,8 +835,7 @@ private:
                     for (int k = 0; k < skip; ++k) {
                         const double f = 1.0 - double(k + 1) / (skip + 1);
                         graph.nodes[std::size_t(node)] = {from.x + f * (to.x - from.x), from.y + f * (to.y - from.y)};
-                        const auto& around = next[std::size_t(node)];
-                        const int following = around[0] == prev ? around.back() : around[0];
+                        const int following = node_after(next, prev, node);
                         prev = node, node = following;
                     }
                 }
@@ -870,7 +875,7 @@ private:
             const auto& around = next[std::size_t(node)];
             if (prev >= 0 && around.size() != 2) return false;
             if (prev < 0 && around.size() != 1) return false;
-            const int following = around[0] == prev ? around.back() : around[0];
+            const int following = node_after(next, prev, node);
             prev = node, node = following;
             return true;
         };

@@ -34,11 +34,12 @@ double max_abs(const std::vector<double>& v) {
 // the blocks do not depend on the thread count, so neither do the sums.
 constexpr std::size_t kBlock = 8192;
 
-// Per channel dot products of unknown-major vectors, summed block by block in order.
+// Per channel dot products of unknown-major vectors, summed block by block in order;
+// partial: scratch for the blocks' sums, kept by the caller (no allocation per product).
 void channel_dots(const std::vector<double>& a, const std::vector<double>& b, std::size_t C, double* out,
-                  int threads) {
+                  int threads, std::vector<double>& partial) {
     const std::size_t blocks = (a.size() / C + kBlock - 1) / kBlock;
-    std::vector<double> partial(blocks * C, 0.0);
+    partial.assign(blocks * C, 0.0);
     parallel_for(0, blocks, threads, 4, [&](std::size_t b0, std::size_t b1) {
         for (std::size_t k = b0; k < b1; ++k) {
             double* sum = &partial[k * C];
@@ -143,7 +144,7 @@ private:
         auto H = [&](int i, int k, std::size_t c) -> double& { return h[(std::size_t(i) * m + k) * C + c]; };
         int it = 0;
         while (it < max_iter_) {
-            channel_dots(r, r, C, dots.data(), opt_.threads);
+            channel_dots(r, r, C, dots.data(), opt_.threads, partial_);
             for (std::size_t c = 0; c < C; ++c) {
                 const double beta = std::sqrt(dots[c]);
                 g[c] = beta;
@@ -156,14 +157,14 @@ private:
                 sys_.multiply(v[std::size_t(k)], w, opt_.threads);
                 ++report_.operator_applications;
                 for (int i = 0; i <= k; ++i) {  // modified Gram-Schmidt
-                    channel_dots(w, v[std::size_t(i)], C, dots.data(), opt_.threads);
+                    channel_dots(w, v[std::size_t(i)], C, dots.data(), opt_.threads, partial_);
                     for (std::size_t c = 0; c < C; ++c) {
                         H(i, k, c) = dots[c];
                         dots[c] = -dots[c];
                     }
                     channel_axpy(dots.data(), v[std::size_t(i)], 1.0, w, C, opt_.threads);
                 }
-                channel_dots(w, w, C, dots.data(), opt_.threads);
+                channel_dots(w, w, C, dots.data(), opt_.threads, partial_);
                 for (std::size_t c = 0; c < C; ++c) {
                     const double norm = std::sqrt(dots[c]);
                     H(k + 1, k, c) = norm;
@@ -216,11 +217,11 @@ private:
         ++report_.operator_applications;
         std::vector<double> p = s;
         std::vector<double> gamma(C), next(C), delta(C);
-        channel_dots(s, s, C, gamma.data(), opt_.threads);
+        channel_dots(s, s, C, gamma.data(), opt_.threads, partial_);
         for (int it = 1; it <= max_iter_; ++it) {
             sys_.multiply(p, q, opt_.threads);
             ++report_.operator_applications;
-            channel_dots(q, q, C, delta.data(), opt_.threads);
+            channel_dots(q, q, C, delta.data(), opt_.threads, partial_);
             for (std::size_t c = 0; c < C; ++c) delta[c] = delta[c] > 0 ? gamma[c] / delta[c] : 0.0;
             channel_axpy(delta.data(), p, 1.0, x, C, opt_.threads);
             for (std::size_t c = 0; c < C; ++c) delta[c] = -delta[c];
@@ -228,7 +229,7 @@ private:
             if (record(it, r)) break;
             sys_.multiply_transpose(r, s, opt_.threads);
             ++report_.operator_applications;
-            channel_dots(s, s, C, next.data(), opt_.threads);
+            channel_dots(s, s, C, next.data(), opt_.threads, partial_);
             for (std::size_t c = 0; c < C; ++c) {
                 gamma[c] = gamma[c] > 0 ? next[c] / gamma[c] : 0.0;  // beta, for the update
                 std::swap(gamma[c], next[c]);
@@ -247,6 +248,7 @@ private:
     int max_iter_;
     double best_ = std::numeric_limits<double>::infinity();
     int best_at_ = 0;
+    std::vector<double> partial_;  // channel_dots' scratch
 };
 
 void check_options(const Image& pixels, const MakeOptions& opt) {
