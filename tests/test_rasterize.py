@@ -227,6 +227,40 @@ def test_random_polylines_cut_exactly_the_separated_edges_and_round_trip(case):
     np.testing.assert_array_equal(bixels.rasterize(bixels.boundaries(img), w, h).codes, r.codes)
 
 
+@given(random_polylines(), st.integers(0, 2**32 - 1))
+def test_a_boundary_given_again_is_one_boundary(case, seed):
+    # An SVG shape drawn twice, or by <use>, or a loop written from another vertex or the
+    # other way round: the copies must not meet each other as junctions.
+    w, h, lines = case
+    rng = np.random.default_rng(seed)
+    copies = []
+    for line in lines:
+        again = line[::-1] if rng.random() < 0.5 else line
+        if len(line) >= 4 and np.array_equal(line[0], line[-1]):
+            start = int(rng.integers(len(line) - 1))
+            again = np.vstack([np.roll(again[:-1], start, axis=0), np.roll(again[:-1], start, axis=0)[:1]])
+        copies.append(again)
+    once = bixels.rasterize(lines, w, h)
+    twice = bixels.rasterize(lines + copies, w, h)
+    np.testing.assert_array_equal(twice.codes, once.codes)
+    assert twice.report.repeated_polylines == len(copies) + once.report.repeated_polylines
+
+
+@given(st.lists(st.floats(-0.4, 0.4), min_size=8, max_size=8), st.floats(0.25, 0.75), st.floats(0.25, 0.75))
+def test_a_side_two_shapes_share_is_one_boundary(jitter, t, u):
+    # Two shapes side by side give their shared side twice, either way round; only where it
+    # ends do three boundaries meet. The codes are those of the outline and the side once.
+    p0, p1, p2, p3 = (np.array(c) + jitter[2 * k:2 * k + 2] for k, c in
+                      enumerate([(2.3, 2.2), (12.6, 2.7), (12.2, 9.4), (2.7, 9.1)]))
+    a, b = p0 + t * (p1 - p0), p3 + u * (p2 - p3)
+    left, right = np.array([p0, a, b, p3, p0]), np.array([a, p1, p2, b, a])
+    outline, side = np.array([p0, a, p1, p2, b, p3, p0]), np.array([a, b])
+    shared = bixels.rasterize([left, right[::-1]], 15, 12)
+    single = bixels.rasterize([outline, side], 15, 12)
+    np.testing.assert_array_equal(shared.codes, single.codes)
+    assert shared.report.junctions == single.report.junctions == 2
+
+
 @given(st.floats(0, math.pi), st.floats(2.0, 6.0), st.floats(4.0, 8.0), st.floats(4.0, 8.0))
 def test_straight_lines_and_circles_stay_within_the_target(angle, radius, x, y):
     d = np.array([math.cos(angle), math.sin(angle)])

@@ -131,8 +131,10 @@ class RasterReport:
     (tiles with three or four cut sides), cut_edges, merged_pieces (crossings beyond one per
     cut edge, which share its segment, and a closed loop's even crossings of an edge it does
     not cut), dropped_loops (closed loops cutting no edge: enclosing no sample, or all),
-    uncut_polylines (polylines crossing no sample edge), max_distance (largest distance in
-    pixels between the input boundaries inside the tile grid and the stored segments).
+    uncut_polylines (polylines crossing no sample edge), repeated_polylines (polylines given
+    before, the same points or a loop's from another start or the other way round: dropped),
+    max_distance (largest distance in pixels between the input boundaries inside the tile grid
+    and the stored segments).
     """
     def __repr__(self) -> str:
         ...
@@ -154,6 +156,9 @@ class RasterReport:
         ...
     @property
     def merged_pieces(self) -> int:
+        ...
+    @property
+    def repeated_polylines(self) -> int:
         ...
     @property
     def tiles_used(self) -> int:

@@ -145,6 +145,7 @@ def mask_from_image(path: str) -> np.ndarray:
 def print_raster_report(args: argparse.Namespace, report) -> None:
     say(args, f"boundaries: {report.tiles_used} tiles with points, {report.junctions} junctions, "
               f"{report.merged_pieces} merged pieces, {report.dropped_loops} dropped loops, "
+              f"{report.repeated_polylines} repeated polylines, "
               f"max deviation {report.max_distance:.3f} px")
 
 

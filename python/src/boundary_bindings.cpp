@@ -59,8 +59,10 @@ What rasterising boundaries did: tiles_used (tiles holding a boundary point), ju
 (tiles with three or four cut sides), cut_edges, merged_pieces (crossings beyond one per
 cut edge, which share its segment, and a closed loop's even crossings of an edge it does
 not cut), dropped_loops (closed loops cutting no edge: enclosing no sample, or all),
-uncut_polylines (polylines crossing no sample edge), max_distance (largest distance in
-pixels between the input boundaries inside the tile grid and the stored segments).
+uncut_polylines (polylines crossing no sample edge), repeated_polylines (polylines given
+before, the same points or a loop's from another start or the other way round: dropped),
+max_distance (largest distance in pixels between the input boundaries inside the tile grid
+and the stored segments).
 )doc";
 
 }  // namespace
@@ -146,6 +148,7 @@ void bind_boundaries(py::module_& m) {
         .field("merged_pieces", &RasterReport::merged_pieces)
         .field("dropped_loops", &RasterReport::dropped_loops)
         .field("uncut_polylines", &RasterReport::uncut_polylines)
+        .field("repeated_polylines", &RasterReport::repeated_polylines)
         .field("max_distance", &RasterReport::max_distance)
         .finish();
 

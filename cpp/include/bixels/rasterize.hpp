@@ -61,6 +61,7 @@ struct RasterReport {
     long long merged_pieces = 0;    // crossings beyond one per cut edge, and loops' even crossings
     long long dropped_loops = 0;    // closed loops cutting no edge (enclosing no sample, or all)
     long long uncut_polylines = 0;  // polylines crossing no sample edge (inside one tile or outside)
+    long long repeated_polylines = 0;  // polylines given before (the same points, or a loop's from another start or way round): dropped
     // Largest distance, in sample units (pixels), between the kept input boundaries inside
     // the tile grid and the stored segments, both ways (a symmetric Hausdorff distance,
     // measured on points at most 1/32 apart, or further apart on inputs so enormous or

@@ -57,10 +57,16 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
                   const std::vector<Piece>& pieces, const std::vector<PiecePoint>& pts,
                   const RasterizeOptions& options, int& i, int& j) {
     const int bits = options.point_bits;
+    // A side two shapes share is given by both (either way round): it is one segment.
     std::vector<Segment> segs;
+    auto same = [](const Segment& s, Point a, Point b) { return (s.a == a && s.b == b) || (s.a == b && s.b == a); };
     for (std::size_t k : piece_ids)
-        for (std::size_t m = pieces[k].begin; m + 1 < pieces[k].end; ++m)
-            segs.push_back({pts[m].p, pts[m + 1].p, k});
+        for (std::size_t m = pieces[k].begin; m + 1 < pieces[k].end; ++m) {
+            const Point a = pts[m].p, b = pts[m + 1].p;
+            if (segs.size() > kMaxJunctionSegments ||
+                std::none_of(segs.begin(), segs.end(), [&](const Segment& s) { return same(s, a, b); }))
+                segs.push_back({a, b, k});
+        }
 
     auto mean_rounded = [&](const std::vector<Point>& ps) {
         Point c{0, 0};
@@ -70,12 +76,19 @@ bool choose_point(int tx, int ty, int tiles_x, int tiles_y, const std::vector<st
 
     // 1. Junctions: pieces meeting or crossing.
     if (piece_ids.size() > 1 && segs.size() <= kMaxJunctionSegments) {
+        // Where pieces share an end point they meet only if a third segment leaves it: two
+        // are one boundary going on (a shared side ending, or a polyline given in parts).
+        auto branches = [&](Point v) {
+            return std::count_if(segs.begin(), segs.end(), [&](const Segment& s) { return s.a == v || s.b == v; });
+        };
         std::vector<Point> meets;
         Point x;
         for (std::size_t a = 0; a < segs.size(); ++a)
             for (std::size_t b = a + 1; b < segs.size(); ++b)
-                if (segs[a].piece != segs[b].piece && intersect(segs[a].a, segs[a].b, segs[b].a, segs[b].b, x))
-                    meets.push_back(x);
+                if (segs[a].piece != segs[b].piece && intersect(segs[a].a, segs[a].b, segs[b].a, segs[b].b, x)) {
+                    const bool shared_end = (x == segs[a].a || x == segs[a].b) && (x == segs[b].a || x == segs[b].b);
+                    if (!shared_end || branches(x) >= 3) meets.push_back(x);
+                }
         if (!meets.empty()) {
             mean_rounded(meets);
             return false;

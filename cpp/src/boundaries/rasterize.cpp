@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstring>
 #include <limits>
 #include <mutex>
 #include <string>
+#include <unordered_map>
 
 #include "bixels/boundary_graph.hpp"
 #include "bixels/boundary_stats.hpp"
@@ -88,6 +91,58 @@ Prepared prepare(const Polyline& in, std::size_t index) {
     if (out.closed) out.turn[0] = out.turn[n - 1] = turn_angle(out.points[n - 2], out.points[0], out.points[1]);
     return out;
 }
+
+// Boundaries given more than once (an SVG shape drawn again, or by <use>; a loop from
+// another vertex or the other way round) are one boundary. The copies would meet each
+// other in every tile they cross, as false junctions pulling every point off the curve,
+// and pile up work, so each copy after the first is dropped before anything is counted.
+class RepeatFilter {
+public:
+    // Whether this polyline was seen before (remembering it if not).
+    bool repeated(const Prepared& p) {
+        Polyline key = canonical(p);
+        std::uint64_t h = 1469598103934665603ull;
+        for (const Point& q : key)
+            for (double v : {q.x + 0.0, q.y + 0.0}) {  // + 0.0: -0 and 0 are one coordinate
+                std::uint64_t bits;
+                std::memcpy(&bits, &v, sizeof bits);
+                h = (h ^ bits) * 1099511628211ull;
+            }
+        std::vector<Polyline>& same_hash = seen_[h];
+        if (std::find(same_hash.begin(), same_hash.end(), key) != same_hash.end()) return true;
+        same_hash.push_back(std::move(key));
+        return false;
+    }
+
+private:
+    // One form for every way of writing the same boundary: an open polyline read from its
+    // smaller end, a loop from its smallest vertex in the direction of the smaller neighbour.
+    static Polyline canonical(const Prepared& p) {
+        auto less = [](Point a, Point b) { return a.x < b.x || (a.x == b.x && a.y < b.y); };
+        Polyline out = p.points;
+        if (!p.closed) {
+            Polyline back(out.rbegin(), out.rend());
+            if (std::lexicographical_compare(back.begin(), back.end(), out.begin(), out.end(), less)) out.swap(back);
+            return out;
+        }
+        out.pop_back();  // the loop's closing repeat of its first vertex
+        const std::size_t n = out.size();
+        const Point smallest = *std::min_element(out.begin(), out.end(), less);
+        Polyline best;
+        for (std::size_t s = 0; s < n; ++s) {
+            if (out[s] != smallest) continue;
+            for (bool forward : {true, false}) {
+                Polyline c(n);
+                for (std::size_t k = 0; k < n; ++k) c[k] = out[forward ? (s + k) % n : (s + n - k) % n];
+                if (best.empty() || std::lexicographical_compare(c.begin(), c.end(), best.begin(), best.end(), less))
+                    best.swap(c);
+            }
+        }
+        best.push_back(best.front());
+        return best;
+    }
+    std::unordered_map<std::uint64_t, std::vector<Polyline>> seen_;
+};
 
 // The tile sides the walk will cross (the steps it takes from cell to cell), counted from
 // each segment's end cells once clipped to the image: what its records cost.
@@ -468,10 +523,15 @@ Rasterized rasterize(const std::vector<Polyline>& boundaries, int width, int hei
     std::vector<Prepared> lines;
     double crossings = 0;
     std::size_t vertices = 0;
+    RepeatFilter repeats;
     for (std::size_t k = 0; k < boundaries.size(); ++k) {
         Prepared p = prepare(boundaries[k], k);
         if (p.points.size() < 2) {
             ++report.uncut_polylines;
+            continue;
+        }
+        if (repeats.repeated(p)) {
+            ++report.repeated_polylines;
             continue;
         }
         crossings += crossing_count(p, width, height);
