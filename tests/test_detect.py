@@ -118,6 +118,28 @@ def test_sides_on_pixel_sides_are_found_there(seed):
         assert np.hypot(*(points - corner).T).min() <= 0.1
 
 
+def test_sides_just_inside_pixel_sides_are_found_whole():
+    """A rectangle whose left and right sides lie 0.05 to 0.15 px inside pixel sides: the
+    pixel next to each edge pixel is nearly pure, and its plane, carried on to the edge,
+    had that bit of the other colour (the sides came out 0.03 px off), and the chords
+    there ran on past the corners (the loop broke in pieces)."""
+    found_all = []
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        inset = rng.uniform(0.05, 0.15, 2)
+        x0, x1 = 14.5 + inset[0], 33.5 - inset[1]
+        y0, y1 = 15 + rng.uniform(0, 1), 30 + rng.uniform(0, 1)
+        shape = scenes.Shape((scenes.polygon((x0, y0), (x1, y0), (x1, y1), (x0, y1)),), flat((0.25, 0.1, 0.4)))
+        pixels, truth = render([shape])
+        found = bixels.detect_boundaries(pixels)
+        d, missed = errors(found, truth)
+        assert len(found) == 1 and np.array_equal(found[0][0], found[0][-1]), (seed, len(found))
+        assert missed == 0, (seed, missed)
+        found_all.append(d)
+    d = np.concatenate(found_all)
+    assert d.mean() <= 0.018, d.mean()
+
+
 def test_the_ends_of_strokes_a_pixel_or_two_wide_are_capped():
     """A stroke's sides' chords stop short of its end (the end pixels mix the stroke with
     the ground on three sides): the sides, running on side by side, are joined by a cap

@@ -10,6 +10,10 @@ namespace {
 constexpr double kMaxCut = 3.5;  // px of path between the arms: a corner pixel's chord, and its neighbours' the corner bends
 constexpr int kJudged = 2;       // points of each arm the judge sees
 constexpr double kMaxCosine = 0.866;  // arms' directions at least 30 degrees apart
+// px an arm's last point may lie past the crossing: a side 0.1 px inside a pixel side has a
+// pure pixel next to its corner pixel, whose chords then run on to the corner or past it.
+// That point is replaced by the corner.
+constexpr double kMaxOvershoot = 0.5;
 
 double distance(Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); }
 
@@ -37,9 +41,10 @@ double path_length(const Polyline& v, std::size_t a, std::size_t b) {
 }
 
 // Whether the judge takes the cut between v[last] and v[next] (arms [first, last] and
-// [next, next_last]) replaced by a corner at `at`, which it may move.
+// [next, next_last]) replaced by a corner at `at`, which it may move. The corner replaces
+// v[last] or v[next] where it is `overshot` (past the crossing).
 bool judged_sharp(const Polyline& v, std::size_t first, std::size_t last, std::size_t next, std::size_t next_last,
-                  Point& at, const Judge& judge) {
+                  bool last_overshot, bool next_overshot, Point& at, const Judge& judge) {
     constexpr int kRoom = 16;
     Point cut[kRoom], sharp[kRoom];
     int nc = 0, ns = 0, corner = 0;
@@ -48,7 +53,8 @@ bool judged_sharp(const Polyline& v, std::size_t first, std::size_t last, std::s
     if (to - from + 1 > kRoom) return false;
     for (std::size_t k = from; k <= to; ++k) {
         cut[nc++] = v[k];
-        if (k <= last || k >= next) sharp[ns++] = v[k];
+        const bool replaced = (k == last && last_overshot) || (k == next && next_overshot);
+        if ((k <= last || k >= next) && !replaced) sharp[ns++] = v[k];
         if (k == last) corner = ns, sharp[ns++] = at;
     }
     if (!judge(cut, nc, sharp, ns, corner)) return false;
@@ -73,11 +79,15 @@ void sharpen_open(Polyline& v, const Judge& judge) {
             const double la = distance(a0, a1), lb = distance(b0, b1);
             const Point u{(a1.x - a0.x) / la, (a1.y - a0.y) / la}, w{(b0.x - b1.x) / lb, (b0.y - b1.y) / lb};
             Point at;
-            if (!turns(u, w) || !crossing(a1, u, b0, w, kMaxReach, at)) break;
-            if (!judged_sharp(v, arm.first, arm.last, next.first, next.last, at, judge)) break;
-            out.insert(out.end(), v.begin() + std::ptrdiff_t(copied), v.begin() + std::ptrdiff_t(arm.last) + 1);
+            if (!turns(u, w) || !crossing(a1, u, b0, w, kMaxReach, at, kMaxOvershoot)) break;
+            const bool last_overshot = (at.x - a1.x) * u.x + (at.y - a1.y) * u.y <= 0;
+            const bool next_overshot = (at.x - b0.x) * w.x + (at.y - b0.y) * w.y <= 0;
+            if (!judged_sharp(v, arm.first, arm.last, next.first, next.last, last_overshot, next_overshot, at, judge))
+                break;
+            out.insert(out.end(), v.begin() + std::ptrdiff_t(copied),
+                       v.begin() + std::ptrdiff_t(arm.last) + (last_overshot ? 0 : 1));
             out.push_back(at);
-            copied = next.first;
+            copied = next.first + (next_overshot ? 1 : 0);
             i = j - 1;  // the next arm may turn a corner of its own
             break;
         }
@@ -101,13 +111,13 @@ bool straight(const Point* points, std::size_t count) {
 
 bool turns(Point u, Point w) { return -(u.x * w.x + u.y * w.y) <= kMaxCosine; }
 
-bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at) {
+bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at, double behind) {
     // a + s u = b + t w.
     const double den = u.y * w.x - u.x * w.y;
     if (!(std::abs(den) > 1e-9)) return false;
     const double dx = b.x - a.x, dy = b.y - a.y;
     const double s = (dy * w.x - dx * w.y) / den, t = (u.x * dy - u.y * dx) / den;
-    if (!(s > 0 && t > 0 && s <= reach && t <= reach)) return false;
+    if (!(s > -behind && t > -behind && s <= reach && t <= reach)) return false;
     at = {a.x + s * u.x, a.y + s * u.y};
     return true;
 }
@@ -116,15 +126,19 @@ void sharpen(Polyline& line, const Judge& judge) {
     if (line.size() < 4) return;
     const bool closed = line.front().x == line.back().x && line.front().y == line.back().y;
     if (!closed) return sharpen_open(line, judge);
-    // Taken round from its straightest point, which no cut holds.
+    // Taken round from its straightest point, which no cut holds: straightest over two
+    // points either side, as a chord split where it leaves a pixel is straight over one.
     const std::size_t n = line.size() - 1;
     std::size_t start = 0;
     double least = INFINITY;
     for (std::size_t k = 0; k < n; ++k) {
-        const Point p = line[(k + n - 1) % n], q = line[k], r = line[(k + 1) % n];
-        const double length = distance(p, r);
-        if (!(length > 1e-9)) continue;
-        const double off = std::abs((r.x - p.x) * (q.y - p.y) - (r.y - p.y) * (q.x - p.x)) / length;
+        double off = 0;
+        for (std::size_t d = 1; d <= 2; ++d) {
+            const Point p = line[(k + n - d) % n], q = line[k], r = line[(k + d) % n];
+            const double length = distance(p, r);
+            off = length > 1e-9 ? std::max(off, std::abs((r.x - p.x) * (q.y - p.y) - (r.y - p.y) * (q.x - p.x)) / length)
+                                : INFINITY;
+        }
         if (off < least) least = off, start = k;
     }
     Polyline round(line.begin() + std::ptrdiff_t(start), line.end() - 1);

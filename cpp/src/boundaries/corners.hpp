@@ -18,8 +18,8 @@ inline constexpr double kMaxReach = 5.0;   // px from a straight arm's end to wh
 bool straight(const Point* points, std::size_t count);
 
 // Where two arms ending at a and b, running on along the unit directions u and w, cross:
-// ahead of both within `reach`. False if not.
-bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at);
+// ahead of both within `reach` (or at most `behind` back from either end). False if not.
+bool crossing(Point a, Point u, Point b, Point w, double reach, Point& at, double behind = 0);
 // Whether arms running on along u and w make a corner: 30 degrees or more from straight on.
 bool turns(Point u, Point w);
 

@@ -26,6 +26,7 @@ using namespace pixel_error;
 
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
 constexpr int kColourWindow = 4;     // and their colours from the 9 x 9 block (noise and JPEG average out)
+constexpr double kSignificantSlope = 3.0;  // a region's slope beyond this many of its standard errors is shading, not noise
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
 // A stroke's sides both in the 3 x 3 block, where no one line fits it: a band, taken where
 // it misfits by kMaxBandMisfit or less and is at most kMaxBandWidth wide (wider strokes
@@ -236,6 +237,21 @@ private:
             if (label_of_root[r] < 0) label_of_root[r] = regions++;
             label_[i] = label_of_root[r];
         }
+        // Inner pixels: their whole 3 x 3 block is of their region. A smooth pixel next to
+        // a pixel nearly pure (an edge near a pixel side) has that pixel's bit of the other
+        // colour in its plane, which carried on to the edge is that much off.
+        inner_.assign(label_.size(), 0);
+        for (int y = 0; y < H; ++y)
+            for (int x = 0; x < W; ++x) {
+                const int l = label_[index(x, y)];
+                bool inner = l >= 0;
+                for (int dy = -1; dy <= 1 && inner; ++dy)
+                    for (int dx = -1; dx <= 1 && inner; ++dx) {
+                        const int qx = x + dx, qy = y + dy;
+                        if (qx >= 0 && qy >= 0 && qx < W && qy < H) inner = label_[index(qx, qy)] == l;
+                    }
+                inner_[index(x, y)] = inner;
+            }
         return regions;
     }
 
@@ -277,6 +293,27 @@ private:
     bool local_colour(int x, int y, int label, double* colour) const {
         const int C = px_.channels();
         std::fill(colour, colour + C, 0.0);
+        // The slope of the region here: its inner pixels' (none: each pixel's own plane).
+        thread_local std::vector<double> slope;  // d/dx, d/dy per channel
+        slope.assign(2 * std::size_t(C), 0.0);
+        int inner = 0;
+        for (int dy = -kColourWindow; dy <= kColourWindow; ++dy)
+            for (int dx = -kColourWindow; dx <= kColourWindow; ++dx) {
+                const int qx = x + dx, qy = y + dy;
+                if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                if (label_[index(qx, qy)] != label || !inner_[index(qx, qy)]) continue;
+                const float* plane = plane_.data() + index(qx, qy) * C * 3;
+                for (std::size_t c = 0; c < std::size_t(C); ++c)
+                    slope[2 * c] += plane[c * 3 + 1], slope[2 * c + 1] += plane[c * 3 + 2];
+                ++inner;
+            }
+        // A slope within its noise is taken as none: carried a few pixels on, it adds noise
+        // (in JPEG 80 edges were placed 5% worse).
+        const double slope_noise = sigma_[index(x, y)] / std::sqrt(6.0 * std::max(inner, 1));
+        for (double& d : slope) {
+            d /= std::max(inner, 1);
+            if (std::abs(d) <= kSignificantSlope * slope_noise) d = 0;
+        }
         int n = 0;
         for (int dy = -kColourWindow; dy <= kColourWindow; ++dy)
             for (int dx = -kColourWindow; dx <= kColourWindow; ++dx) {
@@ -284,8 +321,11 @@ private:
                 if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
                 if (label_[index(qx, qy)] != label) continue;
                 const float* plane = plane_.data() + index(qx, qy) * C * 3;
+                const float* own = px_.at(qx, qy);
                 for (int c = 0; c < C; ++c)
-                    colour[c] += plane[c * 3] - plane[c * 3 + 1] * dx - plane[c * 3 + 2] * dy;
+                    colour[c] += inner_[index(qx, qy)] || !inner
+                                     ? plane[c * 3] - plane[c * 3 + 1] * dx - plane[c * 3 + 2] * dy
+                                     : own[c] - slope[2 * std::size_t(c)] * dx - slope[2 * std::size_t(c) + 1] * dy;
                 ++n;
             }
         if (!n) return false;
@@ -960,7 +1000,7 @@ private:
     int regions_ = 0;
     std::vector<float> plane_, misfit_, rms_, slope_;
     std::vector<float> sigma_;  // each pixel's error: noise and compression (estimate_local_error)
-    std::vector<std::uint8_t> smooth_;
+    std::vector<std::uint8_t> smooth_, inner_;
     std::vector<double> palette_;  // each region's mean colour
     std::vector<std::uint8_t> uniform_;  // regions of one colour (make_palette says how close)
     std::vector<int> label_;
