@@ -288,12 +288,15 @@ private:
     }
 
     // The colour region `label` has at (x, y): its smooth pixels of the 9 x 9 block, each
-    // plane extrapolated to (x, y), averaged (over the 5 x 5 block, JPEG 80 edges were
-    // placed 10% worse, and edges in noise 0.03 15%). False when none is there.
+    // carried on to (x, y), averaged (over the 5 x 5 block, JPEG 80 edges were placed 10%
+    // worse, and edges in noise 0.03 15%). Inner pixels are carried on by their planes, the
+    // others (their planes hold a bit of a neighbour region) from their own values by the
+    // inner pixels' slope. False when none is there.
     bool local_colour(int x, int y, int label, double* colour) const {
         const int C = px_.channels();
         std::fill(colour, colour + C, 0.0);
-        // The slope of the region here: its inner pixels' (none: each pixel's own plane).
+        // The slope of the region here, its inner pixels' (with none, each pixel's own plane
+        // carries it on).
         thread_local std::vector<double> slope;  // d/dx, d/dy per channel
         slope.assign(2 * std::size_t(C), 0.0);
         int inner = 0;
