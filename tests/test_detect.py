@@ -136,8 +136,30 @@ def test_sides_just_inside_pixel_sides_are_found_whole():
         assert len(found) == 1 and np.array_equal(found[0][0], found[0][-1]), (seed, len(found))
         assert missed == 0, (seed, missed)
         found_all.append(d)
+        points = np.asarray(found[0])
+        for corner in ((x0, y0), (x1, y0), (x1, y1), (x0, y1)):
+            assert np.hypot(*(points - corner).T).min() <= 0.15, (seed, corner)
     d = np.concatenate(found_all)
-    assert d.mean() <= 0.018, d.mean()
+    assert d.mean() <= 0.014, d.mean()
+
+
+def test_stems_a_pixel_wide_on_the_pixel_grid_have_both_sides():
+    """A stem 1.05 to 1.45 px wide whose one column is nearly all covered: that column is
+    the stroke's core (its colour is the stroke's, as far as the pixels tell), pure beside
+    the ground, so the side between them is a pixel side (the stems of small print had one
+    side only)."""
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        width, x0 = rng.uniform(1.05, 1.45), 20.5 + rng.uniform(0.05, 0.2)
+        y0, y1 = 12 + rng.uniform(0, 1), 34 + rng.uniform(0, 1)
+        stem = scenes.polygon((x0, y0), (x0 + width, y0), (x0 + width, y1), (x0, y1))
+        pixels, truth = render([scenes.Shape((stem,), flat((0.25, 0.1, 0.4)))])
+        found = bixels.detect_boundaries(pixels)
+        d, missed = errors(found, truth)
+        assert len(found) == 1, (seed, len(found))
+        # The core's colour is its own, a little short of the stroke's: the side beside it
+        # is on the pixel side, up to 0.2 px off.
+        assert missed <= 0.01 and d.mean() <= 0.2, (seed, missed, d.mean())
 
 
 def test_the_ends_of_strokes_a_pixel_or_two_wide_are_capped():

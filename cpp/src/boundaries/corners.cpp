@@ -7,13 +7,14 @@ namespace bixels::corners {
 
 namespace {
 
-constexpr double kMaxCut = 3.5;  // px of path between the arms: a corner pixel's chord, and its neighbours' the corner bends
+constexpr double kMaxCut = 4.0;  // px of path between the arms: a corner pixel's chord, and its neighbours' the corner bends
 constexpr int kJudged = 2;       // points of each arm the judge sees
 constexpr double kMaxCosine = 0.866;  // arms' directions at least 30 degrees apart
 // px an arm's last point may lie past the crossing: a side 0.1 px inside a pixel side has a
 // pure pixel next to its corner pixel, whose chords then run on to the corner or past it.
 // That point is replaced by the corner.
 constexpr double kMaxOvershoot = 0.5;
+constexpr double kMinRest = 1.0;  // px: an arm's rest this long tells the line its bent end goes back on
 
 double distance(Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); }
 
@@ -40,11 +41,29 @@ double path_length(const Polyline& v, std::size_t a, std::size_t b) {
     return length;
 }
 
+// The point of the line through a and b nearest p.
+Point onto_line(Point p, Point a, Point b) {
+    const double dx = b.x - a.x, dy = b.y - a.y;
+    const double t = ((p.x - a.x) * dx + (p.y - a.y) * dy) / (dx * dx + dy * dy);
+    return {a.x + t * dx, a.y + t * dy};
+}
+
+// An arm's end as the corner takes it: the last chord bends towards the corner (its
+// pixel's block holds the corner's other side), so the end is put back on the line of the
+// rest of the arm, where that rest is long enough to tell it (`end` and `rest` are the
+// arm's last and last but one points, `far` its other end).
+Point arm_end(const Polyline& v, std::size_t far, std::size_t rest, std::size_t end) {
+    if (rest == far || distance(v[far], v[rest]) < kMinRest) return v[end];
+    return onto_line(v[end], v[far], v[rest]);
+}
+
 // Whether the judge takes the cut between v[last] and v[next] (arms [first, last] and
-// [next, next_last]) replaced by a corner at `at`, which it may move. The corner replaces
-// v[last] or v[next] where it is `overshot` (past the crossing).
+// [next, next_last]) replaced by a corner at `at`, which it may move. The arms end at
+// `last_end` and `next_end` (in place of v[last] and v[next]), or at the corner where it
+// is `overshot` (past the crossing).
 bool judged_sharp(const Polyline& v, std::size_t first, std::size_t last, std::size_t next, std::size_t next_last,
-                  bool last_overshot, bool next_overshot, Point& at, const Judge& judge) {
+                  Point last_end, Point next_end, bool last_overshot, bool next_overshot, Point& at,
+                  const Judge& judge) {
     constexpr int kRoom = 16;
     Point cut[kRoom], sharp[kRoom];
     int nc = 0, ns = 0, corner = 0;
@@ -54,7 +73,7 @@ bool judged_sharp(const Polyline& v, std::size_t first, std::size_t last, std::s
     for (std::size_t k = from; k <= to; ++k) {
         cut[nc++] = v[k];
         const bool replaced = (k == last && last_overshot) || (k == next && next_overshot);
-        if ((k <= last || k >= next) && !replaced) sharp[ns++] = v[k];
+        if ((k <= last || k >= next) && !replaced) sharp[ns++] = k == last ? last_end : k == next ? next_end : v[k];
         if (k == last) corner = ns, sharp[ns++] = at;
     }
     if (!judge(cut, nc, sharp, ns, corner)) return false;
@@ -75,19 +94,23 @@ void sharpen_open(Polyline& v, const Judge& judge) {
             if (path_length(v, arm.last, next.first) > kMaxCut) break;
             if (path_length(v, next.first, next.last) < kMinArm) continue;
             if (next.first == arm.last) break;  // already a sharp corner
-            const Point a0 = v[arm.first], a1 = v[arm.last], b0 = v[next.first], b1 = v[next.last];
+            const Point a0 = v[arm.first], b1 = v[next.last];
+            const Point a1 = arm_end(v, arm.first, arm.last - 1, arm.last);
+            const Point b0 = arm_end(v, next.last, next.first + 1, next.first);
             const double la = distance(a0, a1), lb = distance(b0, b1);
             const Point u{(a1.x - a0.x) / la, (a1.y - a0.y) / la}, w{(b0.x - b1.x) / lb, (b0.y - b1.y) / lb};
             Point at;
             if (!turns(u, w) || !crossing(a1, u, b0, w, kMaxReach, at, kMaxOvershoot)) break;
             const bool last_overshot = (at.x - a1.x) * u.x + (at.y - a1.y) * u.y <= 0;
             const bool next_overshot = (at.x - b0.x) * w.x + (at.y - b0.y) * w.y <= 0;
-            if (!judged_sharp(v, arm.first, arm.last, next.first, next.last, last_overshot, next_overshot, at, judge))
+            if (!judged_sharp(v, arm.first, arm.last, next.first, next.last, a1, b0, last_overshot, next_overshot, at,
+                              judge))
                 break;
-            out.insert(out.end(), v.begin() + std::ptrdiff_t(copied),
-                       v.begin() + std::ptrdiff_t(arm.last) + (last_overshot ? 0 : 1));
+            out.insert(out.end(), v.begin() + std::ptrdiff_t(copied), v.begin() + std::ptrdiff_t(arm.last));
+            if (!last_overshot) out.push_back(a1);
             out.push_back(at);
-            copied = next.first + (next_overshot ? 1 : 0);
+            if (!next_overshot) out.push_back(b0);
+            copied = next.first + 1;
             i = j - 1;  // the next arm may turn a corner of its own
             break;
         }

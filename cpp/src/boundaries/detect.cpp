@@ -75,6 +75,8 @@ struct Pure {
     int self = -1, other = -1;
     double share = 0;
 };
+// The label a thin stroke's core stands under in Pure (it has no region of its own).
+constexpr int kCoreLabel = -2;
 
 // A chord's line fitted in noise, with what it was fitted to: fitted again, bent as the
 // chords around it bend (bend_chords), it no longer cuts curves short.
@@ -447,14 +449,20 @@ private:
         // elsewhere, or else that of the pixel nearby farthest from it (the core of a dot
         // or a thin line).
         const bool two_regions = best_pair(1);  // else a stroke, or a region too thin for smooth pixels
+        // Each colour's region (the core of a stroke has none: kCoreLabel).
+        thread_local std::vector<int> colour_label;
+        colour_label.assign(labels, labels + local);
         if (!two_regions) {
             if (regions_ <= kMaxPalette)
                 for (int r = 0; r < regions_; ++r)
-                    if (std::find(labels, labels + local, r) == labels + local && uniform_[std::size_t(r)])
+                    if (std::find(labels, labels + local, r) == labels + local && uniform_[std::size_t(r)]) {
                         colours.insert(colours.end(), palette_.begin() + std::size_t(r) * C,
                                        palette_.begin() + std::size_t(r + 1) * C);
+                        colour_label.push_back(r);
+                    }
             if (!best_pair(local) && local == 1) {
                 const std::size_t first = colours.size();
+                colour_label.push_back(kCoreLabel);
                 double farthest = 0;
                 for (int dy = -kWindow; dy <= kWindow; ++dy)
                     for (int dx = -kWindow; dx <= kWindow; ++dx) {
@@ -486,10 +494,11 @@ private:
         if (!(alpha > tau && alpha < 1.0 - tau)) {
             // Only in clean pixels: in noise, pixels this near pure are mostly those of
             // edges near a pixel side, whose mixture the noise hides.
-            if (two_regions && sigma / std::sqrt(distance) <= plic::kLowNoise) {
+            if (sigma / std::sqrt(distance) <= plic::kLowNoise) {
                 const bool in_a = alpha <= tau;
-                pure.self = labels[in_a ? best_a : best_b];
-                pure.other = labels[in_a ? best_b : best_a];
+                const int label_a = colour_label[std::size_t(best_a)], label_b = colour_label[std::size_t(best_b)];
+                pure.self = in_a ? label_a : label_b;
+                pure.other = in_a ? label_b : label_a;
                 pure.share = std::clamp(in_a ? alpha : 1.0 - alpha, 0.0, tau);
             }
             return 0;
@@ -568,12 +577,17 @@ private:
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 const Pure& p = pure[index(x, y)];
-                if (p.self < 0) continue;
+                if (p.self == -1) continue;
                 for (const bool across : {true, false}) {  // the right neighbour, the one below
                     const int qx = x + (across ? 1 : 0), qy = y + (across ? 0 : 1);
                     if (qx >= W || qy >= H) continue;
                     const Pure& q = pure[index(qx, qy)];
-                    if (q.self != p.other || q.other != p.self) continue;
+                    // Each pure in the region the other is pure in; beside a stroke's core,
+                    // the region's pixel may be pure against any colour (it holds none).
+                    const bool pair = q.self == p.other && q.other == p.self;
+                    const bool beside_core = (q.self == kCoreLabel && q.other == p.self && p.self >= 0) ||
+                                             (p.self == kCoreLabel && p.other == q.self && q.self >= 0);
+                    if (!pair && !beside_core) continue;
                     const double at = 0.5 + q.share - p.share;  // from the pixel's centre
                     Chord c{x, y, {}, {}};
                     if (across)
