@@ -7,7 +7,7 @@ import textwrap
 
 import numpy as np
 import pytest
-from hypothesis import given
+from hypothesis import assume, given
 from hypothesis import strategies as st
 
 import bixels
@@ -254,6 +254,8 @@ def test_a_side_two_shapes_share_is_one_boundary(jitter, t, u):
     p0, p1, p2, p3 = (np.array(c) + jitter[2 * k:2 * k + 2] for k, c in
                       enumerate([(2.3, 2.2), (12.6, 2.7), (12.2, 9.4), (2.7, 9.1)]))
     a, b = p0 + t * (p1 - p0), p3 + u * (p2 - p3)
+    # A junction exactly on a tile's side belongs to either tile: the two forms may differ.
+    assume(np.abs(np.concatenate([a, b]) - np.round(np.concatenate([a, b]))).min() > 1e-9)
     left, right = np.array([p0, a, b, p3, p0]), np.array([a, p1, p2, b, a])
     outline, side = np.array([p0, a, p1, p2, b, p3, p0]), np.array([a, b])
     shared = bixels.rasterize([left, right[::-1]], 15, 12)
