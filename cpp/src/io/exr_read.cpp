@@ -123,6 +123,20 @@ std::uint64_t check_attribute_sizes(const std::string& path, std::istream& in, s
             if (size > 0x7fffffffu || size > file_size - std::min(at, file_size))
                 throw read_error(path, "its header attribute " + name + " (" + type + ") claims " +
                                            std::to_string(size) + " bytes, more than the file holds");
+            // OpenEXR reads a channel list by its entries (names up to an empty one, each
+            // with 16 bytes of type and sampling), not by its size: where the two disagree,
+            // it reads on from elsewhere than this walk does, and past what was checked.
+            if (type == "chlist") {
+                for (;;) {
+                    const std::string channel = text("channel name");
+                    if (channel.empty()) break;
+                    in.seekg(16, std::ios::cur);
+                }
+                if (!in || std::uint64_t(in.tellg()) != at + size)
+                    throw read_error(path, "its header attribute " + name +
+                                               " (chlist) does not end where its size says it does");
+                continue;
+            }
             in.seekg(std::streamoff(size), std::ios::cur);
         }
         parts += !empty;
