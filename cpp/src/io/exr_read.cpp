@@ -249,7 +249,10 @@ double max_expansion(Imf::Compression c) {
 
 void check_chunk_offsets(const std::string& path, const Imf::Header& header, bool tiled, const Layout& layout,
                          const FileInfo& info) {
-    if (tiled && !header.hasTileDescription()) return;  // OpenEXR refuses it
+    // OpenEXR refuses it too, but only once the pixels are read, after the image they are
+    // read into was allocated (a 475-byte file claimed 4.5 GiB).
+    if (tiled && !header.hasTileDescription())
+        throw read_error(path, "its header is truncated or corrupt (a tiled image with no tile description)");
     std::uint64_t chunks = 0;
     const std::uint64_t entries =
         chunk_count(header, tiled, std::uint64_t(info.width), std::uint64_t(info.height), chunks);
