@@ -78,6 +78,28 @@ def test_small_print_is_mostly_found():
     assert (near > 0.5).mean() <= 0.25  # 0.43 when colours were looked for in the 5 x 5 block only
 
 
+def test_packed_strokes_far_from_smooth_pixels_are_found():
+    """A grating of bars 2 to 2.6 px thick and 1.6 to 2 px apart, 14 px square: no pixel in
+    it is smooth, and its middle is more than 4 px from the ground's smooth pixels. The
+    ground's colour is looked for out to 8 px (with 4, 13% to 35% of the bars' sides were
+    missed)."""
+    distances = []
+    for seed in range(8):
+        rng = np.random.default_rng(seed)
+        thick, gap = rng.uniform(2.0, 2.6), rng.uniform(1.6, 2.0)
+        x0, y = 17 + rng.uniform(0, 1), 17 + rng.uniform(0, 1)
+        x1, y_end = x0 + 14, y + 14
+        bars = []
+        while y + thick < y_end:
+            bars.append(scenes.polygon((x0, y), (x1, y), (x1, y + thick), (x0, y + thick)))
+            y += thick + gap
+        pixels, truth = render([scenes.Shape(tuple(bars), flat((0.25, 0.1, 0.4)))])
+        d, missed = errors(bixels.detect_boundaries(pixels), truth)
+        assert missed <= 0.06, (seed, missed)
+        distances.append(d)
+    assert np.concatenate(distances).mean() <= 0.06
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_corners_and_needle_tips_are_found_where_their_sides_meet(seed):
     """A pixel's chord cuts straight across a corner inside it, and a needle's chords stop

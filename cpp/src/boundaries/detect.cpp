@@ -26,6 +26,7 @@ using namespace pixel_error;
 
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
 constexpr int kColourWindow = 4;     // and their colours from the 9 x 9 block (noise and JPEG average out)
+constexpr int kFarWindow = 8;        // and in the 17 x 17, where neither holds one (inside small print)
 constexpr double kSignificantSlope = 3.0;  // a region's slope beyond this many of its standard errors is shading, not noise
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
 // A stroke's sides both in the 3 x 3 block, where no one line fits it: a band, taken where
@@ -289,12 +290,12 @@ private:
         }
     }
 
-    // The colour region `label` has at (x, y): its smooth pixels of the 9 x 9 block, each
+    // The colour region `label` has at (x, y): its smooth pixels within `reach` (the 9 x 9 block), each
     // carried on to (x, y), averaged (over the 5 x 5 block, JPEG 80 edges were placed 10%
     // worse, and edges in noise 0.03 15%). Inner pixels are carried on by their planes, the
     // others (their planes hold a bit of a neighbour region) from their own values by the
     // inner pixels' slope. False when none is there.
-    bool local_colour(int x, int y, int label, double* colour) const {
+    bool local_colour(int x, int y, int label, double* colour, int reach) const {
         const int C = px_.channels();
         std::fill(colour, colour + C, 0.0);
         // The slope of the region here, its inner pixels' (with none, each pixel's own plane
@@ -302,8 +303,8 @@ private:
         thread_local std::vector<double> slope;  // d/dx, d/dy per channel
         slope.assign(2 * std::size_t(C), 0.0);
         int inner = 0;
-        for (int dy = -kColourWindow; dy <= kColourWindow; ++dy)
-            for (int dx = -kColourWindow; dx <= kColourWindow; ++dx) {
+        for (int dy = -reach; dy <= reach; ++dy)
+            for (int dx = -reach; dx <= reach; ++dx) {
                 const int qx = x + dx, qy = y + dy;
                 if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
                 if (label_[index(qx, qy)] != label || !inner_[index(qx, qy)]) continue;
@@ -320,8 +321,8 @@ private:
             if (std::abs(d) <= kSignificantSlope * slope_noise) d = 0;
         }
         int n = 0;
-        for (int dy = -kColourWindow; dy <= kColourWindow; ++dy)
-            for (int dx = -kColourWindow; dx <= kColourWindow; ++dx) {
+        for (int dy = -reach; dy <= reach; ++dy)
+            for (int dx = -reach; dx <= reach; ++dx) {
                 const int qx = x + dx, qy = y + dy;
                 if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
                 if (label_[index(qx, qy)] != label) continue;
@@ -404,10 +405,12 @@ private:
         if (smooth_[index(x, y)]) return 0;
         const int C = px_.channels();
         // In the 5 x 5 block; where none is there (small print packs edges too closely for
-        // smooth pixels), in the 9 x 9.
-        int labels[8], n = 0;
-        for (const int reach : {kWindow, kColourWindow}) {
+        // smooth pixels), in the 9 x 9, then the 17 x 17 (a letter's middle); their colours
+        // from as far (at least the 9 x 9).
+        int labels[8], n = 0, found_at = kColourWindow;
+        for (const int reach : {kWindow, kColourWindow, kFarWindow}) {
             if (n) break;
+            found_at = std::max(reach, kColourWindow);
             for (int dy = -reach; dy <= reach && n < 8; ++dy)
                 for (int dx = -reach; dx <= reach && n < 8; ++dx) {
                     const int qx = x + dx, qy = y + dy;
@@ -418,7 +421,7 @@ private:
         }
         if (n == 0) return 0;
         colours.assign(std::size_t(n) * C, 0.0);
-        for (int i = 0; i < n; ++i) local_colour(x, y, labels[i], colours.data() + std::size_t(i) * C);
+        for (int i = 0; i < n; ++i) local_colour(x, y, labels[i], colours.data() + std::size_t(i) * C, found_at);
         const int local = n;
         // The pair explaining the pixel best (least squares residual), with a step of at
         // least the contrast, among the pairs of colours [0, local) x [j0, count).
@@ -453,7 +456,16 @@ private:
         thread_local std::vector<int> colour_label;
         colour_label.assign(labels, labels + local);
         if (!two_regions) {
-            if (regions_ <= kMaxPalette)
+            // A pixel pure in the one region nearby is explained by every palette colour
+            // alike, so the one it took was chance, and its pure neighbour across a step
+            // took another: the step on their side was lost (the bar of a small "e" had
+            // one side, and make's samples beside it blew up). Its other colour is the
+            // core's nearby.
+            double off = 0;
+            for (int c = 0; c < C; ++c) off += (v[c] - colours[c]) * (v[c] - colours[c]);
+            const bool pure_in_local =
+                local == 1 && off <= std::max(9.0 * C * sigma * sigma, std::pow(0.25 * opt_.contrast, 2));
+            if (regions_ <= kMaxPalette && !pure_in_local)
                 for (int r = 0; r < regions_; ++r)
                     if (std::find(labels, labels + local, r) == labels + local && uniform_[std::size_t(r)]) {
                         colours.insert(colours.end(), palette_.begin() + std::size_t(r) * C,
