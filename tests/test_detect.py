@@ -100,6 +100,24 @@ def test_packed_strokes_far_from_smooth_pixels_are_found():
     assert np.concatenate(distances).mean() <= 0.06
 
 
+def test_loose_ends_of_small_letters_are_joined():
+    """Letters about 10 px wide ("ee", "ae", "eye" at 30 offsets and sizes): where a straight
+    side meets a curve (the bar of an "e" its eye), the chords stop short of both, up to 2
+    px apart. Ends no other join takes are joined where their last chords cross (before:
+    414 loose ends in all, and 9.1% of the outlines missed)."""
+    ends, missed = 0, []
+    for word in ("ee", "ae", "eye"):
+        for seed in range(10):
+            rng = np.random.default_rng(seed)
+            loops = scenes.text(word, 8 + rng.uniform(0, 1), 30 + rng.uniform(0, 1), 9.5 * len(word) + rng.uniform(0, 2))
+            pixels, truth = render([scenes.Shape(loops, flat((0.1, 0.12, 0.1)))])
+            found = bixels.detect_boundaries(pixels)
+            ends += sum(2 for line in found if np.any(np.asarray(line)[0] != np.asarray(line)[-1]))
+            missed.append(errors(found, truth)[1])
+    assert ends <= 360, ends  # 338
+    assert np.mean(missed) <= 0.085, np.mean(missed)  # 0.079
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_corners_and_needle_tips_are_found_where_their_sides_meet(seed):
     """A pixel's chord cuts straight across a corner inside it, and a needle's chords stop

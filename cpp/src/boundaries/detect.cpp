@@ -44,6 +44,11 @@ constexpr double kCapError = 2.0 / 255;  // in pixels whose error is at most thi
 constexpr int kCapStepsBack = 5, kCapSteps = 20;  // a cap is placed from half a pixel behind the farther end to 2 px on
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
+// Ends left dangling by every other join, this close, are joined where their last chords
+// cross within kLastChordReach of both (the bar of a small "e" ends 1.5 px short of its
+// eye, where a curve meets it). Only then: before, they took ends from straight arms that
+// cross farther on, at a truer corner.
+constexpr double kLooseGapRadius = 2.0, kLastChordReach = 1.5;
 constexpr double kArmGapRadius = 3.0; // and this close, at the crossing of straight arms
 constexpr double kTeeReach = 2.0;     // a dangling end this near another line, ahead, ends on it
 constexpr double kTeeSine = 0.5;      // and crosses it at 30 degrees or more
@@ -841,10 +846,35 @@ private:
         return best < INFINITY;
     }
 
+    // Where the last chords out of dangling ends a and b, continued, cross within reach of
+    // both (false when they do not).
+    static bool last_chords_cross(const PointGraph& graph, const std::vector<std::vector<int>>& next, int a, int b,
+                                  double reach, Point& at) {
+        const Point p = graph.nodes[std::size_t(a)], q = graph.nodes[std::size_t(b)];
+        const Point pa = graph.nodes[std::size_t(next[std::size_t(a)][0])], qb = graph.nodes[std::size_t(next[std::size_t(b)][0])];
+        const double lu = std::hypot(p.x - pa.x, p.y - pa.y), lw = std::hypot(q.x - qb.x, q.y - qb.y);
+        return lu > 1e-9 && lw > 1e-9 &&
+               corners::crossing(p, {(p.x - pa.x) / lu, (p.y - pa.y) / lu}, q, {(q.x - qb.x) / lw, (q.y - qb.y) / lw},
+                                 reach, at);
+    }
+
+    // Joins dangling ends a and b through a new node at `at`.
+    static void join_via(PointGraph& graph, std::vector<int>& degree, std::vector<std::vector<int>>& next, int a, int b,
+                         Point at) {
+        const int via = int(graph.nodes.size());
+        graph.nodes.push_back(at);
+        degree.push_back(2);
+        graph.edges.emplace_back(a, via);
+        graph.edges.emplace_back(via, b);
+        next[std::size_t(a)].push_back(via), next[std::size_t(b)].push_back(via);
+        next.push_back({a, b});
+        degree[std::size_t(a)] = degree[std::size_t(b)] = 2;
+    }
+
     // Joins pairs of dangling ends, nearest first, at the crossing of their lines when it
     // lies ahead of both (a corner PLIC cut, a needle's tip its chords stop short of): of
     // their straight arms within kArmGapRadius, of their last chords within kGapRadius; else
-    // straight, within 0.8.
+    // straight, within 0.8. Then those still dangling, within kLooseGapRadius.
     // next: each node's neighbours, kept up to date.
     void close_gaps(PointGraph& graph, std::vector<int>& degree, std::vector<std::vector<int>>& next) const {
         std::vector<int> ends;
@@ -881,13 +911,7 @@ private:
             for (int skip = 0; skip < 3 && !crossed; ++skip)
                 if (straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w))
                     crossed = corners::turns(u, w) && corners::crossing(pa, u, qb, w, corners::kMaxReach, at);
-            if (!crossed && pr.d < kGapRadius) {
-                const Point pa = graph.nodes[next[pr.a][0]], qb = graph.nodes[next[pr.b][0]];
-                const double lu = std::hypot(p.x - pa.x, p.y - pa.y), lw = std::hypot(q.x - qb.x, q.y - qb.y);
-                if (lu > 1e-9 && lw > 1e-9)
-                    crossed = corners::crossing(p, {(p.x - pa.x) / lu, (p.y - pa.y) / lu}, q,
-                                                {(q.x - qb.x) / lw, (q.y - qb.y) / lw}, 1.0, at);
-            }
+            if (!crossed && pr.d < kGapRadius) crossed = last_chords_cross(graph, next, pr.a, pr.b, 1.0, at);
             // Side by side and a stroke's width apart, the arms end in a cap.
             Point cap_a, cap_b;
             bool capped = false;
@@ -915,14 +939,7 @@ private:
                 next[std::size_t(pr.a)].push_back(a), next[std::size_t(pr.b)].push_back(b);
                 next.push_back({pr.a, b}), next.push_back({a, pr.b});
             } else if (crossed) {
-                // Joined, the arms run on through (the next pair's may).
-                const int via = int(graph.nodes.size());
-                graph.nodes.push_back(at);
-                degree.push_back(2);
-                graph.edges.emplace_back(pr.a, via);
-                graph.edges.emplace_back(via, pr.b);
-                next[std::size_t(pr.a)].push_back(via), next[std::size_t(pr.b)].push_back(via);
-                next.push_back({pr.a, pr.b});
+                join_via(graph, degree, next, pr.a, pr.b, at);  // the arms run on through (the next pair's may)
             } else if (pr.d <= 0.8) {
                 graph.edges.emplace_back(pr.a, pr.b);
                 next[std::size_t(pr.a)].push_back(pr.b), next[std::size_t(pr.b)].push_back(pr.a);
@@ -931,6 +948,11 @@ private:
             }
             degree[pr.a] = degree[pr.b] = 2;
         }
+        Point at;
+        for (const Pair& pr : pairs)
+            if (degree[pr.a] == 1 && degree[pr.b] == 1 && pr.d < kLooseGapRadius &&
+                last_chords_cross(graph, next, pr.a, pr.b, kLastChordReach, at))
+                join_via(graph, degree, next, pr.a, pr.b, at);
     }
 
     // The line of dangling end `end`'s arm: through its node `skip` nodes behind the end,
