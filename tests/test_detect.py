@@ -257,6 +257,26 @@ def test_a_thin_stroke_takes_its_own_colour_not_another_regions():
         assert missed <= 0.12 and d.mean() <= 0.08
 
 
+def test_a_stroke_thinner_than_a_pixel_takes_its_colour_from_where_it_is_wide():
+    """A stroke 0.7 to 0.95 px wide leaving a shaded square (too shaded for the palette):
+    its colour is the square's, carried on to it, not its most covered pixel's (which holds
+    some of the ground: the sides came out 0.07 to 0.4 px off). Astride a pixel side, no
+    pixel of it is half covered, and it is still found."""
+    for seed in range(8):
+        rng = np.random.default_rng(seed)
+        w, y0, x0 = rng.uniform(0.7, 0.95), 24 + rng.uniform(0, 1), 12.3 + rng.uniform(0, 1)
+        y0 -= w / 2
+        block = scenes.polygon((x0, y0 - 6), (x0 + 10, y0 - 6), (x0 + 10, y0 + 6), (x0, y0 + 6))
+        stroke = scenes.polygon((x0 + 9.5, y0), (x0 + 17, y0), (x0 + 17, y0 + w), (x0 + 9.5, y0 + w))
+        shaded = scenes.Gradient((x0, y0 - 6), (x0, y0 + 6), (0.8, 0.2, 0.1), (0.6, 0.1, 0.3))
+        pixels, truth = render([scenes.Shape((block,), shaded), scenes.Shape((stroke,), shaded)])
+        found = dense(bixels.detect_boundaries(pixels))
+        along = found[(found[:, 0] > x0 + 11) & (found[:, 0] < x0 + 16)]  # the stroke's sides
+        assert len(along), seed
+        d, _ = cKDTree(dense(truth)).query(along)
+        assert d.mean() <= 0.06, (seed, w, d.mean())  # 0.010 to 0.056
+
+
 def test_a_t_junction_is_found_where_the_three_colours_meet():
     c, far = np.array([SIZE / 2 + 0.3, SIZE / 2 - 0.2]), 4 * SIZE
     top = scenes.polygon(tuple(c), (c[0] + far, c[1]), (c[0] + far, c[1] - far), (c[0], c[1] - far))

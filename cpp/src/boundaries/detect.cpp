@@ -295,7 +295,7 @@ private:
         }
     }
 
-    // The colour region `label` has at (x, y): its smooth pixels within `reach` (the 9 x 9 block), each
+    // The colour region `label` has at (x, y): its smooth pixels within `reach` (4: the 9 x 9 block), each
     // carried on to (x, y), averaged (over the 5 x 5 block, JPEG 80 edges were placed 10%
     // worse, and edges in noise 0.03 15%). Inner pixels are carried on by their planes, the
     // others (their planes hold a bit of a neighbour region) from their own values by the
@@ -470,9 +470,33 @@ private:
             for (int c = 0; c < C; ++c) off += (v[c] - colours[c]) * (v[c] - colours[c]);
             const bool pure_in_local =
                 local == 1 && off <= std::max(9.0 * C * sigma * sigma, std::pow(0.25 * opt_.contrast, 2));
+            // The regions out to kFarWindow, each's colour carried on to here: a stroke's
+            // own, farther on where it is wide enough for smooth pixels (the thin end of a
+            // wedge, a stroke leaving a blot), even when it shades too much for the palette.
+            // Else its colour is that of its most covered pixel, which holds some ground too
+            // (strokes 0.7 to 0.95 px wide came out 0.07 to 0.4 px off).
+            if (!pure_in_local) {
+                int far[8], nf = 0;
+                for (int dy = -kFarWindow; dy <= kFarWindow && nf < 8; ++dy)
+                    for (int dx = -kFarWindow; dx <= kFarWindow && nf < 8; ++dx) {
+                        const int qx = x + dx, qy = y + dy;
+                        if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                        const int l = label_[index(qx, qy)];
+                        if (l >= 0 && std::find(labels, labels + local, l) == labels + local &&
+                            std::find(far, far + nf, l) == far + nf)
+                            far[nf++] = l;
+                    }
+                for (int k = 0; k < nf; ++k) {
+                    const std::size_t at = colours.size();
+                    colours.resize(at + C);
+                    local_colour(x, y, far[k], colours.data() + at, kFarWindow);
+                    colour_label.push_back(far[k]);
+                }
+            }
             if (regions_ <= kMaxPalette && !pure_in_local)
                 for (int r = 0; r < regions_; ++r)
-                    if (std::find(labels, labels + local, r) == labels + local && uniform_[std::size_t(r)]) {
+                    if (uniform_[std::size_t(r)] &&
+                        std::find(colour_label.begin(), colour_label.end(), r) == colour_label.end()) {
                         colours.insert(colours.end(), palette_.begin() + std::size_t(r) * C,
                                        palette_.begin() + std::size_t(r + 1) * C);
                         colour_label.push_back(r);
@@ -530,7 +554,15 @@ private:
                 lo = std::min(lo, a);
                 hi = std::max(hi, a);
             }
-        if (hi - lo <= 0.5) return 0;  // a ramp, not a step
+        // A ramp, not a step; but for a stroke thinner than a pixel astride a pixel side
+        // (its colour from its region farther on): two pixels in a row across it hold it
+        // all, the third none.
+        const auto astride = [&](int before, int after) {  // the row through the middle
+            const double more = std::max(block[before], block[after]), less = std::min(block[before], block[after]);
+            return block[4] + more > 0.8 && less < 0.2;
+        };
+        const bool thin_stroke = colour_label[std::size_t(best_b)] >= 0 && (astride(1, 7) || astride(3, 5));
+        if (hi - lo <= 0.5 && !thin_stroke) return 0;
         out[0].x = out[1].x = x;
         out[0].y = out[1].y = y;
         const double noise = sigma_[index(x, y)] / std::sqrt(distance);  // in coverage
@@ -851,7 +883,8 @@ private:
     static bool last_chords_cross(const PointGraph& graph, const std::vector<std::vector<int>>& next, int a, int b,
                                   double reach, Point& at) {
         const Point p = graph.nodes[std::size_t(a)], q = graph.nodes[std::size_t(b)];
-        const Point pa = graph.nodes[std::size_t(next[std::size_t(a)][0])], qb = graph.nodes[std::size_t(next[std::size_t(b)][0])];
+        const Point pa = graph.nodes[std::size_t(next[std::size_t(a)][0])];
+        const Point qb = graph.nodes[std::size_t(next[std::size_t(b)][0])];
         const double lu = std::hypot(p.x - pa.x, p.y - pa.y), lw = std::hypot(q.x - qb.x, q.y - qb.y);
         return lu > 1e-9 && lw > 1e-9 &&
                corners::crossing(p, {(p.x - pa.x) / lu, (p.y - pa.y) / lu}, q, {(q.x - qb.x) / lw, (q.y - qb.y) / lw},
