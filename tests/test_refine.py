@@ -193,6 +193,29 @@ def test_refine_makes_the_image_again_with_the_refined_boundaries():
     assert d_after.mean() <= 0.05 < d_before.mean()
 
 
+def test_refinement_make_cannot_solve_is_not_kept(tmp_path):
+    """The half-level contours of small print leave slivers of regions, and refined, they
+    leave make's system near singular: its samples reached 4e6 and showed the pixels worse
+    than before. Refinement never shows them worse: the image comes back as it was, and the
+    command line says so."""
+    from skimage.measure import find_contours
+
+    pixels = (np.round(np.clip(scenes.render_truth(scenes.scene("text")), 0, 1) * 255) / 255).astype(np.float32)
+    grey = pixels.mean(-1)
+    contours = [c[:, ::-1] for c in find_contours(grey, 0.5 * (grey.min() + grey.max()))]
+    img = bixels.make(pixels, boundaries=contours)
+    out, report = bixels.refine(img, pixels, return_report=True)
+    assert not report.kept and not report.make.converged
+    np.testing.assert_array_equal(out.samples, img.samples)
+    np.testing.assert_array_equal(out.codes, img.codes)
+    bixels.write_pixels(tmp_path / "in.png", pixels)
+    bixels.boundaries_to_svg(contours, tmp_path / "contours.svg", 128, 128)
+    run = run_cli("make", "in.png", "-b", "contours.svg", "--refine", "-o", "out.bxl", cwd=tmp_path)
+    assert run.returncode == 0 and "refinement not kept" in run.stderr, run.stderr
+    shown = bixels.render(bixels.read(tmp_path / "out.bxl"))
+    assert np.abs(shown - pixels).max() <= np.abs(bixels.render(img) - pixels).max() + 1e-3  # half floats
+
+
 @pytest.mark.parametrize("call, message", [
     (lambda p: bixels.refine_boundaries([np.array([[1.0, 1.0], [5.0, np.nan]])], p), "finite"),
     (lambda p: bixels.refine_boundaries([], p, max_shift=0), "max_shift"),

@@ -327,6 +327,11 @@ class RefineReport:
         The pooled misfit of the local two-colour area fits at the given boundaries (a root mean square of the Huber loss, in pixel value units).
         """
     @property
+    def kept(self) -> bool:
+        """
+        refine: False when make could not solve the samples of the refined boundaries (make.converged) and they showed the pixels at scale 1 worse than the image's own; the image is then returned as it was.
+        """
+    @property
     def largest_shift(self) -> float:
         """
         Largest distance a point moved.

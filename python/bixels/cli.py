@@ -200,8 +200,13 @@ def cmd_make(args: argparse.Namespace) -> None:
         say(args, f"refined {refined.points} boundary points ({refined.moved} moved, mean "
                   f"{refined.mean_shift:.3f}, largest {refined.largest_shift:.3f} samples) in "
                   f"{refined.sweeps} sweeps: misfit {refined.error_before:.4g} -> {refined.error_after:.4g}")
-        report = refined.make
-        print_raster_report(args, report.raster)
+        if refined.kept:
+            report = refined.make
+            print_raster_report(args, report.raster)
+        else:
+            print(f"bixels: warning: refinement not kept: make could not solve the samples of the refined "
+                  f"boundaries (final residual {refined.make.final_residual:.3g}), and they showed the pixels "
+                  f"worse; the bixels keep the boundaries as they were", file=sys.stderr)
     bixels.write(args.output, img, half=args.half)
     say(args, f"solver {report.method}: final residual {report.final_residual:.3g} after "
               f"{report.iterations} iterations, {report.operator_applications} operator "

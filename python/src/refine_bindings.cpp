@@ -51,6 +51,10 @@ void bind_refine(py::module_& m) {
         .field("sweeps", &RefineReport::sweeps, "Sweeps that lowered the misfit and were kept.")
         .field("make", &RefineReport::make, "refine's MakeReport (with the refined boundaries' RasterReport); "
                                              "None from refine_boundaries.")
+        .field("kept", &RefineReport::kept,
+               "refine: False when make could not solve the samples of the refined boundaries (make.converged) "
+               "and they showed the pixels at scale 1 worse than the image's own; the image is then returned "
+               "as it was.")
         .finish();
 
     const RefineOptions defaults;

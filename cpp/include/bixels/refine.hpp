@@ -48,6 +48,10 @@ struct RefineReport {
     int sweeps = 0;         // sweeps that lowered the misfit and were kept
     // The image form's solve (with the rasteriser's report of the refined boundaries).
     std::optional<MakeReport> make;
+    // The image form: false when make could not solve the samples of the refined
+    // boundaries (MakeReport::converged) and they showed the pixels at scale 1 worse than
+    // the image's own; the image is then returned as it was.
+    bool kept = true;
 };
 
 // Polylines in sample coordinates (as rasterize takes them) refined against area-sampled
@@ -64,8 +68,8 @@ std::vector<Polyline> refine_boundaries(const std::vector<Polyline>& boundaries,
 
 // A bixel image's boundaries refined against the pixels it was made from (of its size and
 // channels): its boundary graph refined, rasterised with its point bits, and the samples
-// made again (make_options.model is taken from the image). Write-into and result-returning
-// forms.
+// made again (make_options.model is taken from the image); never showing the pixels worse
+// than the image did (RefineReport::kept). Write-into and result-returning forms.
 void refine(Image& dst, const Image& img, const Image& pixels, const RefineOptions& options = {},
             MakeOptions make_options = {}, RefineReport* report = nullptr);
 Image refine(const Image& img, const Image& pixels, const RefineOptions& options = {},

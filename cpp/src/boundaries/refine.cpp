@@ -11,6 +11,7 @@
 #include "bixels/detect.hpp"
 #include "bixels/error.hpp"
 #include "bixels/parallel.hpp"
+#include "bixels/render.hpp"
 #include "boundaries/pixel_error.hpp"
 #include "boundaries/two_colour_fit.hpp"
 #include "detail/finite_pixels.hpp"
@@ -666,6 +667,25 @@ std::vector<Polyline> refine_boundaries(const std::vector<Polyline>& boundaries,
     return out;
 }
 
+namespace {
+
+// The largest difference between img's display at scale 1 (the one make solves for) and
+// the pixels.
+double shown_error(const Image& img, const Image& pixels, const MakeOptions& make_options) {
+    RenderOptions opt;
+    opt.supersample = make_options.supersample;
+    opt.filter = make_options.filter;
+    opt.threads = make_options.threads;
+    std::vector<float> shown(pixels.sample_count() * std::size_t(pixels.channels()));
+    render(shown.data(), img, opt, RenderRoi{0, 0, img.width(), img.height()});
+    double worst = 0;
+    for (std::size_t i = 0; i < shown.size(); ++i)
+        worst = std::max(worst, std::abs(double(shown[i]) - double(pixels.samples()[i])));
+    return worst;
+}
+
+}  // namespace
+
 void refine(Image& dst, const Image& img, const Image& pixels, const RefineOptions& options, MakeOptions make_options,
             RefineReport* report) {
     if (pixels.width() != img.width() || pixels.height() != img.height() || pixels.channels() != img.channels())
@@ -685,9 +705,15 @@ void refine(Image& dst, const Image& img, const Image& pixels, const RefineOptio
                  std::vector<float>(p, p + pixels.sample_count() * std::size_t(pixels.channels())), std::move(codes.codes));
     make_options.model = img.model();
     MakeReport made;
-    make(dst, target, make_options, &made);
+    Image remade;  // not dst yet: dst may be img
+    make(remade, target, make_options, &made);
     made.raster = codes.report;
-    dst.set_channel_names(img.channel_names());
+    remade.set_channel_names(img.channel_names());
+    // Refined boundaries that leave make's system near singular (slivers of regions)
+    // must not show the pixels worse than the image did: it is returned as it was.
+    rep.kept = made.converged || shown_error(remade, pixels, make_options) <= shown_error(img, pixels, make_options);
+    if (rep.kept) dst = std::move(remade);
+    else if (&dst != &img) dst = img;
     rep.make = std::move(made);
     if (report) *report = std::move(rep);
 }
