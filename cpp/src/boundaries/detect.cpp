@@ -27,6 +27,7 @@ using namespace pixel_error;
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
 constexpr int kColourWindow = 4;     // and their colours from the 9 x 9 block (noise and JPEG average out)
 constexpr int kFarWindow = 8;        // and in the 17 x 17, where neither holds one (inside small print)
+constexpr int kMaxLabels = 8;        // regions a pixel's colours are looked for among
 constexpr double kSignificantSlope = 3.0;  // a region's slope beyond this many of its standard errors is shading, not noise
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
 // A stroke's sides both in the 3 x 3 block, where no one line fits it: a band, taken where
@@ -400,6 +401,17 @@ private:
         return alpha;
     }
 
+    // The labels within `reach` of (x, y) not yet in labels[0, n), added, up to kMaxLabels.
+    void add_labels(int x, int y, int reach, int* labels, int& n) const {
+        for (int dy = -reach; dy <= reach && n < kMaxLabels; ++dy)
+            for (int dx = -reach; dx <= reach && n < kMaxLabels; ++dx) {
+                const int qx = x + dx, qy = y + dy;
+                if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                const int l = label_[index(qx, qy)];
+                if (l >= 0 && std::find(labels, labels + n, l) == labels + n) labels[n++] = l;
+            }
+    }
+
     // The chords of pixel (x, y), if it holds a boundary between two regions: one, or the
     // sides of a stroke through it (none, one or two of them inside the pixel). Returns
     // how many. A line fitted in noise is kept in fit (its chord, 0, else -1). colours:
@@ -412,17 +424,11 @@ private:
         // In the 5 x 5 block; where none is there (small print packs edges too closely for
         // smooth pixels), in the 9 x 9, then the 17 x 17 (a letter's middle); their colours
         // from as far (at least the 9 x 9).
-        int labels[8], n = 0, found_at = kColourWindow;
+        int labels[kMaxLabels], n = 0, found_at = kColourWindow;
         for (const int reach : {kWindow, kColourWindow, kFarWindow}) {
             if (n) break;
             found_at = std::max(reach, kColourWindow);
-            for (int dy = -reach; dy <= reach && n < 8; ++dy)
-                for (int dx = -reach; dx <= reach && n < 8; ++dx) {
-                    const int qx = x + dx, qy = y + dy;
-                    if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
-                    const int l = label_[index(qx, qy)];
-                    if (l >= 0 && std::find(labels, labels + n, l) == labels + n) labels[n++] = l;
-                }
+            add_labels(x, y, reach, labels, n);
         }
         if (n == 0) return 0;
         colours.assign(std::size_t(n) * C, 0.0);
@@ -475,22 +481,16 @@ private:
             // wedge, a stroke leaving a blot), even when it shades too much for the palette.
             // Else its colour is that of its most covered pixel, which holds some ground too
             // (strokes 0.7 to 0.95 px wide came out 0.07 to 0.4 px off).
-            if (!pure_in_local) {
-                int far[8], nf = 0;
-                for (int dy = -kFarWindow; dy <= kFarWindow && nf < 8; ++dy)
-                    for (int dx = -kFarWindow; dx <= kFarWindow && nf < 8; ++dx) {
-                        const int qx = x + dx, qy = y + dy;
-                        if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
-                        const int l = label_[index(qx, qy)];
-                        if (l >= 0 && std::find(labels, labels + local, l) == labels + local &&
-                            std::find(far, far + nf, l) == far + nf)
-                            far[nf++] = l;
-                    }
-                for (int k = 0; k < nf; ++k) {
+            // (Labels found in the 17 x 17 already hold all of it.)
+            if (!pure_in_local && found_at < kFarWindow) {
+                int all[kMaxLabels], count = local;
+                std::copy(labels, labels + local, all);
+                add_labels(x, y, kFarWindow, all, count);
+                for (int k = local; k < count; ++k) {
                     const std::size_t at = colours.size();
                     colours.resize(at + C);
-                    local_colour(x, y, far[k], colours.data() + at, kFarWindow);
-                    colour_label.push_back(far[k]);
+                    local_colour(x, y, all[k], colours.data() + at, kFarWindow);
+                    colour_label.push_back(all[k]);
                 }
             }
             if (regions_ <= kMaxPalette && !pure_in_local)
