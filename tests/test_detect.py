@@ -222,6 +222,55 @@ def test_the_ends_of_strokes_a_pixel_or_two_wide_are_capped():
     assert d.mean() <= 0.03 and d.max() <= 0.3, (d.mean(), d.max())
 
 
+def test_strokes_too_short_for_straight_sides_are_capped():
+    """A hyphen of small print, 2.6 to 3.6 px long and about a pixel wide: its sides'
+    chords are too short for straight arms, so its ends are capped along their last chords
+    (they were left open: half the outline missed). The sides lean a little and cross far
+    beyond the cap; that crossing, with smooth pixels between, is no needle's tip."""
+    missed_all, closed = [], 0
+    for seed in range(12):
+        rng = np.random.default_rng(200 + seed)
+        length, width = rng.uniform(2.6, 3.6), rng.uniform(1.0, 1.4)
+        a = rng.uniform(-0.2, 0.2) + (math.pi / 2 if seed % 2 else 0)
+        t, n = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+        c = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2)
+        dash = [c - length / 2 * t - width / 2 * n, c + length / 2 * t - width / 2 * n,
+                c + length / 2 * t + width / 2 * n, c - length / 2 * t + width / 2 * n]
+        pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, dash)),), flat((0.25, 0.1, 0.4)))])
+        found = bixels.detect_boundaries(pixels)
+        d, missed = errors(found, truth)
+        assert missed <= 0.25 and d.max() <= 0.9, (seed, missed, d.max())
+        missed_all.append(missed)
+        closed += len(found) == 1 and np.array_equal(found[0][0], found[0][-1])
+    assert np.mean(missed_all) <= 0.06 and closed >= 7, (np.mean(missed_all), closed)  # were 0.49 and 1
+
+
+def test_a_stub_off_a_straight_side_is_put_square():
+    """A stub less than a pixel deep off a stem's side (a crossbar's end beside its stem,
+    a serif): each pixel's chord follows the stub's mean depth over it, so the side bulged
+    out in a wedge. It is put square where the pixels agree (the wedge was up to 0.43 px
+    off the true stub; the stub of small print's "t" enlarged 8x cost the text scene
+    0.13 dB)."""
+    largest = []
+    for seed in range(16):
+        rng = np.random.default_rng(300 + seed)
+        width, x0, y0 = rng.uniform(2.2, 3.0), 20.5 + rng.uniform(-0.5, 0.5), 12 + rng.uniform(0, 1)
+        y1, top, high, deep = y0 + 14, y0 + 6 + rng.uniform(0, 1), rng.uniform(0.8, 1.1), rng.uniform(0.6, 1.0)
+        if seed % 2:  # off the left side
+            outline = [(x0, y0), (x0 + width, y0), (x0 + width, y1), (x0, y1), (x0, top + high), (x0 - deep, top + high),
+                       (x0 - deep, top), (x0, top)]
+        else:
+            outline = [(x0, y0), (x0 + width, y0), (x0 + width, top), (x0 + width + deep, top),
+                       (x0 + width + deep, top + high), (x0 + width, top + high), (x0 + width, y1), (x0, y1)]
+        pixels, truth = render([scenes.Shape((scenes.polygon(*outline),), flat((0.25, 0.1, 0.4)))])
+        found = dense(bixels.detect_boundaries(pixels))
+        near_stub = found[np.abs(found[:, 1] - (top + high / 2)) < 1.5]
+        largest.append(cKDTree(dense(truth)).query(near_stub)[0].max())
+    largest = np.array(largest)
+    # Before: 3 of 16 within 0.3 px, 0.34 px on average.
+    assert (largest <= 0.3).sum() >= 7 and largest.mean() <= 0.29, largest.round(3)
+
+
 @pytest.mark.parametrize("radius", [1.5, 2.0, 2.5])
 def test_rounded_corners_are_not_put_back_sharp(radius):
     """A rounded corner's chords cut it much as a sharp corner's do; the pixels near it tell

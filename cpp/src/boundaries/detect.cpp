@@ -42,6 +42,9 @@ constexpr int kCornerSteps = 3;         // steps each way
 constexpr double kCapCosine = 0.94;     // a stroke's sides run on within 20 degrees of each other to its end
 constexpr double kMinCapWidth = 0.5;    // and end at least this far apart
 constexpr double kCapError = 2.0 / 255;  // in pixels whose error is at most this (two 8-bit levels)
+// A stub off a straight side (square_stubs): at most kMaxStub along it, its points off the
+// line by kStubMinDepth or more, back on it within kStubOnLine.
+constexpr double kMaxStub = 4.0, kStubMinDepth = 0.4, kStubOnLine = 0.25, kStubStep = 0.25;
 constexpr int kCapStepsBack = 5, kCapSteps = 20;  // a cap is placed from half a pixel behind the farther end to 2 px on
 constexpr double kJoinRadius = 0.5;  // chord ends of neighbouring pixels this close meet
 constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined across a corner
@@ -62,6 +65,8 @@ constexpr double kAlongCosine = 0.7;
 constexpr double kMinReach = 1.0;
 constexpr double kMaxBendMisfit = 0.15;
 constexpr double kMaxCurvature = 1.0 / 1.5;
+
+double dist(Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); }
 
 // The neighbour of `node` that is not `prev` (its first, from an end: prev -1).
 int node_after(const std::vector<std::vector<int>>& next, int prev, int node) {
@@ -731,7 +736,6 @@ private:
         const int W = px_.width(), H = px_.height();
         const ChordsAt chords_at(chords, W, H);
         const auto end = [&](std::size_t e) { return e % 2 ? chords[e / 2].b : chords[e / 2].a; };
-        const auto dist = [](Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); };
         UnionFind uf(chords.size() * 2);
         for (std::size_t i = 0; i < chords.size(); ++i)
             for (int dy = -1; dy <= 1; ++dy)
@@ -792,12 +796,27 @@ private:
         for (Polyline& line : chain_polylines(graph)) {
             corners::sharpen(line, [this](const Point* cut, int nc, Point* sharp, int ns, int corner) {
                 // A needle's tip turns too far for one side polygon (its arms, continued,
-                // cross): taken as it is, as its arms' length and straightness tell.
+                // cross): taken as it is, as its arms' length and straightness tell, unless
+                // the pixel halfway from its cut to it is smooth (a short stroke's sides lean
+                // together, and cross far beyond its cap).
                 const Point u{sharp[1].x - sharp[0].x, sharp[1].y - sharp[0].y};
                 const Point w{sharp[ns - 1].x - sharp[ns - 2].x, sharp[ns - 1].y - sharp[ns - 2].y};
-                if (std::abs(std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y)) > kMaxJudgedTurn) return true;
+                if (std::abs(std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y)) > kMaxJudgedTurn) {
+                    const Point tip = sharp[corner], a = sharp[corner - 1], b = sharp[corner + 1];
+                    const int x = int(std::lround(0.5 * tip.x + 0.25 * (a.x + b.x)));
+                    const int y = int(std::lround(0.5 * tip.y + 0.25 * (a.y + b.y)));
+                    return x < 0 || y < 0 || x >= px_.width() || y >= px_.height() || !smooth_[index(x, y)];
+                }
                 return place_corner(cut, nc, sharp, ns, corner);
             });
+            square_stubs(line);
+            if (line.size() > 8 && line.front() == line.back() && !junction(line.front())) {
+                // A loop's stub may straddle where it starts: so too with it started halfway.
+                line.pop_back();
+                std::rotate(line.begin(), line.begin() + std::ptrdiff_t(line.size() / 2), line.end());
+                line.push_back(line.front());
+                square_stubs(line);
+            }
             double length = 0;
             for (std::size_t k = 1; k < line.size(); ++k) length += dist(line[k - 1], line[k]);
             // Short pieces are noise, but for those between two junctions: the graph's own.
@@ -827,6 +846,88 @@ private:
             }
         const TwoColourFit fit = fit_two_colours(area.data(), values.data(), count, px_.channels(), 0.0);
         return fit.ok ? fit.loss : INFINITY;
+    }
+
+    // A stub on a straight side, less than a pixel deep (a crossbar's end beside its stem,
+    // a serif): each pixel's chord follows the stub's mean depth over it, so the side bulges
+    // out in a wedge. Where the side runs on straight before it and comes back to its line
+    // within kMaxStub after, the bulge is put square (a rectangle off the side, placed on a
+    // grid of kStubStep, then of kCornerStep) where that misfits the pixels less.
+    void square_stubs(Polyline& line) const {
+        int n = int(line.size());
+        for (int i = 2; i + 3 < n; ++i) {
+            // The arm: back from line[i] for corners::kMinArm, straight.
+            Point arm[10] = {line[std::size_t(i)]};
+            int count = 1;
+            double length = 0;
+            for (; length < corners::kMinArm && count < 10 && i - count >= 0; ++count) {
+                arm[count] = line[std::size_t(i - count)];
+                length += dist(arm[count], arm[count - 1]);
+            }
+            if (length < corners::kMinArm || !corners::straight(arm, std::size_t(count))) continue;
+            const Point o = arm[0];
+            const double la = dist(arm[0], arm[count - 1]);
+            const Point t{(o.x - arm[count - 1].x) / la, (o.y - arm[count - 1].y) / la}, nrm{-t.y, t.x};
+            const auto along = [&](Point p) { return (p.x - o.x) * t.x + (p.y - o.y) * t.y; };
+            const auto off = [&](Point p) { return (p.x - o.x) * nrm.x + (p.y - o.y) * nrm.y; };
+            // The bulge: points off the line, to one side, until one back on it.
+            int back = -1;
+            double side = 0, deepest = 0;
+            for (int j = i + 1; j < n && along(line[std::size_t(j)]) <= kMaxStub; ++j) {
+                const double d = off(line[std::size_t(j)]);
+                if (deepest >= kStubMinDepth && std::abs(d) <= kStubOnLine) {
+                    back = j;
+                    break;
+                }
+                if (side == 0) side = d > 0 ? 1 : -1;
+                if (d * side < 0) break;
+                deepest = std::max(deepest, std::abs(d));
+            }
+            if (back < 0 || back + 1 >= n || back - i < 2 || deepest < kStubMinDepth || back - i + 3 > refinement::kMaxChain)
+                continue;
+            const Point mid = line[std::size_t((i + back) / 2)];
+            const int cx = std::clamp(int(std::lround(mid.x)), 0, px_.width() - 1);
+            const int cy = std::clamp(int(std::lround(mid.y)), 0, px_.height() - 1);
+            if (sigma_[index(cx, cy)] > kCapError) continue;
+            Point chain[refinement::kMaxChain];
+            int nc = 0;
+            for (int k = i - 1; k <= back + 1; ++k) chain[nc++] = line[std::size_t(k)];
+            const double bulge = chain_misfit(chain, nc, mid);
+            const double end = along(line[std::size_t(back)]);
+            if (!(bulge < INFINITY)) continue;
+            Point stub[8] = {line[std::size_t(i - 1)], o, {}, {}, {}, {}, line[std::size_t(back)], line[std::size_t(back + 1)]};
+            const auto place = [&](double s1, double s2, double depth) {
+                const double d = side * depth;
+                stub[2] = {o.x + s1 * t.x, o.y + s1 * t.y};
+                stub[3] = {stub[2].x + d * nrm.x, stub[2].y + d * nrm.y};
+                stub[5] = {o.x + s2 * t.x, o.y + s2 * t.y};
+                stub[4] = {stub[5].x + d * nrm.x, stub[5].y + d * nrm.y};
+                return chain_misfit(stub, 8, mid);
+            };
+            double best = INFINITY, b1 = 0, b2 = 0, bd = 0;
+            // Its corners apart from the side's points (s1 > 0, s2 < end).
+            for (double s1 = kStubStep; s1 < end - 2 * kStubStep; s1 += kStubStep)
+                for (double s2 = s1 + kStubStep; s2 < end - 0.5 * kStubStep; s2 += kStubStep)
+                    for (double depth = kStubStep; depth <= deepest + kStubStep; depth += kStubStep) {
+                        const double m = place(s1, s2, depth);
+                        if (m < best) best = m, b1 = s1, b2 = s2, bd = depth;
+                    }
+            const double c1 = b1, c2 = b2, cd = bd;
+            for (int k1 = -2; k1 <= 2; ++k1)
+                for (int k2 = -2; k2 <= 2; ++k2)
+                    for (int kd = -2; kd <= 2; ++kd) {
+                        const double s1 = c1 + k1 * kCornerStep, s2 = c2 + k2 * kCornerStep, depth = cd + kd * kCornerStep;
+                        if (s1 < kCornerStep || s2 > end - kCornerStep || s2 - s1 < kCornerStep || depth < kCornerStep) continue;
+                        const double m = place(s1, s2, depth);
+                        if (m < best) best = m, b1 = s1, b2 = s2, bd = depth;
+                    }
+            if (!(best < bulge)) continue;
+            place(b1, b2, bd);
+            line.erase(line.begin() + i + 1, line.begin() + back);
+            line.insert(line.begin() + i + 1, stub + 2, stub + 6);
+            n = int(line.size());
+            i += 5;  // on past the stub
+        }
     }
 
     // A corner put back at sharp[corner], where its arms cross, moved to where the pixels
@@ -882,13 +983,18 @@ private:
     // both (false when they do not).
     static bool last_chords_cross(const PointGraph& graph, const std::vector<std::vector<int>>& next, int a, int b,
                                   double reach, Point& at) {
-        const Point p = graph.nodes[std::size_t(a)], q = graph.nodes[std::size_t(b)];
-        const Point pa = graph.nodes[std::size_t(next[std::size_t(a)][0])];
-        const Point qb = graph.nodes[std::size_t(next[std::size_t(b)][0])];
-        const double lu = std::hypot(p.x - pa.x, p.y - pa.y), lw = std::hypot(q.x - qb.x, q.y - qb.y);
-        return lu > 1e-9 && lw > 1e-9 &&
-               corners::crossing(p, {(p.x - pa.x) / lu, (p.y - pa.y) / lu}, q, {(q.x - qb.x) / lw, (q.y - qb.y) / lw},
-                                 reach, at);
+        Point u, w;
+        return last_chord(graph, next, a, u) && last_chord(graph, next, b, w) &&
+               corners::crossing(graph.nodes[std::size_t(a)], u, graph.nodes[std::size_t(b)], w, reach, at);
+    }
+
+    // The unit direction u of the last chord out of dangling end `end` (false when it has none).
+    static bool last_chord(const PointGraph& graph, const std::vector<std::vector<int>>& next, int end, Point& u) {
+        const Point p = graph.nodes[std::size_t(end)], back = graph.nodes[std::size_t(next[std::size_t(end)][0])];
+        const double l = std::hypot(p.x - back.x, p.y - back.y);
+        if (!(l > 1e-9)) return false;
+        u = {(p.x - back.x) / l, (p.y - back.y) / l};
+        return true;
     }
 
     // Joins dangling ends a and b through a new node at `at`.
@@ -953,6 +1059,12 @@ private:
                 for (; skip < 3 && !capped; skip += capped ? 0 : 1)
                     capped = straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w) &&
                              u.x * w.x + u.y * w.y >= kCapCosine && place_cap(pa, u, qb, w, cap_a, cap_b);
+            // Sides too short for straight arms (a crossbar's end beside its stem, a hyphen):
+            // the cap along their last chords, where those run on side by side.
+            if (!crossed && !capped && pr.d >= kMinCapWidth && clean(p) && clean(q) &&
+                last_chord(graph, next, pr.a, u) && last_chord(graph, next, pr.b, w) &&
+                u.x * w.x + u.y * w.y >= kCapCosine && place_cap(p, u, q, w, cap_a, cap_b))
+                capped = true, skip = 0;
             if (capped) {
                 // The skipped nodes, bent towards the corners, are put evenly on the arms
                 // (from the end back).
