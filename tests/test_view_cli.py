@@ -41,10 +41,10 @@ def bxl(tmp_path: Path) -> Path:
     return path
 
 
-def start(*args: str) -> tuple[subprocess.Popen, str, int]:
+def start(*args: str, preexec_fn=None) -> tuple[subprocess.Popen, str, int]:
     """bixels view ... --no-browser, and the address and port it printed."""
     proc = subprocess.Popen([sys.executable, "-m", "bixels", "view", *args, "--no-browser"], env=ENV,
-                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, preexec_fn=preexec_fn)
     line = proc.stdout.readline()
     found = ADDRESS.search(line)
     if not found:
@@ -53,8 +53,8 @@ def start(*args: str) -> tuple[subprocess.Popen, str, int]:
     return proc, found.group(1), int(found.group(2))
 
 
-def stop(proc: subprocess.Popen) -> tuple[int, str, str]:
-    proc.send_signal(signal.SIGINT)
+def stop(proc: subprocess.Popen, number: int = signal.SIGINT) -> tuple[int, str, str]:
+    proc.send_signal(number)
     out, err = proc.communicate(timeout=30)
     return proc.returncode, out, err
 
@@ -97,6 +97,18 @@ def test_the_server_serves_a_page_a_browser_draws_and_stops_on_ctrl_c(bxl):
     assert code == 0, err
     assert "stopped" in out and err == ""
     with pytest.raises(OSError):  # nothing listens any more
+        socket.create_connection(("127.0.0.1", port), timeout=5)
+
+
+@pytest.mark.parametrize("number", [signal.SIGINT, signal.SIGTERM])
+def test_the_server_stops_cleanly_on_a_signal_even_started_as_a_background_job(bxl, number):
+    # A shell starts `bixels view ... &` with SIGINT ignored; the viewer still stops on it.
+    proc, url, port = start(str(bxl), preexec_fn=lambda: signal.signal(signal.SIGINT, signal.SIG_IGN))
+    assert urllib.request.urlopen(url, timeout=30).status == 200
+    code, out, err = stop(proc, number)
+    assert code == 0, err
+    assert "stopped" in out and err == ""
+    with pytest.raises(OSError):
         socket.create_connection(("127.0.0.1", port), timeout=5)
 
 

@@ -17,6 +17,7 @@ import html
 import http.server
 import json
 import re
+import signal
 import struct
 import sys
 import threading
@@ -148,9 +149,11 @@ def make_server(img: _core.BixelImage, name: str, port: int = 0, half: bool = Fa
 
 def serve(img: _core.BixelImage, name: str, port: int = 0, open_browser: bool = True, half: bool = False,
           say: Callable[[str], None] = print) -> None:
-    """Serves the viewer for img until interrupted (Ctrl-C), then stops the server cleanly."""
+    """Serves the viewer for img until interrupted (Ctrl-C, SIGINT or SIGTERM), then stops the
+    server cleanly."""
     server = make_server(img, name, port, half)
     url = f"http://127.0.0.1:{server.server_address[1]}/"
+    stops = _stop_on_signals()
     try:
         say(f"bixels view: {name} at {url} (Ctrl-C stops)")
         sys.stdout.flush()
@@ -161,6 +164,21 @@ def serve(img: _core.BixelImage, name: str, port: int = 0, open_browser: bool = 
         say("bixels view: stopped")
     finally:
         server.server_close()
+        for number, handler in stops.items():
+            signal.signal(number, handler)
+
+
+def _stop_on_signals() -> dict:
+    """Makes SIGINT and SIGTERM raise KeyboardInterrupt while the server runs, and returns the
+    handlers they had. A shell starts a background job with SIGINT ignored (and Python keeps
+    it so), which would leave `bixels view ... &` deaf to the Ctrl-C its banner promises."""
+    if threading.current_thread() is not threading.main_thread():
+        return {}  # signals reach the main thread only: the caller stops the server there
+
+    def interrupt(number, frame):
+        raise KeyboardInterrupt
+
+    return {number: signal.signal(number, interrupt) for number in (signal.SIGINT, signal.SIGTERM)}
 
 
 __all__ = ["export_page", "make_server", "page_html", "serve", "view_data"]
