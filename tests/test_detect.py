@@ -67,6 +67,29 @@ def test_both_sides_of_strokes_too_thin_for_a_line_a_block_are_found(seed):
     assert d.mean() <= 0.1 and d.max() <= 0.3  # the stroke's colour is its most covered pixel's
 
 
+def test_the_thin_end_of_a_wedge_takes_its_colour_from_farther_along():
+    """Where a wedge is 0.6 to 1 px wide no pixel is pure in it, and its most covered
+    pixel's colour, holding ground too, put a side up to 0.4 px out (mean 0.09 px). Its core
+    is followed to where it is more than 2 px wide, and its colour taken there."""
+    means = []
+    for seed in range(12):
+        rng = np.random.default_rng(400 + seed)
+        opening = math.radians(rng.uniform(4.0, 5.0))
+        direction = rng.uniform(-0.35, 0.35) + (math.pi / 2 if seed % 2 else 0)
+        axis = np.array([math.cos(direction), math.sin(direction)])
+        tip = np.array([SIZE / 2, SIZE / 2]) - 18 * axis + rng.uniform(-0.5, 0.5, 2)
+        pixels, truth = render([scenes.Shape((scenes.wedge(tuple(tip), direction, 60.0, opening),),
+                                             flat((0.8, 0.15, 0.1)))])
+        found = dense(bixels.detect_boundaries(pixels))
+        along = (found - tip) @ axis
+        across = np.abs((found - tip) @ np.array([-axis[1], axis[0]]))
+        reach = 2 * math.tan(opening / 2)  # the width per px from the tip
+        thin = found[(along >= 0.6 / reach) & (along <= 1.0 / reach) & (across < 1.5)]
+        assert len(thin) > 200, seed  # both sides found there
+        means.append(cKDTree(dense(truth)).query(thin)[0].mean())
+    assert np.mean(means) <= 0.035 and max(means) <= 0.06, np.round(means, 3)  # were 0.093 and 0.21
+
+
 def test_small_print_is_mostly_found():
     """Letters a few samples high leave no smooth pixels near most of their edges: the
     colours are then looked for farther out."""

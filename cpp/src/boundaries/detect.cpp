@@ -27,6 +27,13 @@ using namespace pixel_error;
 constexpr int kWindow = 2;          // regions are looked for in the 5 x 5 block around a pixel
 constexpr int kColourWindow = 4;     // and their colours from the 9 x 9 block (noise and JPEG average out)
 constexpr int kFarWindow = 8;        // and in the 17 x 17, where neither holds one (inside small print)
+// A thin stroke's colour from farther along it (traced_colour): its core is followed up to
+// kTraceSteps pixels either way while they keep kTraceFade of the first one's squared
+// distance from the ground, to a pixel kTraceGain farther from it and pure (pure_core:
+// the pixels across sum to kTracePure times its distance or more); taken where the stroke
+// here is kTraceLeast of that colour or more (in coverage).
+constexpr int kTraceSteps = 128;
+constexpr double kTraceFade = 0.25, kTraceGain = 1.2, kTracePure = 2.1, kTraceLeast = 0.5;
 constexpr int kMaxLabels = 8;        // regions a pixel's colours are looked for among
 constexpr double kSignificantSlope = 3.0;  // a region's slope beyond this many of its standard errors is shading, not noise
 constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverage) beyond this: not an edge
@@ -385,6 +392,106 @@ private:
         colours.resize(sum);
     }
 
+    // The colour of a stroke too thin for smooth pixels of its own nearby, from farther
+    // along it where it is wider (the thin end of a wedge, a hairline leaving a blot): its
+    // most covered pixel here holds ground too (a wedge's end under a pixel wide came out
+    // 0.4 px too wide). Its core is followed, from the pixel of the 3 x 3 block farthest
+    // from `ground`, along the 5 x 5 block's long axis, both ways for up to kTraceSteps
+    // pixels: to its first labelled pixel, whose region's colour it takes (label); else to
+    // its first pure pixel (pure_core), the nearest along it of its own colour, which
+    // shades (label kCoreLabel). False where it fades out or meets the ground first, or is
+    // as thin all along (its colour cannot be told from its width then), or covers less than
+    // kTraceLeast here (thinner, its two sides in one pixel crossed).
+    bool traced_colour(int x, int y, const double* ground, int ground_label, double* colour, int& label) const {
+        const int C = px_.channels(), W = px_.width(), H = px_.height();
+        const auto off = [&](int qx, int qy) {  // squared distance from the ground
+            const float* q = px_.at(qx, qy);
+            double d = 0;
+            for (int c = 0; c < C; ++c) d += (q[c] - ground[c]) * (q[c] - ground[c]);
+            return d;
+        };
+        int sx = x, sy = y;
+        double start = -1;
+        for (int dy = -1; dy <= 1; ++dy)
+            for (int dx = -1; dx <= 1; ++dx)
+                if (x + dx >= 0 && y + dy >= 0 && x + dx < W && y + dy < H && off(x + dx, y + dy) > start)
+                    start = off(x + dx, y + dy), sx = x + dx, sy = y + dy;
+        // The long axis of the block's positions weighed by their distance from the ground.
+        double sw = 0, mx = 0, my = 0, sxx = 0, sxy = 0, syy = 0;
+        for (int dy = -kWindow; dy <= kWindow; ++dy)
+            for (int dx = -kWindow; dx <= kWindow; ++dx) {
+                if (sx + dx < 0 || sy + dy < 0 || sx + dx >= W || sy + dy >= H) continue;
+                const double w = off(sx + dx, sy + dy);
+                sw += w, mx += w * dx, my += w * dy, sxx += w * dx * dx, sxy += w * dx * dy, syy += w * dy * dy;
+            }
+        if (!(sw > 0 && start > 0)) return false;
+        mx /= sw, my /= sw;
+        const double axis = 0.5 * std::atan2(2 * (sxy / sw - mx * my), sxx / sw - mx * mx - (syy / sw - my * my));
+        static constexpr int kSteps[8][2] = {{1, 0}, {1, 1}, {0, 1}, {-1, 1}, {-1, 0}, {-1, -1}, {0, -1}, {1, -1}};
+        double widest = 0;  // the farther from the ground of the pure pixels either way
+        for (const double sense : {1.0, -1.0}) {
+            double ux = sense * std::cos(axis), uy = sense * std::sin(axis);
+            int px = sx, py = sy;
+            for (int step = 0; step < kTraceSteps; ++step) {
+                // On to the farthest from the ground of the three pixels ahead.
+                const int k = int(std::lround(std::atan2(uy, ux) / (std::acos(-1.0) / 4)));
+                int bx = -1, by = -1;
+                double best = -1;
+                for (int j = k - 1; j <= k + 1; ++j) {
+                    const int* d = kSteps[(j % 8 + 8) % 8];
+                    const int qx = px + d[0], qy = py + d[1];
+                    if (qx < 0 || qy < 0 || qx >= W || qy >= H) continue;
+                    const double o = off(qx, qy);
+                    if (o > best) best = o, bx = qx, by = qy;
+                }
+                if (best < kTraceFade * start) break;  // out of bounds, or the stroke fades out
+                const int l_here = label_[index(bx, by)];
+                if (l_here == ground_label) break;
+                if (l_here >= 0 && local_colour(bx, by, l_here, colour, kWindow)) {
+                    label = l_here;
+                    return true;
+                }
+                if (best >= kTraceGain * start && pure_core(bx, by, std::abs(ux) >= std::abs(uy))) {
+                    if (best > widest) {
+                        widest = best;
+                        const float* q = px_.at(bx, by);
+                        std::copy(q, q + C, colour);
+                    }
+                    break;
+                }
+                const double lx = bx - px, ly = by - py, l = std::hypot(lx, ly);
+                ux = 0.7 * ux + 0.3 * lx / l, uy = 0.7 * uy + 0.3 * ly / l;  // it may bend
+                const double lu = std::hypot(ux, uy);
+                ux /= lu, uy /= lu;
+                px = bx, py = by;
+            }
+        }
+        label = kCoreLabel;
+        return widest > 0 && start >= kTraceLeast * kTraceLeast * widest;
+    }
+
+    // Whether a stroke's core pixel (x, y) is pure: across the stroke (down its column where
+    // it runs nearer horizontal, else along its row), against the ground 3 pixels either
+    // side (alike, within half the contrast), the pixels' distances from it sum to
+    // kTracePure times its own or more, so the stroke is more than 2 px across there and
+    // covers it whole (under 2 px, the sum is at most twice the most covered pixel's).
+    bool pure_core(int x, int y, bool horizontal) const {
+        const int C = px_.channels(), W = px_.width(), H = px_.height();
+        const auto at = [&](int k) { return horizontal ? px_.at(x, y + k) : px_.at(x + k, y); };
+        if (horizontal ? y < 3 || y + 3 >= H : x < 3 || x + 3 >= W) return false;
+        const float *e0 = at(-3), *e1 = at(3);
+        for (int c = 0; c < C; ++c)
+            if (std::abs(e0[c] - e1[c]) > 0.5 * opt_.contrast) return false;
+        const auto from_ground = [&](const float* v) {
+            double d = 0;
+            for (int c = 0; c < C; ++c) d += (v[c] - 0.5 * (e0[c] + e1[c])) * (v[c] - 0.5 * (e0[c] + e1[c]));
+            return std::sqrt(d);
+        };
+        double sum = 0;
+        for (int k = -2; k <= 2; ++k) sum += from_ground(at(k));
+        return sum >= kTracePure * from_ground(at(0));
+    }
+
     // The fraction of colour b in value v against colour a (least squares, unclipped), and
     // the squared residual. For a block's coverages (position), lossy chroma weighs less
     // again (kPositionChroma).
@@ -506,7 +613,22 @@ private:
                                        palette_.begin() + std::size_t(r + 1) * C);
                         colour_label.push_back(r);
                     }
-            if (!best_pair(local) && local == 1) {
+            // A thin stroke's colour from farther along it; only in clean pixels (in noise, a
+            // pure pixel of the stroke is not told from a mixed one by so little).
+            const auto pair_with_traced = [&]() {
+                if (sigma_[index(x, y)] > kCapError) return false;
+                const std::size_t first = colours.size();
+                colours.resize(first + C);
+                int label = kCoreLabel;
+                if (traced_colour(x, y, colours.data(), labels[0], colours.data() + first, label)) {
+                    colour_label.push_back(label);
+                    if (best_pair(int(first / C))) return true;
+                    colour_label.pop_back();
+                }
+                colours.resize(first);
+                return false;
+            };
+            if (!best_pair(local) && local == 1 && !pair_with_traced()) {
                 const std::size_t first = colours.size();
                 colour_label.push_back(kCoreLabel);
                 double farthest = 0;
