@@ -90,6 +90,22 @@ def test_the_thin_end_of_a_wedge_takes_its_colour_from_farther_along():
     assert np.mean(means) <= 0.035 and max(means) <= 0.06, np.round(means, 3)  # were 0.093 and 0.21
 
 
+def test_a_counter_too_small_for_a_region_keeps_its_sides_on_pixel_sides():
+    """A letter's counter 3 or 4 px wide (the ground seen through it) has no smooth pixels
+    of its own: its pure pixels take the ground's colour from the palette, the ink's beside
+    them the core's for their other. Their step on the pixel side between them was lost, and
+    with it about half of each counter's outline (two of twelve were missed whole)."""
+    for seed in range(12):
+        rng = np.random.default_rng(500 + seed)
+        w, h = rng.integers(3, 5), rng.uniform(3.0, 4.5)
+        x0, y0 = 20.5 + (rng.uniform(-0.5, 0.5) if seed % 3 == 2 else 0), 20 + rng.uniform(0, 1)
+        counter = scenes.polygon((x0, y0), (x0 + w, y0), (x0 + w, y0 + h), (x0, y0 + h))
+        ink = scenes.polygon((12.3, 12.6), (35.4, 12.6), (35.4, 34.8), (12.3, 34.8))
+        pixels, _ = render([scenes.Shape((ink, counter), flat((0.35, 0.25, 0.55)))])
+        near, _ = cKDTree(dense(bixels.detect_boundaries(pixels))).query(dense([counter]))
+        assert (near > 0.5).mean() <= 0.02 and near.mean() <= 0.08, (seed, (near > 0.5).mean(), near.mean())
+
+
 def test_small_print_is_mostly_found():
     """Letters a few samples high leave no smooth pixels near most of their edges: the
     colours are then looked for farther out."""

@@ -759,11 +759,18 @@ private:
                     if (qx >= W || qy >= H) continue;
                     const Pure& q = pure[index(qx, qy)];
                     // Each pure in the region the other is pure in; beside a stroke's core,
-                    // the region's pixel may be pure against any colour (it holds none).
+                    // the region's pixel may be pure against any colour (it holds none); and
+                    // a pixel pure in the one region nearby, which took the core's colour
+                    // for its other (pure_in_local), beside one pure in another region
+                    // against it (a letter's counter, too small for a region of its own,
+                    // the ground's colour from the palette).
                     const bool pair = q.self == p.other && q.other == p.self;
                     const bool beside_core = (q.self == kCoreLabel && q.other == p.self && p.self >= 0) ||
                                              (p.self == kCoreLabel && p.other == q.self && q.self >= 0);
-                    if (!pair && !beside_core) continue;
+                    const bool beside_local = p.self >= 0 && q.self >= 0 && p.self != q.self &&
+                                              ((p.other == kCoreLabel && q.other == p.self) ||
+                                               (q.other == kCoreLabel && p.other == q.self));
+                    if (!pair && !beside_core && !beside_local) continue;
                     const double at = 0.5 + q.share - p.share;  // from the pixel's centre
                     Chord c{x, y, {}, {}};
                     if (across)
