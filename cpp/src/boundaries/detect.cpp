@@ -412,10 +412,9 @@ private:
         };
         int sx = x, sy = y;
         double start = -1;
-        for (int dy = -1; dy <= 1; ++dy)
-            for (int dx = -1; dx <= 1; ++dx)
-                if (x + dx >= 0 && y + dy >= 0 && x + dx < W && y + dy < H && off(x + dx, y + dy) > start)
-                    start = off(x + dx, y + dy), sx = x + dx, sy = y + dy;
+        for (int qy = std::max(y - 1, 0); qy <= std::min(y + 1, H - 1); ++qy)
+            for (int qx = std::max(x - 1, 0); qx <= std::min(x + 1, W - 1); ++qx)
+                if (const double o = off(qx, qy); o > start) start = o, sx = qx, sy = qy;
         // The long axis of the block's positions weighed by their distance from the ground.
         double sw = 0, mx = 0, my = 0, sxx = 0, sxy = 0, syy = 0;
         for (int dy = -kWindow; dy <= kWindow; ++dy)
@@ -484,7 +483,10 @@ private:
             if (std::abs(e0[c] - e1[c]) > 0.5 * opt_.contrast) return false;
         const auto from_ground = [&](const float* v) {
             double d = 0;
-            for (int c = 0; c < C; ++c) d += (v[c] - 0.5 * (e0[c] + e1[c])) * (v[c] - 0.5 * (e0[c] + e1[c]));
+            for (int c = 0; c < C; ++c) {
+                const double g = 0.5 * (e0[c] + e1[c]);
+                d += (v[c] - g) * (v[c] - g);
+            }
             return std::sqrt(d);
         };
         double sum = 0;
