@@ -178,6 +178,27 @@ def test_corners_and_needle_tips_are_found_where_their_sides_meet(seed):
             assert np.hypot(*(points - corner).T).min() <= near
 
 
+def test_sides_that_meet_beyond_a_stem_are_not_joined_across_it():
+    """A narrowing counter ends at a stem (the lower bowl of a small "g"): its sides' chords
+    stop short of the end and, continued, meet beyond the stem in the ground. They were
+    joined there, a spike up to 3.5 px out through the stem; a tip is put only where the
+    pixels beyond the cut show its triangle."""
+    beyond = []
+    for seed in range(12):
+        rng = np.random.default_rng(700 + seed)
+        cy, right = SIZE / 2 + rng.uniform(-0.5, 0.5), 40 + rng.uniform(-0.5, 0.5)
+        end, apex, half = right - rng.uniform(1.0, 1.6), right + rng.uniform(2, 5), rng.uniform(1.5, 2.5)
+        narrowed = half * (apex - end) / (apex - 22.0)
+        hole = [(22.0, cy - half), (end, cy - narrowed), (end, cy + narrowed), (22.0, cy + half)]
+        block = [(18, cy - 8), (right, cy - 8), (right, cy + 8), (18, cy + 8)]
+        pixels, _ = render([scenes.Shape((scenes.polygon(*block),), flat((0.1, 0.12, 0.1))),
+                            scenes.Shape((scenes.polygon(*hole),), flat((0.2, 0.3, 0.6)))])
+        found = dense(bixels.detect_boundaries(pixels))
+        beyond.append(found[np.abs(found[:, 1] - cy) < 4, 0].max() - right)
+    # Before: 5 of 12 reached 1.3 to 3.5 px past the stem.
+    assert max(beyond) <= 0.1, np.round(beyond, 2)
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_sides_on_pixel_sides_are_found_there(seed):
     """A rectangle whose top and bottom lie within a fiftieth of a pixel side (stems and bars

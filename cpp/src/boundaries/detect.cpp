@@ -43,6 +43,9 @@ constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverag
 constexpr double kMaxBandMisfit = 0.1;
 constexpr double kMaxBandWidth = 2.0;
 constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell whether it is one
+// RMS residual over contrast: the pixels beyond a cut fit the tip put there this well (a
+// needle's true tip 0.02; a spike put through a stem into the ground beyond 0.9).
+constexpr double kTipMisfit = 0.1;
 constexpr double kMaxJudgedTurn = 2.2;  // radians: corners turning more are not judged (see chain)
 constexpr double kCornerStep = 0.1;     // px: the grid a corner is placed on, around its arms' crossing
 constexpr int kCornerSteps = 3;         // steps each way
@@ -936,7 +939,8 @@ private:
                     const Point tip = sharp[corner], a = sharp[corner - 1], b = sharp[corner + 1];
                     const int x = int(std::lround(0.5 * tip.x + 0.25 * (a.x + b.x)));
                     const int y = int(std::lround(0.5 * tip.y + 0.25 * (a.y + b.y)));
-                    return x < 0 || y < 0 || x >= px_.width() || y >= px_.height() || !smooth_[index(x, y)];
+                    if (x >= 0 && y >= 0 && x < px_.width() && y < px_.height() && smooth_[index(x, y)]) return false;
+                    return tip_explained(a, tip, b);
                 }
                 return place_corner(cut, nc, sharp, ns, corner);
             });
@@ -955,6 +959,46 @@ private:
             if (length >= opt_.min_length || linking) out.polylines.push_back(std::move(line));
         }
         out.report.polylines = int(out.polylines.size());
+    }
+
+    // Whether a tip put beyond a cut from a to b (a needle's, or where two dangling ends'
+    // arms cross) is what the pixels wholly beyond the cut show: two flat colours, in and
+    // out of the triangle a, tip, b, explain them within kTipMisfit of their contrast and
+    // twice their noise. Where the areas cannot part two colours (a tip too small or thin
+    // for the pixels to tell) they do not refuse it.
+    bool tip_explained(Point a, Point tip, Point b) const {
+        using namespace refinement;
+        SidePolygon triangle;
+        triangle.corners[0] = a, triangle.corners[1] = tip, triangle.corners[2] = b;
+        triangle.count = 3;
+        const double turn = (tip.x - a.x) * (b.y - a.y) - (tip.y - a.y) * (b.x - a.x);
+        triangle.orientation = turn < 0 ? -1.0 : 1.0;
+        // Beyond the cut: the side of the line through a and b that the tip is on.
+        const double nx = -(b.y - a.y), ny = b.x - a.x;
+        const double side = nx * (tip.x - a.x) + ny * (tip.y - a.y) > 0 ? 1.0 : -1.0;
+        const auto beyond = [&](double px, double py) { return side * (nx * (px - a.x) + ny * (py - a.y)) > 0; };
+        std::array<double, kMaxPixels> area;
+        std::array<const float*, kMaxPixels> values;
+        int count = 0;
+        double variance = 0;
+        const int x0 = int(std::floor(std::min({a.x, b.x, tip.x}))) - 1, x1 = int(std::ceil(std::max({a.x, b.x, tip.x}))) + 1;
+        const int y0 = int(std::floor(std::min({a.y, b.y, tip.y}))) - 1, y1 = int(std::ceil(std::max({a.y, b.y, tip.y}))) + 1;
+        for (int y = std::max(y0, 0); y <= std::min(y1, px_.height() - 1); ++y)
+            for (int x = std::max(x0, 0); x <= std::min(x1, px_.width() - 1) && count < kMaxPixels; ++x) {
+                if (!(beyond(x - 0.5, y - 0.5) && beyond(x + 0.5, y - 0.5) && beyond(x - 0.5, y + 0.5) &&
+                      beyond(x + 0.5, y + 0.5)))
+                    continue;
+                const double covered = covered_area(triangle, x, y);
+                if (!std::isfinite(covered)) return true;
+                area[std::size_t(count)] = covered;
+                values[std::size_t(count++)] = px_.at(x, y);
+                variance += double(sigma_[index(x, y)]) * sigma_[index(x, y)];
+            }
+        const TwoColourFit fit = fit_two_colours(area.data(), values.data(), count, px_.channels(), 0.0);
+        if (!fit.ok) return true;
+        // A residual's length over the channels: the noise's is about sqrt(C) sigma.
+        const double noise = std::sqrt(variance / count * px_.channels());
+        return std::sqrt(fit.loss / count) <= kTipMisfit * fit.contrast + 2.0 * noise;
     }
 
     // How well two flat colours either side of `chain` explain the pixels within
@@ -1180,7 +1224,8 @@ private:
             bool crossed = false;
             for (int skip = 0; skip < 3 && !crossed; ++skip)
                 if (straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w))
-                    crossed = corners::turns(u, w) && corners::crossing(pa, u, qb, w, corners::kMaxReach, at);
+                    crossed = corners::turns(u, w) && corners::crossing(pa, u, qb, w, corners::kMaxReach, at) &&
+                              tip_explained(p, at, q);
             if (!crossed && pr.d < kGapRadius) crossed = last_chords_cross(graph, next, pr.a, pr.b, 1.0, at);
             // Side by side and a stroke's width apart, the arms end in a cap.
             Point cap_a, cap_b;
