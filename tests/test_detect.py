@@ -199,6 +199,26 @@ def test_sides_that_meet_beyond_a_stem_are_not_joined_across_it():
     assert max(beyond) <= 0.1, np.round(beyond, 2)
 
 
+def test_a_counter_with_corners_between_a_curve_and_a_straight_side_is_closed():
+    """A small half-disc counter (an "e"'s above its bar): no line fits the pixel at each
+    of its corners, and a curve has no straight arm to meet, so its outline was left open
+    there. Dangling ends are joined straight, through a corner or by a cap, where two flat
+    colours either side of the join explain the pixels around it."""
+    missed = []
+    for seed in range(16):
+        rng = np.random.default_rng(800 + seed)
+        r, cx, cy = rng.uniform(1.6, 2.6), SIZE / 2 + rng.uniform(-0.5, 0.5), SIZE / 2 + rng.uniform(-0.5, 0.5)
+        half = [(cx + r * math.cos(a), cy + r * math.sin(a)) for a in np.linspace(math.pi, 2 * math.pi, 25)]
+        if seed % 2:  # the flat side above
+            half = [(x, 2 * cy - y) for x, y in half]
+        block = [(cx - 6, cy - 6), (cx + 6, cy - 6), (cx + 6, cy + 6), (cx - 6, cy + 6)]
+        pixels, _ = render([scenes.Shape((scenes.polygon(*block),), flat((0.1, 0.12, 0.1))),
+                            scenes.Shape((scenes.polygon(*half),), flat((0.78, 0.8, 0.82)))])
+        d, _ = cKDTree(dense(bixels.detect_boundaries(pixels))).query(dense([np.asarray(half + half[:1])]))
+        missed.append((d > 0.5).mean())
+    assert np.mean(missed) <= 0.06, np.round(missed, 2)  # was 0.21
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_sides_on_pixel_sides_are_found_there(seed):
     """A rectangle whose top and bottom lie within a fiftieth of a pixel side (stems and bars

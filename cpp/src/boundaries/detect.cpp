@@ -43,9 +43,11 @@ constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverag
 constexpr double kMaxBandMisfit = 0.1;
 constexpr double kMaxBandWidth = 2.0;
 constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell whether it is one
-// RMS residual over contrast: the pixels beyond a cut fit the tip put there this well (a
-// needle's true tip 0.02; a spike put through a stem into the ground beyond 0.9).
-constexpr double kTipMisfit = 0.1;
+// RMS residual over contrast: two flat colours either side of a boundary put where no
+// chord shows it (a tip beyond a cut, a corner across a gap) explain the pixels this well
+// (a needle's true tip 0.02, a letter's corner 0.05; a spike put through a stem into the
+// ground beyond 0.9).
+constexpr double kShapeMisfit = 0.1;
 constexpr double kMaxJudgedTurn = 2.2;  // radians: corners turning more are not judged (see chain)
 constexpr double kCornerStep = 0.1;     // px: the grid a corner is placed on, around its arms' crossing
 constexpr int kCornerSteps = 3;         // steps each way
@@ -63,6 +65,8 @@ constexpr double kGapRadius = 1.5;    // dangling ends this close may be joined 
 // eye, where a curve meets it). Only then: before, they took ends from straight arms that
 // cross farther on, at a truer corner.
 constexpr double kLooseGapRadius = 2.0, kLastChordReach = 1.5;
+// px on along a last chord a corner across such a gap may lie, on a grid of this step
+constexpr double kGapCornerReach = 2.0, kGapCornerStep = 0.2;
 constexpr double kArmGapRadius = 3.0; // and this close, at the crossing of straight arms
 constexpr double kTeeReach = 2.0;     // a dangling end this near another line, ahead, ends on it
 constexpr double kTeeSine = 0.5;      // and crosses it at 30 degrees or more
@@ -963,7 +967,7 @@ private:
 
     // Whether a tip put beyond a cut from a to b (a needle's, or where two dangling ends'
     // arms cross) is what the pixels wholly beyond the cut show: two flat colours, in and
-    // out of the triangle a, tip, b, explain them within kTipMisfit of their contrast and
+    // out of the triangle a, tip, b, explain them within kShapeMisfit of their contrast and
     // twice their noise. Where the areas cannot part two colours (a tip too small or thin
     // for the pixels to tell) they do not refuse it.
     bool tip_explained(Point a, Point tip, Point b) const {
@@ -998,13 +1002,13 @@ private:
         if (!fit.ok) return true;
         // A residual's length over the channels: the noise's is about sqrt(C) sigma.
         const double noise = std::sqrt(variance / count * px_.channels());
-        return std::sqrt(fit.loss / count) <= kTipMisfit * fit.contrast + 2.0 * noise;
+        return std::sqrt(fit.loss / count) <= kShapeMisfit * fit.contrast + 2.0 * noise;
     }
 
     // How well two flat colours either side of `chain` explain the pixels within
     // kCornerReach of `centre`: their misfit as refinement fits them (plain least squares),
     // infinite where the areas cannot part the colours.
-    double chain_misfit(const Point* chain, int n, Point centre) const {
+    double chain_misfit(const Point* chain, int n, Point centre, double* relative = nullptr) const {
         using namespace refinement;
         if (n > kMaxChain) return INFINITY;
         const SidePolygon side = side_polygon(chain, n, kCornerReach + 1.0);
@@ -1020,6 +1024,7 @@ private:
                 values[std::size_t(count++)] = px_.at(x, y);
             }
         const TwoColourFit fit = fit_two_colours(area.data(), values.data(), count, px_.channels(), 0.0);
+        if (relative) *relative = fit.ok && fit.contrast > 0 ? std::sqrt(fit.loss / count) / fit.contrast : INFINITY;
         return fit.ok ? fit.loss : INFINITY;
     }
 
@@ -1274,6 +1279,65 @@ private:
             if (degree[pr.a] == 1 && degree[pr.b] == 1 && pr.d < kLooseGapRadius &&
                 last_chords_cross(graph, next, pr.a, pr.b, kLastChordReach, at))
                 join_via(graph, degree, next, pr.a, pr.b, at);
+        // Those still dangling in clean pixels, where two flat colours either side of the
+        // join explain the pixels around it (a corner pixel that no line fits, between a
+        // straight side and a curve, left a letter's counter open, and make's samples
+        // there far outside the pixels' range).
+        for (const Pair& pr : pairs)
+            if (degree[pr.a] == 1 && degree[pr.b] == 1 && pr.d < kLooseGapRadius && clean(graph.nodes[pr.a]) &&
+                clean(graph.nodes[pr.b]))
+                join_at_best_corner(graph, degree, next, pr.a, pr.b);
+    }
+
+    // Joins dangling ends a and b straight, through a corner on the line of either's last
+    // chord, or with a cap across both lines (a stroke's end), the corners on a grid of
+    // kGapCornerStep up to kGapCornerReach on: whichever two flat colours either side fit the
+    // pixels around the gap best, where they fit within kShapeMisfit and the pixels beyond
+    // the gap show a corner's tip (tip_explained).
+    void join_at_best_corner(PointGraph& graph, std::vector<int>& degree, std::vector<std::vector<int>>& next, int a,
+                             int b) const {
+        const Point p = graph.nodes[std::size_t(a)], q = graph.nodes[std::size_t(b)];
+        const Point pp = graph.nodes[std::size_t(next[std::size_t(a)][0])];
+        const Point qq = graph.nodes[std::size_t(next[std::size_t(b)][0])];
+        Point u, w;
+        if (!last_chord(graph, next, a, u) || !last_chord(graph, next, b, w)) return;
+        const Point middle{0.5 * (p.x + q.x), 0.5 * (p.y + q.y)};
+        Point chain[6] = {pp, p, q, qq}, best_chain[6];
+        double relative = INFINITY;
+        double best = chain_misfit(chain, 4, middle, &relative);
+        int best_count = 4;
+        std::copy(chain, chain + 4, best_chain);
+        const auto consider = [&](int count, bool tip) {
+            double r;
+            const double misfit = chain_misfit(chain, count, middle, &r);
+            if (misfit < best && (!tip || tip_explained(p, chain[2], q)))
+                best = misfit, relative = r, best_count = count, std::copy(chain, chain + count, best_chain);
+        };
+        for (int k = 1; k * kGapCornerStep <= kGapCornerReach + 1e-9; ++k) {
+            const double s = k * kGapCornerStep;
+            const Point from_p{p.x + s * u.x, p.y + s * u.y}, from_q{q.x + s * w.x, q.y + s * w.y};
+            for (const Point c : {from_p, from_q}) {
+                chain[0] = pp, chain[1] = p, chain[2] = c, chain[3] = q, chain[4] = qq;
+                consider(5, true);
+            }
+            chain[0] = pp, chain[1] = p, chain[2] = from_p, chain[3] = from_q, chain[4] = q, chain[5] = qq;
+            consider(6, false);
+        }
+        if (!(relative <= kShapeMisfit)) return;
+        // The new nodes between a and b, in order.
+        int prev = a;
+        for (int k = 2; k + 2 < best_count; ++k) {
+            const int node = int(graph.nodes.size());
+            graph.nodes.push_back(best_chain[k]);
+            degree.push_back(2);
+            next.push_back({prev});
+            graph.edges.emplace_back(prev, node);
+            next[std::size_t(prev)].push_back(node);
+            prev = node;
+        }
+        graph.edges.emplace_back(prev, b);
+        next[std::size_t(prev)].push_back(b), next[std::size_t(b)].push_back(prev);
+        degree[std::size_t(a)] = degree[std::size_t(b)] = 2;
     }
 
     // The line of dangling end `end`'s arm: through its node `skip` nodes behind the end,
