@@ -63,3 +63,42 @@ TEST(Parallel, WorkersThatWaitOnEachOtherRunAtOnceEvenForTwoCallers) {
         EXPECT_TRUE(other_met);
     }
 }
+
+TEST(Parallel, DynamicCoversTheRangeOnceInChunksAndRethrows) {
+    for (std::size_t chunk : {1, 3, 7, 64, 5000}) {
+        std::vector<std::atomic<int>> hits(1000);
+        parallel_for_dynamic(10, hits.size(), 3, chunk, [&](std::size_t b, std::size_t e) {
+            EXPECT_LE(e - b, chunk);
+            EXPECT_EQ((b - 10) % chunk, 0u);
+            for (std::size_t i = b; i < e; ++i) ++hits[i];
+        });
+        for (std::size_t i = 0; i < hits.size(); ++i) EXPECT_EQ(hits[i].load(), i < 10 ? 0 : 1) << i;
+    }
+    EXPECT_THROW(parallel_for_dynamic(0, 100, 3, 4, [](std::size_t b, std::size_t) {
+                     if (b == 40) throw std::runtime_error("worker");
+                 }),
+                 std::runtime_error);
+}
+
+TEST(Parallel, DynamicHandsTheRestToAFreeThreadWhileOneChunkIsSlow) {
+    // The first chunk finishes only once every other has: a static split would leave some
+    // of them to its own thread, behind it, and the wait would give up.
+    constexpr std::size_t kChunks = 40;
+    std::atomic<std::size_t> done{0};
+    std::atomic<bool> waited_out{false};
+    parallel_for_dynamic(0, kChunks, 2, 1, [&](std::size_t b, std::size_t) {
+        if (b == 0) {
+            const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+            while (done.load() < kChunks - 1)
+                if (std::chrono::steady_clock::now() > give_up) {
+                    waited_out = true;
+                    break;
+                } else {
+                    std::this_thread::yield();
+                }
+        }
+        ++done;
+    });
+    EXPECT_FALSE(waited_out.load());
+    EXPECT_EQ(done.load(), kChunks);
+}

@@ -7,6 +7,7 @@
 #pragma once
 
 #include <algorithm>
+#include <atomic>
 #include <cstddef>
 #include <functional>
 
@@ -39,6 +40,22 @@ void parallel_for(std::size_t begin, std::size_t end, int threads, std::size_t m
         const std::size_t b = begin + w * step, e = std::min(end, b + step);
         if (b < e) f(b, e);
     });
+}
+
+// Like parallel_for, but in sub-ranges `chunk` long, each taken by whichever thread is free
+// next: for work whose cost varies along the range (a static split leaves one thread the
+// costly end).
+template <class F>
+void parallel_for_dynamic(std::size_t begin, std::size_t end, int threads, std::size_t chunk, F f) {
+    if (end <= begin) return;
+    chunk = std::max<std::size_t>(chunk, 1);
+    const std::size_t chunks = (end - begin + chunk - 1) / chunk;
+    std::atomic<std::size_t> taken{0};
+    parallel_for(0, std::min<std::size_t>(chunks, std::size_t(resolve_threads(threads))), threads, 1,
+                 [&](std::size_t, std::size_t) {
+                     for (std::size_t k; (k = taken.fetch_add(1)) < chunks;)
+                         f(begin + k * chunk, std::min(end, begin + (k + 1) * chunk));
+                 });
 }
 
 }  // namespace bixels

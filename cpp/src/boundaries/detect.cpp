@@ -931,37 +931,46 @@ private:
             if (degree[k] >= 3) ++junctions, junction_at.emplace(graph.nodes[k].x, graph.nodes[k].y);
         out.report.junctions = junctions;
         const auto junction = [&](Point p) { return junction_at.count({p.x, p.y}) > 0; };
-        for (Polyline& line : chain_polylines(graph)) {
-            corners::sharpen(line, [this](const Point* cut, int nc, Point* sharp, int ns, int corner) {
-                // A needle's tip turns too far for one side polygon (its arms, continued,
-                // cross): taken as it is, as its arms' length and straightness tell, unless
-                // the pixel halfway from its cut to it is smooth (a short stroke's sides lean
-                // together, and cross far beyond its cap).
-                const Point u{sharp[1].x - sharp[0].x, sharp[1].y - sharp[0].y};
-                const Point w{sharp[ns - 1].x - sharp[ns - 2].x, sharp[ns - 1].y - sharp[ns - 2].y};
-                if (std::abs(std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y)) > kMaxJudgedTurn) {
-                    const Point tip = sharp[corner], a = sharp[corner - 1], b = sharp[corner + 1];
-                    const int x = int(std::lround(0.5 * tip.x + 0.25 * (a.x + b.x)));
-                    const int y = int(std::lround(0.5 * tip.y + 0.25 * (a.y + b.y)));
-                    if (x >= 0 && y >= 0 && x < px_.width() && y < px_.height() && smooth_[index(x, y)]) return false;
-                    return tip_explained(a, tip, b);
-                }
-                return place_corner(cut, nc, sharp, ns, corner);
-            });
-            square_stubs(line);
-            if (line.size() > 8 && line.front() == line.back() && !junction(line.front())) {
-                // A loop's stub may straddle where it starts: so too with it started halfway.
-                line.pop_back();
-                std::rotate(line.begin(), line.begin() + std::ptrdiff_t(line.size() / 2), line.end());
-                line.push_back(line.front());
+        // Each polyline finished on the threads (its corners, stubs and length its own; loops,
+        // which come last, cost most), kept in order.
+        std::vector<Polyline> lines = chain_polylines(graph);
+        std::vector<char> kept(lines.size(), 0);
+        parallel_for_dynamic(0, lines.size(), opt_.threads, 8, [&](std::size_t l0, std::size_t l1) {
+            for (std::size_t l = l0; l < l1; ++l) {
+                Polyline& line = lines[l];
+                corners::sharpen(line, [this](const Point* cut, int nc, Point* sharp, int ns, int corner) {
+                    // A needle's tip turns too far for one side polygon (its arms, continued,
+                    // cross): taken as it is, as its arms' length and straightness tell, unless
+                    // the pixel halfway from its cut to it is smooth (a short stroke's sides lean
+                    // together, and cross far beyond its cap).
+                    const Point u{sharp[1].x - sharp[0].x, sharp[1].y - sharp[0].y};
+                    const Point w{sharp[ns - 1].x - sharp[ns - 2].x, sharp[ns - 1].y - sharp[ns - 2].y};
+                    if (std::abs(std::atan2(u.x * w.y - u.y * w.x, u.x * w.x + u.y * w.y)) > kMaxJudgedTurn) {
+                        const Point tip = sharp[corner], a = sharp[corner - 1], b = sharp[corner + 1];
+                        const int x = int(std::lround(0.5 * tip.x + 0.25 * (a.x + b.x)));
+                        const int y = int(std::lround(0.5 * tip.y + 0.25 * (a.y + b.y)));
+                        if (x >= 0 && y >= 0 && x < px_.width() && y < px_.height() && smooth_[index(x, y)]) return false;
+                        return tip_explained(a, tip, b);
+                    }
+                    return place_corner(cut, nc, sharp, ns, corner);
+                });
                 square_stubs(line);
+                if (line.size() > 8 && line.front() == line.back() && !junction(line.front())) {
+                    // A loop's stub may straddle where it starts: so too with it started halfway.
+                    line.pop_back();
+                    std::rotate(line.begin(), line.begin() + std::ptrdiff_t(line.size() / 2), line.end());
+                    line.push_back(line.front());
+                    square_stubs(line);
+                }
+                double length = 0;
+                for (std::size_t k = 1; k < line.size(); ++k) length += dist(line[k - 1], line[k]);
+                // Short pieces are noise, but for those between two junctions: the graph's own.
+                const bool linking = line.front() != line.back() && junction(line.front()) && junction(line.back());
+                kept[l] = length >= opt_.min_length || linking;
             }
-            double length = 0;
-            for (std::size_t k = 1; k < line.size(); ++k) length += dist(line[k - 1], line[k]);
-            // Short pieces are noise, but for those between two junctions: the graph's own.
-            const bool linking = line.front() != line.back() && junction(line.front()) && junction(line.back());
-            if (length >= opt_.min_length || linking) out.polylines.push_back(std::move(line));
-        }
+        });
+        for (std::size_t l = 0; l < lines.size(); ++l)
+            if (kept[l]) out.polylines.push_back(std::move(lines[l]));
         out.report.polylines = int(out.polylines.size());
     }
 
@@ -1283,24 +1292,54 @@ private:
         // join explain the pixels around it (a corner pixel that no line fits, between a
         // straight side and a curve, left a letter's counter open, and make's samples
         // there far outside the pixels' range).
+        // Each join weighed on the threads (a join only ever uses dangling ends, so the
+        // others' neighbours stay as they were), then made nearest first.
+        std::vector<Pair> loose;
         for (const Pair& pr : pairs)
             if (degree[pr.a] == 1 && degree[pr.b] == 1 && pr.d < kLooseGapRadius && clean(graph.nodes[pr.a]) &&
                 clean(graph.nodes[pr.b]))
-                join_at_best_corner(graph, degree, next, pr.a, pr.b);
+                loose.push_back(pr);
+        std::vector<Join> joins(loose.size());
+        parallel_for_dynamic(0, loose.size(), opt_.threads, 8, [&](std::size_t k0, std::size_t k1) {
+            for (std::size_t k = k0; k < k1; ++k) joins[k] = best_join(graph, next, loose[k].a, loose[k].b);
+        });
+        for (std::size_t k = 0; k < loose.size(); ++k) {
+            const int a = loose[k].a, b = loose[k].b;
+            if (!joins[k].ok || degree[a] != 1 || degree[b] != 1) continue;
+            int prev = a;  // the new nodes between a and b, in order
+            for (int m = 0; m < joins[k].count; ++m) {
+                const int node = int(graph.nodes.size());
+                graph.nodes.push_back(joins[k].via[m]);
+                degree.push_back(2);
+                next.push_back({prev});
+                graph.edges.emplace_back(prev, node);
+                next[std::size_t(prev)].push_back(node);
+                prev = node;
+            }
+            graph.edges.emplace_back(prev, b);
+            next[std::size_t(prev)].push_back(b), next[std::size_t(b)].push_back(prev);
+            degree[std::size_t(a)] = degree[std::size_t(b)] = 2;
+        }
     }
 
-    // Joins dangling ends a and b straight, through a corner on the line of either's last
+    // A join of two dangling ends: through `count` new nodes (none: straight).
+    struct Join {
+        bool ok = false;
+        int count = 0;
+        Point via[2];
+    };
+
+    // The join of dangling ends a and b: straight, through a corner on the line of either's last
     // chord, or with a cap across both lines (a stroke's end), the corners on a grid of
     // kGapCornerStep up to kGapCornerReach on: whichever two flat colours either side fit the
     // pixels around the gap best, where they fit within kShapeMisfit and the pixels beyond
     // the gap show a corner's tip (tip_explained).
-    void join_at_best_corner(PointGraph& graph, std::vector<int>& degree, std::vector<std::vector<int>>& next, int a,
-                             int b) const {
+    Join best_join(const PointGraph& graph, const std::vector<std::vector<int>>& next, int a, int b) const {
         const Point p = graph.nodes[std::size_t(a)], q = graph.nodes[std::size_t(b)];
         const Point pp = graph.nodes[std::size_t(next[std::size_t(a)][0])];
         const Point qq = graph.nodes[std::size_t(next[std::size_t(b)][0])];
         Point u, w;
-        if (!last_chord(graph, next, a, u) || !last_chord(graph, next, b, w)) return;
+        if (!last_chord(graph, next, a, u) || !last_chord(graph, next, b, w)) return {};
         const Point middle{0.5 * (p.x + q.x), 0.5 * (p.y + q.y)};
         Point chain[6] = {pp, p, q, qq}, best_chain[6];
         double relative = INFINITY;
@@ -1323,21 +1362,11 @@ private:
             chain[0] = pp, chain[1] = p, chain[2] = from_p, chain[3] = from_q, chain[4] = q, chain[5] = qq;
             consider(6, false);
         }
-        if (!(relative <= kShapeMisfit)) return;
-        // The new nodes between a and b, in order.
-        int prev = a;
-        for (int k = 2; k + 2 < best_count; ++k) {
-            const int node = int(graph.nodes.size());
-            graph.nodes.push_back(best_chain[k]);
-            degree.push_back(2);
-            next.push_back({prev});
-            graph.edges.emplace_back(prev, node);
-            next[std::size_t(prev)].push_back(node);
-            prev = node;
-        }
-        graph.edges.emplace_back(prev, b);
-        next[std::size_t(prev)].push_back(b), next[std::size_t(b)].push_back(prev);
-        degree[std::size_t(a)] = degree[std::size_t(b)] = 2;
+        Join join;
+        join.ok = relative <= kShapeMisfit;
+        join.count = best_count - 4;
+        std::copy(best_chain + 2, best_chain + 2 + join.count, join.via);
+        return join;
     }
 
     // The line of dangling end `end`'s arm: through its node `skip` nodes behind the end,
