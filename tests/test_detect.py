@@ -157,6 +157,22 @@ def test_loose_ends_of_small_letters_are_joined():
     assert np.mean(missed) <= 0.085, np.mean(missed)  # 0.079
 
 
+def test_a_stroke_between_the_ground_and_a_counter_of_its_colour_is_found():
+    """A "g" against a "d" (about 10 px wide): beside the stem no pixel is smooth, so the
+    bowl's side looks out 4 px and finds the ground and the counter, two regions with no
+    step between them. The stroke's own colour was looked for only beside one region, and
+    the bowl's outer side was lost (9.5% of the outlines missed)."""
+    missed, means = [], []
+    for seed in range(10):
+        rng = np.random.default_rng(seed)
+        loops = scenes.text("dg", 4 + rng.uniform(0, 1), 30 + rng.uniform(0, 1), 19 + rng.uniform(0, 2))
+        pixels, truth = render([scenes.Shape(loops, flat((0.07, 0.2, 0.1)))])
+        d, share = errors(bixels.detect_boundaries(pixels), truth)
+        missed.append(share), means.append(d.mean())
+    assert np.mean(missed) <= 0.065, np.mean(missed)  # 0.052
+    assert np.mean(means) <= 0.065, np.mean(means)  # 0.054
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_corners_and_needle_tips_are_found_where_their_sides_meet(seed):
     """A pixel's chord cuts straight across a corner inside it, and a needle's chords stop

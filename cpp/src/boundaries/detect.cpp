@@ -579,10 +579,11 @@ private:
                 }
             return best_a >= 0;
         };
-        // Two regions nearby; else the one nearby against a region too thin for smooth
-        // pixels of its own nearby (a stroke), whose colour is one of the uniform regions'
-        // elsewhere, or else that of the pixel nearby farthest from it (the core of a dot
-        // or a thin line).
+        // Two regions nearby; else the one nearby (or those with no step between them: the
+        // ground and a letter's counter either side of a stroke) against a region too thin
+        // for smooth pixels of its own nearby (a stroke), whose colour is one of the uniform
+        // regions' elsewhere, or else that of the pixel nearby farthest from it (the core of
+        // a dot or a thin line).
         const bool two_regions = best_pair(1);  // else a stroke, or a region too thin for smooth pixels
         // Each colour's region (the core of a stroke has none: kCoreLabel).
         thread_local std::vector<int> colour_label;
@@ -637,7 +638,7 @@ private:
                 colours.resize(first);
                 return false;
             };
-            if (!best_pair(local) && local == 1 && !pair_with_traced()) {
+            if (!best_pair(local) && !pair_with_traced()) {
                 const std::size_t first = colours.size();
                 colour_label.push_back(kCoreLabel);
                 double farthest = 0;
