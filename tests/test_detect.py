@@ -67,6 +67,29 @@ def test_both_sides_of_strokes_too_thin_for_a_line_a_block_are_found(seed):
     assert d.mean() <= 0.1 and d.max() <= 0.3  # the stroke's colour is its most covered pixel's
 
 
+@pytest.mark.parametrize("noise, most_missed", [(0.0, 0.15), (0.01, 0.5)])
+def test_an_outline_between_two_colours_is_found_on_both_sides(noise, most_missed):
+    """A dark line 1.2 to 2 px wide between two colours (line art, a cartoon's outline): a
+    pixel of its side facing one colour looked for the line's colour in the farthest pixel
+    nearby, and took the other side's (78% of the sides were missed, 80% in noise). It is
+    looked for on the way the pixel's colour lies from its region's."""
+    missed, means = [], []
+    for seed in range(8):
+        rng = np.random.default_rng(900 + seed)
+        a, width = rng.uniform(0, math.pi), rng.uniform(1.2, 2.0)
+        n, t = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+        c, far = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2), 4 * SIZE
+        side = [c + far * t, c + far * t + far * n, c - far * t + far * n, c - far * t]
+        line = [c + far * t, c + far * t + width * n, c - far * t + width * n, c - far * t]
+        pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, side)),), flat((0.9, 0.75, 0.2))),
+                                scenes.Shape((scenes.polygon(*map(tuple, line)),), flat((0.05, 0.05, 0.08)))],
+                               noise, seed)
+        d, share = errors(bixels.detect_boundaries(pixels), truth)
+        missed.append(share), means.append(d.mean())
+    assert np.mean(missed) <= most_missed, np.mean(missed)  # 0.083 clean, 0.35 in noise
+    assert np.mean(means) <= 0.07, np.mean(means)  # 0.044, 0.034
+
+
 def test_the_thin_end_of_a_wedge_takes_its_colour_from_farther_along():
     """Where a wedge is 0.6 to 1 px wide no pixel is pure in it, and its most covered
     pixel's colour, holding ground too, put a side up to 0.4 px out (mean 0.09 px). Its core

@@ -42,6 +42,11 @@ constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverag
 // have a line of their own on each side).
 constexpr double kMaxBandMisfit = 0.1;
 constexpr double kMaxBandWidth = 2.0;
+// A thin core's colour is looked for on the way from the region's colour through the
+// pixel's, within this cone (off over along), where the pixel is this far (over the
+// contrast) from the region's colour; nearer, the way is not clear (where strokes are
+// packed, the region's colour carried from far off may lie past the pixel's).
+constexpr double kClearWay = 1.0, kWayCone = 0.5;
 constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell whether it is one
 // RMS residual over contrast: two flat colours either side of a boundary put where no
 // chord shows it (a tip beyond a cut, a corner across a gap) explain the pixels this well
@@ -641,7 +646,23 @@ private:
             if (!best_pair(local) && !pair_with_traced()) {
                 const std::size_t first = colours.size();
                 colour_label.push_back(kCoreLabel);
-                double farthest = 0;
+                // Farthest from the region's colour, on the way the pixel's own lies from it
+                // where that way is clear of the pixel's error (else, or with none on it,
+                // anywhere): beside an outline between two colours the far side's pixels
+                // are farther, and the core took their colour (the near side was lost).
+                double toward = 0;
+                for (int c = 0; c < C; ++c) toward += (v[c] - colours[c]) * (v[c] - colours[c]);
+                toward = std::sqrt(toward);
+                const bool clear_way = toward >= kClearWay * opt_.contrast + 3.0 * sigma * std::sqrt(double(C));
+                const auto on_the_way = [&](const float* q, double d2) {
+                    if (!clear_way) return true;
+                    double along = 0;
+                    for (int c = 0; c < C; ++c) along += (q[c] - colours[c]) * (v[c] - colours[c]);
+                    along /= toward;
+                    return along > 0 && d2 - along * along <= kWayCone * kWayCone * along * along;
+                };
+                double farthest[2] = {0, 0};  // on the way, anywhere
+                const float* core[2] = {nullptr, nullptr};
                 for (int dy = -kWindow; dy <= kWindow; ++dy)
                     for (int dx = -kWindow; dx <= kWindow; ++dx) {
                         const int qx = x + dx, qy = y + dy;
@@ -650,12 +671,10 @@ private:
                         const float* q = px_.at(qx, qy);
                         double d = 0;
                         for (int c = 0; c < C; ++c) d += (q[c] - colours[c]) * (q[c] - colours[c]);
-                        if (d > farthest) {
-                            farthest = d;
-                            colours.resize(first);
-                            colours.insert(colours.end(), q, q + C);
-                        }
+                        for (int k = 0; k < 2; ++k)
+                            if (d > farthest[k] && (k == 1 || on_the_way(q, d))) farthest[k] = d, core[k] = q;
                     }
+                if (const float* q = core[0] ? core[0] : core[1]) colours.insert(colours.end(), q, q + C);
                 if (colours.size() > first) {
                     core_colour(x, y, colours, first);
                     best_pair(int(first / C));
