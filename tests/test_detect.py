@@ -90,6 +90,24 @@ def test_an_outline_between_two_colours_is_found_on_both_sides(noise, most_misse
     assert np.mean(means) <= 0.07, np.mean(means)  # 0.044, 0.034
 
 
+def test_an_outlined_disc_keeps_both_sides_of_its_outline():
+    """An orange disc in a dark ring 1.2 to 2 px wide, on blue: the ring's core colour is the
+    mean of the pixels nearby more than half its colour, and those held the ground's blue
+    too, beyond the ring (18% of the sides missed). Beside a third colour only those on the
+    way to the core count."""
+    missed = []
+    for seed in range(6):
+        rng = np.random.default_rng(seed)
+        r, w = rng.uniform(8, 14), rng.uniform(1.2, 2.0)
+        x, y = SIZE / 2 + rng.uniform(-1, 1), SIZE / 2 + rng.uniform(-1, 1)
+        pixels, truth = render([scenes.Shape((scenes.disk(x, y, r),), flat((0.05, 0.05, 0.05))),
+                                scenes.Shape((scenes.disk(x, y, r - w),), flat((0.95, 0.6, 0.1)))])
+        d, share = errors(bixels.detect_boundaries(pixels), truth)
+        missed.append(share)
+        assert d.mean() <= 0.06, (seed, d.mean())
+    assert np.mean(missed) <= 0.08, np.mean(missed)  # 0.030
+
+
 def test_the_thin_end_of_a_wedge_takes_its_colour_from_farther_along():
     """Where a wedge is 0.6 to 1 px wide no pixel is pure in it, and its most covered
     pixel's colour, holding ground too, put a side up to 0.4 px out (mean 0.09 px). Its core

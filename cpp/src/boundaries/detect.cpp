@@ -379,12 +379,30 @@ private:
         double d2 = 0;
         for (int c = 0; c < C; ++c) d2 += (colours[first + c] - colours[c]) * (colours[first + c] - colours[c]);
         if (!(d2 > 0)) return;
-        const auto mostly = [&](int qx, int qy) {  // more than half the core's colour, and unlabelled
+        // Whether q lies on the way from the region's colour to the core's, within kWayCone.
+        const auto on_the_way = [&](const auto* q) {
+            double along = 0, q2 = 0;
+            for (int c = 0; c < C; ++c) {
+                along += (q[c] - colours[c]) * (colours[first + c] - colours[c]);
+                q2 += (q[c] - colours[c]) * (q[c] - colours[c]);
+            }
+            return along > 0 && q2 - along * along / d2 <= kWayCone * kWayCone * along * along / d2;
+        };
+        // Another region's colour nearby, off that way, is a third colour: its pixels beside
+        // the core (the far side of an outline) are more than half the core's colour too,
+        // and were taken for it (an outlined disc lost 18% of its sides). Only where chroma
+        // is trusted: JPEG's blurred chroma moves pixels beside an edge off the way.
+        bool third = false;
+        for (std::size_t k = C; k < first && !third && !basis_.active(); k += C)
+            third = basis_.step(colours.data(), colours.data() + k, C) >= opt_.contrast && !on_the_way(colours.data() + k);
+        // More than half the core's colour, and unlabelled; beside a third colour, on the way
+        // to the core too.
+        const auto mostly = [&](int qx, int qy) {
             if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height() || label_[index(qx, qy)] >= 0) return false;
             const float* q = px_.at(qx, qy);
             double along = 0;
             for (int c = 0; c < C; ++c) along += (q[c] - colours[c]) * (colours[first + c] - colours[c]);
-            return along > 0.5 * d2;
+            return along > 0.5 * d2 && (!third || on_the_way(q));
         };
         const std::size_t sum = colours.size();
         colours.resize(sum + C, 0.0);
