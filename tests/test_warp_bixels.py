@@ -66,8 +66,15 @@ def test_enlarging_warp_samples_are_the_source_at_the_inverse_positions(arrays, 
     ys, xs = np.mgrid[0:12, 0:12].astype(np.float64)
     points = np.column_stack([(inv[0, 0] * xs + inv[0, 1] * ys + inv[0, 2]).ravel(),
                               (inv[1, 0] * xs + inv[1, 1] * ys + inv[1, 2]).ravel()])
-    expected = SpecModel(samples, codes).evaluate_many(points).reshape(12, 12, -1)
-    np.testing.assert_allclose(out.samples, expected, rtol=1e-5, atol=1e-5)
+    model = SpecModel(samples, codes)
+    expected = model.evaluate_many(points).reshape(12, 12, -1)
+    # A point on a boundary (x + y = 1.5 exactly, say) takes either side's value: there, the
+    # value a hair away on some side.
+    off = ~np.isclose(out.samples, expected, rtol=1e-5, atol=1e-5).all(axis=-1)
+    for y, x in np.argwhere(off):
+        p = points[y * 12 + x]
+        near = model.evaluate_many(p + 1e-7 * np.array([[1, 1], [1, -1], [-1, 1], [-1, -1]]))
+        assert np.isclose(near, out.samples[y, x], rtol=1e-5, atol=1e-5).all(axis=-1).any(), (x, y, p)
 
 
 def test_resize_is_the_affine_warp():
