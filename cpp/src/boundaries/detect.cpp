@@ -87,6 +87,20 @@ constexpr double kMaxCurvature = 1.0 / 1.5;
 
 double dist(Point p, Point q) { return std::hypot(p.x - q.x, p.y - q.y); }
 
+// Whether colour q lies on the way from colour `from` towards colour `to`: ahead of
+// `from`, within kWayCone (off it over along it).
+template <class Q, class T>
+bool on_the_way(const Q* q, const double* from, const T* to, int channels) {
+    double along = 0, q2 = 0, t2 = 0;
+    for (int c = 0; c < channels; ++c) {
+        const double dq = q[c] - from[c], dt = to[c] - from[c];
+        along += dq * dt, q2 += dq * dq, t2 += dt * dt;
+    }
+    if (!(t2 > 0) || !(along > 0)) return false;
+    along *= along / t2;  // squared, along the way
+    return q2 - along <= kWayCone * kWayCone * along;
+}
+
 // The neighbour of `node` that is not `prev` (its first, from an end: prev -1).
 int node_after(const std::vector<std::vector<int>>& next, int prev, int node) {
     const std::vector<int>& around = next[std::size_t(node)];
@@ -379,22 +393,15 @@ private:
         double d2 = 0;
         for (int c = 0; c < C; ++c) d2 += (colours[first + c] - colours[c]) * (colours[first + c] - colours[c]);
         if (!(d2 > 0)) return;
-        // Whether q lies on the way from the region's colour to the core's, within kWayCone.
-        const auto on_the_way = [&](const auto* q) {
-            double along = 0, q2 = 0;
-            for (int c = 0; c < C; ++c) {
-                along += (q[c] - colours[c]) * (colours[first + c] - colours[c]);
-                q2 += (q[c] - colours[c]) * (q[c] - colours[c]);
-            }
-            return along > 0 && q2 - along * along / d2 <= kWayCone * kWayCone * along * along / d2;
-        };
+        const double* core = colours.data() + first;
         // Another region's colour nearby, off that way, is a third colour: its pixels beside
         // the core (the far side of an outline) are more than half the core's colour too,
         // and were taken for it (an outlined disc lost 18% of its sides). Only where chroma
         // is trusted: JPEG's blurred chroma moves pixels beside an edge off the way.
         bool third = false;
         for (std::size_t k = C; k < first && !third && !basis_.active(); k += C)
-            third = basis_.step(colours.data(), colours.data() + k, C) >= opt_.contrast && !on_the_way(colours.data() + k);
+            third = basis_.step(colours.data(), colours.data() + k, C) >= opt_.contrast &&
+                    !on_the_way(colours.data() + k, colours.data(), core, C);
         // More than half the core's colour, and unlabelled; beside a third colour, on the way
         // to the core too.
         const auto mostly = [&](int qx, int qy) {
@@ -402,7 +409,7 @@ private:
             const float* q = px_.at(qx, qy);
             double along = 0;
             for (int c = 0; c < C; ++c) along += (q[c] - colours[c]) * (colours[first + c] - colours[c]);
-            return along > 0.5 * d2 && (!third || on_the_way(q));
+            return along > 0.5 * d2 && (!third || on_the_way(q, colours.data(), core, C));
         };
         const std::size_t sum = colours.size();
         colours.resize(sum + C, 0.0);
@@ -670,15 +677,8 @@ private:
                 // are farther, and the core took their colour (the near side was lost).
                 double toward = 0;
                 for (int c = 0; c < C; ++c) toward += (v[c] - colours[c]) * (v[c] - colours[c]);
-                toward = std::sqrt(toward);
-                const bool clear_way = toward >= kClearWay * opt_.contrast + 3.0 * sigma * std::sqrt(double(C));
-                const auto on_the_way = [&](const float* q, double d2) {
-                    if (!clear_way) return true;
-                    double along = 0;
-                    for (int c = 0; c < C; ++c) along += (q[c] - colours[c]) * (v[c] - colours[c]);
-                    along /= toward;
-                    return along > 0 && d2 - along * along <= kWayCone * kWayCone * along * along;
-                };
+                const bool clear_way =
+                    std::sqrt(toward) >= kClearWay * opt_.contrast + 3.0 * sigma * std::sqrt(double(C));
                 double farthest[2] = {0, 0};  // on the way, anywhere
                 const float* core[2] = {nullptr, nullptr};
                 for (int dy = -kWindow; dy <= kWindow; ++dy)
@@ -690,7 +690,8 @@ private:
                         double d = 0;
                         for (int c = 0; c < C; ++c) d += (q[c] - colours[c]) * (q[c] - colours[c]);
                         for (int k = 0; k < 2; ++k)
-                            if (d > farthest[k] && (k == 1 || on_the_way(q, d))) farthest[k] = d, core[k] = q;
+                            if (d > farthest[k] && (k == 1 || !clear_way || on_the_way(q, colours.data(), v, C)))
+                                farthest[k] = d, core[k] = q;
                     }
                 if (const float* q = core[0] ? core[0] : core[1]) colours.insert(colours.end(), q, q + C);
                 if (colours.size() > first) {
