@@ -67,12 +67,15 @@ def test_both_sides_of_strokes_too_thin_for_a_line_a_block_are_found(seed):
     assert d.mean() <= 0.1 and d.max() <= 0.3  # the stroke's colour is its most covered pixel's
 
 
-@pytest.mark.parametrize("noise, most_missed", [(0.0, 0.15), (0.01, 0.5)])
+@pytest.mark.parametrize("noise, most_missed", [(0.0, 0.05), (0.01, 0.2)])
 def test_an_outline_between_two_colours_is_found_on_both_sides(noise, most_missed):
     """A dark line 1.2 to 2 px wide between two colours (line art, a cartoon's outline): a
     pixel of its side facing one colour looked for the line's colour in the farthest pixel
     nearby, and took the other side's (78% of the sides were missed, 80% in noise). It is
-    looked for on the way the pixel's colour lies from its region's."""
+    looked for on the way the pixel's colour lies from its region's (8% and 35% missed
+    still). Where the two sides' colours are far from explaining a pixel the line's is
+    looked for; and the far side's colour, read as a mixture of the line's and the near
+    side's, bent the block out of any line: it counts as the line's colour beside it."""
     missed, means = [], []
     for seed in range(8):
         rng = np.random.default_rng(900 + seed)
@@ -86,8 +89,8 @@ def test_an_outline_between_two_colours_is_found_on_both_sides(noise, most_misse
                                noise, seed)
         d, share = errors(bixels.detect_boundaries(pixels), truth)
         missed.append(share), means.append(d.mean())
-    assert np.mean(missed) <= most_missed, np.mean(missed)  # 0.083 clean, 0.35 in noise
-    assert np.mean(means) <= 0.07, np.mean(means)  # 0.044, 0.034
+    assert np.mean(missed) <= most_missed, np.mean(missed)  # 0.012 clean, 0.12 in noise
+    assert np.mean(means) <= 0.07, np.mean(means)  # 0.035, 0.025
 
 
 def test_an_outlined_disc_keeps_both_sides_of_its_outline():

@@ -47,6 +47,13 @@ constexpr double kMaxBandWidth = 2.0;
 // contrast) from the region's colour; nearer, the way is not clear (where strokes are
 // packed, the region's colour carried from far off may lie past the pixel's).
 constexpr double kClearWay = 1.0, kWayCone = 0.5;
+// Two regions' colours with a residual this many times what explains a pixel are far from
+// explaining it: a stroke between them (an outline) is looked for. (JPEG's chroma errors
+// pass the bound itself, and strokes found there put two-colour edges off.)
+constexpr double kFarFromExplained = 4.0;
+// A third colour is told from a mixture of two where the sine of the angle between its
+// way and theirs from the first, squared, is at least this (30 degrees).
+constexpr double kThirdColourApart = 0.25;
 constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell whether it is one
 // RMS residual over contrast: two flat colours either side of a boundary put where no
 // chord shows it (a tip beyond a cut, a corner across a gap) explain the pixels this well
@@ -552,6 +559,34 @@ private:
         return alpha;
     }
 
+    // Whether a pair of colours a step apart explains a pixel with this squared residual:
+    // within its error and a tenth of the step (a gradient's).
+    bool explains(double residual, double sigma, double step) const {
+        return residual <= 9.0 * px_.channels() * sigma * sigma + 0.01 * step * step;
+    }
+
+    // The share of colours b and c together in value v against colour a (least squares over
+    // the three, in the working basis: told apart by chroma), and the squared residual; false
+    // where c lies too near the line through a and b to be told from it.
+    bool unmix_three(const float* v, const double* a, const double* b, const double* c3, double& share,
+                     double& residual) const {
+        double bb = 0, bc = 0, cc = 0, vb = 0, vc = 0;
+        for (int c = 0; c < px_.channels(); ++c) {
+            const double db = b[c] - a[c], dc = c3[c] - a[c], dv = v[c] - a[c];
+            bb += db * db, bc += db * dc, cc += dc * dc, vb += dv * db, vc += dv * dc;
+        }
+        const double det = bb * cc - bc * bc;
+        if (!(det > kThirdColourApart * bb * cc)) return false;
+        const double beta = (vb * cc - vc * bc) / det, gamma = (vc * bb - vb * bc) / det;
+        share = beta + gamma;
+        residual = 0;
+        for (int c = 0; c < px_.channels(); ++c) {
+            const double r = v[c] - (a[c] + beta * (b[c] - a[c]) + gamma * (c3[c] - a[c]));
+            residual += r * r;
+        }
+        return true;
+    }
+
     // The labels within `reach` of (x, y) not yet in labels[0, n), added, up to kMaxLabels.
     void add_labels(int x, int y, int reach, int* labels, int& n) const {
         for (int dy = -reach; dy <= reach && n < kMaxLabels; ++dy)
@@ -591,8 +626,11 @@ private:
         const double sigma = sigma_[index(x, y)];
         int best_a = -1, best_b = -1;
         double best_residual = 0, alpha = 0;
+        bool explained = false;  // whether the best pair is not far from explaining the pixel
+        // Whether it bettered the pair found so far.
         const auto best_pair = [&](int j0) {
             const int count = int(colours.size() / C);
+            bool better = false;
             for (int i = 0; i < local; ++i)
                 for (int j = std::max(j0, i + 1); j < count; ++j) {
                     const double* ca = colours.data() + std::size_t(i) * C;
@@ -602,19 +640,22 @@ private:
                     double residual;
                     const double a = unmix(v, ca, cb, residual);
                     if (a < -0.25 || a > 1.25) continue;
-                    // A colour from elsewhere (a stroke's) must explain the pixel, within its
-                    // error and a tenth of the step (a gradient's).
-                    if (j >= local && residual > 9.0 * C * sigma * sigma + 0.01 * step * step) continue;
-                    if (best_a < 0 || residual < best_residual) best_a = i, best_b = j, best_residual = residual, alpha = a;
+                    // A colour from elsewhere (a stroke's) must explain the pixel.
+                    if (j >= local && !explains(residual, sigma, step)) continue;
+                    if (best_a < 0 || residual < best_residual)
+                        best_a = i, best_b = j, best_residual = residual, alpha = a,
+                        explained = explains(residual / kFarFromExplained, sigma, step), better = true;
                 }
-            return best_a >= 0;
+            return better;
         };
         // Two regions nearby; else the one nearby (or those with no step between them: the
         // ground and a letter's counter either side of a stroke) against a region too thin
         // for smooth pixels of its own nearby (a stroke), whose colour is one of the uniform
         // regions' elsewhere, or else that of the pixel nearby farthest from it (the core of
-        // a dot or a thin line).
-        const bool two_regions = best_pair(1);  // else a stroke, or a region too thin for smooth pixels
+        // a dot or a thin line). Two regions whose colours are far from explaining the pixel
+        // may have a stroke between them (an outline between two colours): it is looked
+        // for, and taken where it explains the pixel better.
+        const bool two_regions = best_pair(1) && explained;  // else a stroke, or a region too thin for smooth pixels
         // Each colour's region (the core of a stroke has none: kCoreLabel).
         thread_local std::vector<int> colour_label;
         colour_label.assign(labels, labels + local);
@@ -741,28 +782,76 @@ private:
         out[0].x = out[1].x = x;
         out[0].y = out[1].y = y;
         const double noise = sigma_[index(x, y)] / std::sqrt(distance);  // in coverage
-        const plic::Line line = plic::fit_line(block, raw, noise);
-        if (line.rms <= kMaxMisfit) {
+        plic::Line line = plic::fit_line(block, raw, noise);
+        const auto line_chord = [&]() {
             if (!plic::chord(line, x, y, out[0].a.x, out[0].a.y, out[0].b.x, out[0].b.y)) return 0;
             if (noise > plic::kLowNoise) {
                 fit.chord = 0, fit.line = line, fit.noise = noise;
                 std::copy(raw, raw + 9, fit.raw);
             }
             return 1;
-        }
+        };
+        if (line.rms <= kMaxMisfit) return line_chord();
+        if (two_regions) return 0;
         // No one line: a region with no smooth pixels nearby (b, whose colour was looked for
         // above) may be a stroke with both sides in the block, a band of b in a. Only in
         // clean pixels: in noise and JPEG a band's third parameter fits the error of corners
         // and junctions.
-        if (two_regions || noise > plic::kLowNoise) return 0;
-        const plic::Band band = plic::fit_band(block);
-        // Both sides well inside the block (a side crosses it where |t| < 1.5).
-        const bool stroke = std::max(std::abs(band.t0), std::abs(band.t1)) < 1.2;
-        if (!(stroke && band.rms <= kMaxBandMisfit && band.width() <= kMaxBandWidth)) return 0;
-        int sides = 0;
-        for (int k = 0; k < 2; ++k)
-            sides += plic::chord(band.side(k), x, y, out[sides].a.x, out[sides].a.y, out[sides].b.x, out[sides].b.y);
-        return sides;
+        if (noise <= plic::kLowNoise) {
+            const plic::Band band = plic::fit_band(block);
+            // Both sides well inside the block (a side crosses it where |t| < 1.5).
+            const bool stroke = std::max(std::abs(band.t0), std::abs(band.t1)) < 1.2;
+            if (stroke && band.rms <= kMaxBandMisfit && band.width() <= kMaxBandWidth) {
+                int sides = 0;
+                for (int k = 0; k < 2; ++k)
+                    sides += plic::chord(band.side(k), x, y, out[sides].a.x, out[sides].a.y, out[sides].b.x,
+                                         out[sides].b.y);
+                return sides;
+            }
+        }
+        return fit_beside_third(x, y, colours, colour_label, best_a, best_b, sigma, noise, line, raw, block)
+                   ? line_chord()
+                   : 0;
+    }
+
+    // Beside a thin stroke b, a third region's colour beyond it (an outline between two
+    // colours) is neither a nor b, and read as a mixture of them it bends the block out of
+    // any line (in noise, the side facing the lighter region was lost): its pixels count as
+    // the share of b and that colour together, where a and b alone do not explain them.
+    // Refits the block so with each region's colour that is a third colour, keeping the
+    // best line; true where it fits.
+    bool fit_beside_third(int x, int y, const std::vector<double>& colours, const std::vector<int>& colour_label,
+                          int best_a, int best_b, double sigma, double noise, plic::Line& line, double raw[9],
+                          double block[9]) const {
+        const int C = px_.channels(), count = int(colours.size() / C);
+        const double* ca = colours.data() + std::size_t(best_a) * C;
+        const double* cb = colours.data() + std::size_t(best_b) * C;
+        const double step = basis_.step(ca, cb, C);
+        for (int k = 0; k < count && line.rms > kMaxMisfit; ++k) {
+            const double* third = colours.data() + std::size_t(k) * C;
+            if (k == best_a || k == best_b || colour_label[std::size_t(k)] < 0 ||
+                basis_.step(ca, third, C) < opt_.contrast || basis_.step(cb, third, C) < opt_.contrast)
+                continue;
+            double third_raw[9], third_block[9];
+            bool any = false;
+            for (int i = 0; i < 9; ++i) {
+                third_raw[i] = raw[i];
+                const float* q = px_.at(x + i % 3 - 1, y + i / 3 - 1);
+                double two, three, share;
+                unmix(q, ca, cb, two, true);
+                if (!explains(two, sigma, step) && unmix_three(q, ca, cb, third, share, three) && three < two)
+                    third_raw[i] = share, any = true;
+                third_block[i] = std::clamp(third_raw[i], 0.0, 1.0);
+            }
+            if (!any) continue;
+            const plic::Line refit = plic::fit_line(third_block, third_raw, noise);
+            if (refit.rms < line.rms) {
+                line = refit;
+                std::copy(third_raw, third_raw + 9, raw);
+                std::copy(third_block, third_block + 9, block);
+            }
+        }
+        return line.rms <= kMaxMisfit;
     }
 
     // Every pixel's chords, row by row, and the lines fitted in noise among them; then
@@ -1386,7 +1475,7 @@ private:
         int best_count = 4;
         std::copy(chain, chain + 4, best_chain);
         const auto consider = [&](int count, bool tip) {
-            double r;
+            double r = INFINITY;
             const double misfit = chain_misfit(chain, count, middle, &r);
             if (misfit < best && (!tip || tip_explained(p, chain[2], q)))
                 best = misfit, relative = r, best_count = count, std::copy(chain, chain + count, best_chain);
