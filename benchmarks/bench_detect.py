@@ -17,7 +17,8 @@ deviation); the length of true curve farther than 0.5 px from anything found (mi
 found curve farther than 0.5 px from the truth (false), per 100 px of true curve.
 "bixels+refine" is the detected boundaries refined against the pixels (refine_boundaries).
 (b) Enlargement with the boundaries withheld: the edge-band PSNR at 4x and 8x of make with
-detected boundaries (and those refined), next to Lanczos and to make with the true boundaries.
+detected boundaries (and those refined), next to Lanczos and to make with the true boundaries;
+the named scenes and line art (flat colours in dark outlines).
 (c) Refinement of given boundaries: the true boundaries of the scenes of (a) moved 0.3 px
 in a random direction, their distances from the truth before and after refine_boundaries.
 (d) Speed: detection, refinement and making for 1024 x 1024 RGB (shapes, and small print
@@ -95,6 +96,33 @@ def test_scenes() -> list[tuple[str, scenes.Scene]]:
         bottom = polygon_shape([c, c + far * t, c + far * t + far * n, c + far * n], (0.3, 0.8, 0.3))
         out.append(("T", scenes.Scene(f"T{k}", SIZE, SIZE, bg, (top, bottom))))
     return out
+
+
+def rectangle(c, half_u: float, half_v: float, angle: float) -> np.ndarray:
+    u = half_u * np.array([math.cos(angle), math.sin(angle)])
+    v = half_v * np.array([-math.sin(angle), math.cos(angle)])
+    c = np.asarray(c, float)
+    return scenes.polygon(*map(tuple, (c - u - v, c + u - v, c + u + v, c - u + v)))
+
+
+def line_art() -> scenes.Scene:
+    """Flat colours in dark outlines 1.3 to 1.8 px wide (a cartoon's): each outline lies
+    between its shape's colour and the ground's, and one divides two colours. Painted in
+    order, every loop visible; not a named scene (those hold disjoint shapes)."""
+    ink, deg = flat((0.06, 0.05, 0.08)), math.pi / 180
+    shapes = []
+    for (x, y, r, w), colour in (((34.3, 33.6, 21.2, 1.6), (0.95, 0.62, 0.12)), ((100.4, 98.7, 14.6, 1.3), (0.85, 0.2, 0.25))):
+        shapes += [scenes.Shape((scenes.disk(x, y, r),), ink), scenes.Shape((scenes.disk(x, y, r - w),), flat(colour))]
+    c, a = (94.2, 32.5), 17 * deg
+    shapes += [scenes.Shape((rectangle(c, 19.0, 14.0, a),), ink),
+               scenes.Shape((rectangle(c, 19.0 - 1.4, 14.0 - 1.4, a),), flat((0.2, 0.45, 0.85)))]
+    # Two colours a dark line 1.5 px wide apart, in one outline.
+    c, a, w = np.array([36.6, 95.3]), -8 * deg, 1.5
+    along = np.array([math.cos(a), math.sin(a)])
+    shapes += [scenes.Shape((rectangle(c, 24.0, 16.0, a),), ink),
+               scenes.Shape((rectangle(c - (12.0 - w / 4) * along, 12.0 - 3 * w / 4, 16.0 - w, a),), flat((0.3, 0.75, 0.3))),
+               scenes.Shape((rectangle(c + (12.0 - w / 4) * along, 12.0 - 3 * w / 4, 16.0 - w, a),), flat((0.95, 0.9, 0.35)))]
+    return scenes.Scene("line art", 128, 128, flat((0.82, 0.88, 0.95)), tuple(shapes))
 
 
 def degrade(pixels: np.ndarray, how: str, rng) -> np.ndarray:
@@ -200,10 +228,10 @@ def positions(repeats_seed: int = 0) -> None:
 
 def enlargement(names) -> None:
     print("(b) enlargement with the boundaries withheld: edge-band PSNR, dB (peak 1)")
-    print(f"    {'scene':8s} {'scale':>5s} {'Lanczos':>8s} {'detected':>9s} {'refined':>8s} {'true':>8s} "
+    print(f"    {'scene':9s} {'scale':>5s} {'Lanczos':>8s} {'detected':>9s} {'refined':>8s} {'true':>8s} "
           f"{'det-Lanczos':>12s} {'true-det':>9s}")
     for name in names:
-        scene = scenes.scene(name)
+        scene = line_art() if name == "line art" else scenes.scene(name)
         pixels = np.round(np.clip(scenes.render_truth(scene), 0, 1) * 255) / 255
         outlines = scenes.boundaries(scene)
         detected = bixels.make(pixels, boundaries="detect")
@@ -216,7 +244,7 @@ def enlargement(names) -> None:
             de = quality.psnr(bixels.render(detected, scale), truth, band)
             re = quality.psnr(bixels.render(refined, scale), truth, band)
             tr = quality.psnr(bixels.render(true, scale), truth, band)
-            print(f"    {name:8s} {scale:5d} {lz:8.2f} {de:9.2f} {re:8.2f} {tr:8.2f} {de - lz:+12.2f} {tr - de:+9.2f}")
+            print(f"    {name:9s} {scale:5d} {lz:8.2f} {de:9.2f} {re:8.2f} {tr:8.2f} {de - lz:+12.2f} {tr - de:+9.2f}")
 
 
 def refinement(seed: int = 1) -> None:
@@ -263,7 +291,7 @@ def speed() -> None:
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("--scenes", nargs="*", default=["shapes", "text", "wedges", "demo"])
+    parser.add_argument("--scenes", nargs="*", default=["shapes", "text", "wedges", "demo", "line art"])
     args = parser.parse_args()
     positions()
     enlargement(args.scenes)
