@@ -516,6 +516,24 @@ def test_noise_moves_edges_little_and_adds_no_boundaries(seed, noise, mean, larg
     assert missed <= missed_share
 
 
+@pytest.mark.parametrize("noise", [0.01, 0.03])
+def test_noisy_edges_along_pixel_rows_keep_their_steps_on_pixel_sides(noise):
+    """An edge within 3 degrees of a pixel row or column runs for pixels on end near a pixel
+    side, where the pixels either side are pure within the noise: the step between them was
+    found in clean pixels only, and in noise of 0.03 a sixth of such edges was missed (a
+    quarter of one), enlarged as blurred pixels. Put on the pixel side, it lies within the
+    noise's margin of the edge."""
+    missed, means, largest = [], [], []
+    for seed in range(8):
+        rng = np.random.default_rng(600 + seed)
+        angle = rng.uniform(-3, 3) * math.pi / 180 + (seed % 4) * math.pi / 2
+        pixels, truth = render([half_plane(angle, rng.uniform(-0.5, 0.5))], noise=noise, seed=seed)
+        d, share = errors(bixels.detect_boundaries(pixels), truth)
+        missed.append(share), means.append(d.mean()), largest.append(d.max())
+    assert np.mean(missed) <= 0.01, np.round(missed, 3)  # 0, 0 (0.021, 0.17 on clean pixels only)
+    assert np.mean(means) <= 0.04 and max(largest) <= 0.2, (np.mean(means), max(largest))  # 0.024, 0.12
+
+
 def test_jpeg_pixels_give_boundaries_near_the_edges():
     """JPEG's blocks and ringing: the chroma, subsampled, is weighed less than the luma, and
     each pixel's error grows with the step near it, so block steps of the chroma alone are

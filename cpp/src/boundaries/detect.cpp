@@ -54,6 +54,10 @@ constexpr double kFarFromExplained = 4.0;
 // A third colour is told from a mixture of two where the sine of the angle between its
 // way and theirs from the first, squared, is at least this (30 degrees).
 constexpr double kThirdColourApart = 0.25;
+// A step between pure pixels is put on the pixel side between them where a pure pixel's
+// margin for noise (in coverage) is at most this: within it of the truth, the step enlarges
+// sharper than the gap left without it (along an edge near a pixel row, in noise of 0.03).
+constexpr double kSideMargin = 0.15;
 constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell whether it is one
 // RMS residual over contrast: two flat colours either side of a boundary put where no
 // chord shows it (a tip beyond a cut, a corner across a gap) explain the pixels this well
@@ -749,9 +753,9 @@ private:
         // Noise in coverage units, and the margin it asks of a fraction.
         const double tau = std::clamp(3.0 * sigma_[index(x, y)] / std::sqrt(distance), 0.02, 0.3);
         if (!(alpha > tau && alpha < 1.0 - tau)) {
-            // Only in clean pixels: in noise, pixels this near pure are mostly those of
-            // edges near a pixel side, whose mixture the noise hides.
-            if (sigma / std::sqrt(distance) <= plic::kLowNoise) {
+            // A step to a pure pixel of the other region beside it is put on the pixel side
+            // between them (side_chords), within the margin of the truth: where that is small.
+            if (tau <= kSideMargin) {
                 const bool in_a = alpha <= tau;
                 const int label_a = colour_label[std::size_t(best_a)], label_b = colour_label[std::size_t(best_b)];
                 pure.self = in_a ? label_a : label_b;
@@ -887,6 +891,7 @@ private:
     // left or upper pixel.
     void side_chords(const std::vector<Pure>& pure, std::vector<std::vector<Chord>>& rows) const {
         const int W = px_.width(), H = px_.height();
+
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 const Pure& p = pure[index(x, y)];
