@@ -18,7 +18,8 @@ found curve farther than 0.5 px from the truth (false), per 100 px of true curve
 "bixels+refine" is the detected boundaries refined against the pixels (refine_boundaries).
 (b) Enlargement with the boundaries withheld: the edge-band PSNR at 4x and 8x of make with
 detected boundaries (and those refined), next to Lanczos and to make with the true boundaries;
-the named scenes and line art (flat colours in dark outlines).
+the named scenes and line art (flat colours in dark outlines); and of the scenes of (a)
+degraded, against their clean truth.
 (c) Refinement of given boundaries: the true boundaries of the scenes of (a) moved 0.3 px
 in a random direction, their distances from the truth before and after refine_boundaries.
 (d) Speed: detection, refinement and making for 1024 x 1024 RGB (shapes, and small print
@@ -247,6 +248,29 @@ def enlargement(names) -> None:
             print(f"    {name:9s} {scale:5d} {lz:8.2f} {de:9.2f} {re:8.2f} {tr:8.2f} {de - lz:+12.2f} {tr - de:+9.2f}")
 
 
+def degraded_enlargement(seed: int = 0, scale: int = 8) -> None:
+    """The scenes of (a), degraded, enlarged: edge-band PSNR against the clean truth, pooled
+    (the mean squared error over the scenes), 6 px or more from the border."""
+    rng = np.random.default_rng(seed)
+    print(f"    the scenes of (a) at {scale}x, pooled:")
+    print(f"    {'pixels':12s} {'Lanczos':>8s} {'detected':>9s} {'true':>8s}")
+    for how in DEGRADATIONS[1:]:
+        errors = {"lanczos": [], "detected": [], "true": []}
+        for _, scene in test_scenes():
+            pixels = degrade(scenes.render_truth(scene), how, rng)
+            truth = scenes.render_truth(scene, scale=scale)
+            outlines = scenes.boundaries(scene)
+            band = quality.edge_band(outlines, truth.shape[:2], scale)
+            m = int(MARGIN * scale)
+            band[:m], band[-m:], band[:, :m], band[:, -m:] = False, False, False, False
+            for name, enlarged in (("lanczos", quality.enlarge(pixels, scale, "lanczos")),
+                                   ("detected", bixels.render(bixels.make(pixels, boundaries="detect"), scale)),
+                                   ("true", bixels.render(bixels.make(pixels, boundaries=outlines), scale))):
+                errors[name].append(float(((enlarged - truth) ** 2)[band].mean()))
+        db = {name: 10 * math.log10(1 / np.mean(e)) for name, e in errors.items()}
+        print(f"    {how:12s} {db['lanczos']:8.2f} {db['detected']:9.2f} {db['true']:8.2f}")
+
+
 def refinement(seed: int = 1) -> None:
     rng = np.random.default_rng(seed)
     print("(c) given boundaries 0.3 px off, refined: distances from the truth, px")
@@ -295,6 +319,7 @@ def main() -> None:
     args = parser.parse_args()
     positions()
     enlargement(args.scenes)
+    degraded_enlargement()
     refinement()
     speed()
 
