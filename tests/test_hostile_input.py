@@ -99,6 +99,17 @@ def test_a_header_claiming_gigabytes_is_refused_before_allocating(call):
                        "least 262583 bytes with their offsets, and the file holds 475)"), message
 
 
+def test_a_fixed_size_attribute_with_a_longer_size_field_is_refused_before_allocating():
+    """595 bytes (found by the fuzzer) whose int attribute's size field says 68: OpenEXR read
+    its 4 bytes and then, as the next attribute, bytes whose size field claimed 1.9 GB, and
+    allocated them; the walk of the header before it had skipped the 68."""
+    bomb = REGRESSIONS / "exr_read" / "int-attribute-claiming-68-bytes.bxl"
+    for call in ("bixels.read({p!r})", "bixels.read_info({p!r})"):
+        message = refusal(call.format(p=str(bomb)), memory=1 << 30)
+        assert message == (f"BixelsFileError: cannot read bixel file '{bomb}': its header attribute "
+                           "bixel/pointBits (int) claims 68 bytes, not the 4 its type holds"), message
+
+
 def test_chunk_offsets_outside_the_file_are_refused_before_allocating(tmp_path):
     """The same header with room for its offset table, every offset pointing past the end."""
     data = HEADER_BOMB.read_bytes()

@@ -10,6 +10,7 @@
 #include <fstream>
 #include <memory>
 #include <tuple>
+#include <utility>
 
 #include <OpenEXR/ImfChannelList.h>
 #include <OpenEXR/ImfDoubleAttribute.h>
@@ -92,6 +93,21 @@ std::uint32_t little_endian_u32(const unsigned char* b) {
     return std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 | std::uint32_t(b[3]) << 24;
 }
 
+// The bytes OpenEXR reads for an attribute of a fixed-size type (0: a type of any size).
+// It reads those whatever the size field says.
+std::uint64_t fixed_attribute_size(const std::string& type) {
+    static const std::pair<const char*, std::uint64_t> sizes[] = {
+        {"int", 4},          {"float", 4},           {"double", 8},      {"rational", 8},
+        {"v2i", 8},          {"v2f", 8},             {"v2d", 16},        {"v3i", 12},
+        {"v3f", 12},         {"v3d", 24},            {"box2i", 16},      {"box2f", 16},
+        {"m33f", 36},        {"m33d", 72},           {"m44f", 64},       {"m44d", 128},
+        {"compression", 1},  {"lineOrder", 1},       {"envmap", 1},      {"deepImageState", 1},
+        {"tiledesc", 9},     {"chromaticities", 32}, {"timecode", 8},    {"keycode", 28}};
+    for (const auto& [name, size] : sizes)
+        if (type == name) return size;
+    return 0;
+}
+
 // The headers' attributes, walked before OpenEXR reads them: OpenEXR allocates what an
 // attribute's size field claims (a few hundred bytes can claim gigabytes), so a size
 // beyond the end of the file is refused first. Returns where the headers end, and in
@@ -123,6 +139,12 @@ std::uint64_t check_attribute_sizes(const std::string& path, std::istream& in, s
             if (size > 0x7fffffffu || size > file_size - std::min(at, file_size))
                 throw read_error(path, "its header attribute " + name + " (" + type + ") claims " +
                                            std::to_string(size) + " bytes, more than the file holds");
+            // Where a fixed-size type's size field says otherwise, OpenEXR reads on from
+            // elsewhere than this walk does (a few hundred bytes claimed 1.9 GB so).
+            if (const std::uint64_t fixed = fixed_attribute_size(type); fixed && size != fixed)
+                throw read_error(path, "its header attribute " + name + " (" + type + ") claims " +
+                                           std::to_string(size) + " bytes, not the " + std::to_string(fixed) +
+                                           " its type holds");
             // OpenEXR reads a channel list by its entries (names up to an empty one, each
             // with 16 bytes of type and sampling), not by its size: where the two disagree,
             // it reads on from elsewhere than this walk does, and past what was checked.
