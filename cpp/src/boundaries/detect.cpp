@@ -404,7 +404,6 @@ private:
         double d2 = 0;
         for (int c = 0; c < C; ++c) d2 += (colours[first + c] - colours[c]) * (colours[first + c] - colours[c]);
         if (!(d2 > 0)) return;
-        const double* core = colours.data() + first;
         // Another region's colour nearby, off that way, is a third colour: its pixels beside
         // the core (the far side of an outline) are more than half the core's colour too,
         // and were taken for it (an outlined disc lost 18% of its sides). Only where chroma
@@ -412,15 +411,15 @@ private:
         bool third = false;
         for (std::size_t k = C; k < first && !third && !basis_.active(); k += C)
             third = basis_.step(colours.data(), colours.data() + k, C) >= opt_.contrast &&
-                    !on_the_way(colours.data() + k, colours.data(), core, C);
+                    !on_the_way(colours.data() + k, colours.data(), colours.data() + first, C);
         // More than half the core's colour, and unlabelled; beside a third colour, on the way
-        // to the core too.
+        // to the core too. (Pointers into colours are taken afresh: it grows below.)
         const auto mostly = [&](int qx, int qy) {
             if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height() || label_[index(qx, qy)] >= 0) return false;
             const float* q = px_.at(qx, qy);
             double along = 0;
             for (int c = 0; c < C; ++c) along += (q[c] - colours[c]) * (colours[first + c] - colours[c]);
-            return along > 0.5 * d2 && (!third || on_the_way(q, colours.data(), core, C));
+            return along > 0.5 * d2 && (!third || on_the_way(q, colours.data(), colours.data() + first, C));
         };
         const std::size_t sum = colours.size();
         colours.resize(sum + C, 0.0);
