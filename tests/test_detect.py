@@ -89,8 +89,8 @@ def test_an_outline_between_two_colours_is_found_on_both_sides(noise, most_misse
                                noise, seed)
         d, share = errors(bixels.detect_boundaries(pixels), truth)
         missed.append(share), means.append(d.mean())
-    assert np.mean(missed) <= most_missed, np.mean(missed)  # 0.012 clean, 0.12 in noise
-    assert np.mean(means) <= 0.07, np.mean(means)  # 0.035, 0.025
+    assert np.mean(missed) <= most_missed, np.mean(missed)  # 0.012 clean, 0.067 in noise
+    assert np.mean(means) <= 0.07, np.mean(means)  # 0.035, 0.032
 
 
 def test_an_outlined_disc_keeps_both_sides_of_its_outline():

@@ -812,9 +812,8 @@ private:
                 return sides;
             }
         }
-        return fit_beside_third(x, y, colours, colour_label, best_a, best_b, sigma, noise, line, raw, block)
-                   ? line_chord()
-                   : 0;
+        if (!fit_beside_third(x, y, colours, colour_label, best_a, best_b, sigma, noise, line, raw)) return 0;
+        return line_chord();
     }
 
     // Beside a thin stroke b, a third region's colour beyond it (an outline between two
@@ -822,14 +821,15 @@ private:
     // any line (in noise, the side facing the lighter region was lost): its pixels count as
     // the share of b and that colour together, where a and b alone do not explain them.
     // Refits the block so with each region's colour that is a third colour, keeping the
-    // best line; true where it fits.
+    // best line (and its shares in raw); true where it fits.
     bool fit_beside_third(int x, int y, const std::vector<double>& colours, const std::vector<int>& colour_label,
-                          int best_a, int best_b, double sigma, double noise, plic::Line& line, double raw[9],
-                          double block[9]) const {
+                          int best_a, int best_b, double sigma, double noise, plic::Line& line, double raw[9]) const {
         const int C = px_.channels(), count = int(colours.size() / C);
         const double* ca = colours.data() + std::size_t(best_a) * C;
         const double* cb = colours.data() + std::size_t(best_b) * C;
         const double step = basis_.step(ca, cb, C);
+        double two[9];  // each pixel's residual against a and b alone
+        for (int i = 0; i < 9; ++i) unmix(px_.at(x + i % 3 - 1, y + i / 3 - 1), ca, cb, two[i], true);
         for (int k = 0; k < count && line.rms > kMaxMisfit; ++k) {
             const double* third = colours.data() + std::size_t(k) * C;
             if (k == best_a || k == best_b || colour_label[std::size_t(k)] < 0 ||
@@ -839,10 +839,9 @@ private:
             bool any = false;
             for (int i = 0; i < 9; ++i) {
                 third_raw[i] = raw[i];
-                const float* q = px_.at(x + i % 3 - 1, y + i / 3 - 1);
-                double two, three, share;
-                unmix(q, ca, cb, two, true);
-                if (!explains(two, sigma, step) && unmix_three(q, ca, cb, third, share, three) && three < two)
+                double three, share;
+                if (!explains(two[i], sigma, step) &&
+                    unmix_three(px_.at(x + i % 3 - 1, y + i / 3 - 1), ca, cb, third, share, three) && three < two[i])
                     third_raw[i] = share, any = true;
                 third_block[i] = std::clamp(third_raw[i], 0.0, 1.0);
             }
@@ -851,7 +850,6 @@ private:
             if (refit.rms < line.rms) {
                 line = refit;
                 std::copy(third_raw, third_raw + 9, raw);
-                std::copy(third_block, third_block + 9, block);
             }
         }
         return line.rms <= kMaxMisfit;
@@ -890,7 +888,6 @@ private:
     // left or upper pixel.
     void side_chords(const std::vector<Pure>& pure, std::vector<std::vector<Chord>>& rows) const {
         const int W = px_.width(), H = px_.height();
-
         for (int y = 0; y < H; ++y)
             for (int x = 0; x < W; ++x) {
                 const Pure& p = pure[index(x, y)];
