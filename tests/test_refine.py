@@ -12,10 +12,11 @@ import numpy as np
 import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from scipy.spatial import cKDTree
 
 import bixels
 from bixels import scenes
-from support.edge_scenes import SIZE, errors, flat, half_plane, jpeg_80, render
+from support.edge_scenes import SIZE, dense, errors, flat, half_plane, jpeg_80, render
 
 ORANGE = (0.9, 0.4, 0.2)
 
@@ -163,6 +164,20 @@ def test_edges_detected_in_jpeg_are_not_moved_farther_off():
         after.append(errors(bixels.refine_boundaries(lines, pixels), truth)[0])
     b, a = np.concatenate(before).mean(), np.concatenate(after).mean()
     assert a <= 1.05 * b, (b, a)
+
+
+def test_refining_detected_small_print_moves_it_no_farther_off():
+    """In small print a point's chain often has only mixtures on its stroke's side (the
+    stroke's far side, or the next letter's, leaves its pixels out): moving the boundary and
+    that side's colour together explains them alike, so the fit cannot place it, and
+    following it moved the text scene's detected edges off (0.045 -> 0.056 px on average)."""
+    scene = scenes.scene("text")
+    pixels = (np.round(np.clip(scenes.render_truth(scene), 0, 1) * 255) / 255).astype(np.float32)
+    truth = cKDTree(dense(scenes.boundaries(scene)))
+    lines = bixels.detect_boundaries(pixels)
+    refined = bixels.refine_boundaries(lines, pixels)
+    before, after = truth.query(dense(lines))[0].mean(), truth.query(dense(refined))[0].mean()
+    assert after <= before, (before, after)
 
 
 @settings(max_examples=25, deadline=None)

@@ -9,7 +9,9 @@
 // do not pull edges; a move must gain more than the compression's errors could alone
 // (pixel_error::compression_error), which neighbouring pixels share, so that no fit
 // follows them, and must leave a misfit the pixels' errors explain (where two flat
-// colours do not hold, at a corner the chain rounds or a junction, points stay). Sweeps
+// colours do not hold, at a corner the chain rounds or a junction, points stay; so do
+// points whose pixels show one of the colours only in mixtures, as in small print, where
+// the boundary and that colour move together unseen). Sweeps
 // repeat while the pooled misfit falls. Junctions and ends follow
 // the arms meeting there; polylines leaving the image keep their ends on its edge.
 // The image form then rasterises the refined polylines (so the tiles they cross may

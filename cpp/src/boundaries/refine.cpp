@@ -35,6 +35,7 @@ constexpr double kCornerCos = 0.87;  // a vertex turning more than 30 degrees is
 constexpr double kMargin = 2.0;      // points this far outside the image are still fitted
 constexpr double kMinContrast = 4.0;  // edges fainter than this many noise deviations are not fitted
 constexpr int kMinPixels = 6;
+constexpr double kSeenPure = 0.9;     // a pixel this much one colour shows it nearly pure
 constexpr double kSettled = 0.002;   // a point whose chain moved less is not searched again
 // A move lowering the loss by no more than this many times a pixel's squared compression
 // error (over the channels) is none: compression's errors are alike in neighbouring
@@ -406,6 +407,11 @@ private:
         out.ok = true;
         out.pixels = pixels;
         if (!search) return out;
+        // Both colours seen nearly pure, or the fit cannot place the boundary: where one
+        // side holds only mixtures (a thin stroke, its far side's pixels left out), moving
+        // the boundary and that side's colour together explains them alike.
+        const auto [least, most] = std::minmax_element(area.begin(), area.begin() + pixels);
+        if (*least > 1 - kSeenPure || *most < kSeenPure) return out;
 
         // The moves keeping the point within max_shift of where it started.
         const Point o = origin[std::size_t(fp.line)][std::size_t(fp.index)];
