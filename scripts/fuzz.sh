@@ -45,8 +45,11 @@ for k, compression in enumerate(bixels.COMPRESSIONS):
     img = bixels.BixelImage(rng.random((h, w, c), np.float32), codes, point_bits=p)
     bixels.write(f"{sys.argv[1]}/seed-{compression}.bxl", img, half=bool(k % 2), compression=compression)
 PY
-# ... and from every file that once broke it (a header bomb among them).
-find tests/fuzz/regressions/exr_read -type f ! -name README -exec cp {} "$work/exr_read/" \;
+# Every harness also starts from each input that once broke it (a header bomb, a freed
+# pointer in detection, ...), so this sanitized run replays them; CTest replays them unsanitized.
+for corpus in exr_read evaluate_render rasterize detect refine; do
+  find "tests/fuzz/regressions/$corpus" -type f ! -name README -exec cp {} "$work/$corpus/" \;
+done
 
 # A crashing input is kept as a regression input; under CI, whose checkout is thrown away,
 # it is printed in base64 instead (to be added by hand) and does not fail the run.
