@@ -238,6 +238,31 @@ def test_corners_and_needle_tips_are_found_where_their_sides_meet(seed):
             assert np.hypot(*(points - corner).T).min() <= near
 
 
+def test_the_square_ends_of_stems_keep_their_corners():
+    """A stem's end a few pixels wide (an "i" or "l" of bold type): the 3 x 3 block of a
+    pixel beside a corner holds the corner too, and the line fitting the whole block best
+    leans towards it, so the end came out chamfered and bowed (corners 0.10 px off on
+    average, 0.47 at worst; each outline's farthest point 0.19). A one-sided slope, over
+    the two columns away from the corner, is exact there (0.05, 0.27; 0.09)."""
+    corner_off, largest = [], []
+    for seed in range(12):
+        rng = np.random.default_rng(500 + seed)
+        w, h = rng.uniform(3.5, 6), rng.uniform(10, 16)
+        x0, y0 = 20 + rng.uniform(0, 1), 16 + rng.uniform(0, 1)
+        a = rng.uniform(-0.03, 0.03) if seed % 2 else 0.0  # some a little off the pixel grid
+        c = np.array([x0 + w / 2, y0 + h / 2])
+        turn = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        corners = [c + turn @ (np.array(p) - c) for p in ((x0, y0), (x0 + w, y0), (x0 + w, y0 + h), (x0, y0 + h))]
+        pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.9, 0.85, 0.7)))])
+        found = bixels.detect_boundaries(pixels)
+        d, missed = errors(found, truth)
+        points = dense(found)
+        assert missed == 0
+        corner_off += [np.hypot(*(points - p).T).min() for p in corners]
+        largest.append(d.max())
+    assert np.mean(corner_off) <= 0.07 and np.mean(largest) <= 0.12, (np.mean(corner_off), np.mean(largest))
+
+
 def test_sides_that_meet_beyond_a_stem_are_not_joined_across_it():
     """A narrowing counter ends at a stem (the lower bowl of a small "g"): its sides' chords
     stop short of the end and, continued, meet beyond the stem in the ground. They were

@@ -9,6 +9,16 @@ namespace bixels::plic {
 // How far a straight line strays, per pixel, from a curved or cornered boundary over the
 // block's outer pixels (coverage).
 constexpr double kModelError = 0.05;
+// A corner beside the centre pixel (see fit_line): a line of a one-sided difference fits
+// its own six pixels within kOneSidedFit (RMS coverage: clean 8-bit edges of good contrast
+// fit within a few thousandths), kOneSidedGain times better than the best line fits the
+// block, and misses one of the three pixels it left out by kCornerOff or more (another arm
+// cuts it off) and mixes the colours by more than kPureShare (where the left-out pixels
+// are pure the other arm lies on a pixel side, and the steps between pure pixels place
+// it); unless a parabola of curvature up to kMaxBend fits the block within kBendFit (the
+// side of a disc of radius 2.5 or more, which one-sided lines cut short).
+constexpr double kOneSidedFit = 0.005, kOneSidedGain = 4.0, kCornerOff = 0.5, kPureShare = 0.02;
+constexpr double kMaxBend = 0.4, kBendFit = 0.02;
 
 double area_below(double alpha, double nx, double ny) {
     const double m1 = std::min(nx, ny), m2 = std::max(nx, ny);
@@ -44,19 +54,24 @@ double area_slope(double alpha, double nx, double ny) {
 
 // The line with normal (nx, ny) through the centre pixel with its exact area, and its
 // misfit over the block; false for a degenerate normal.
-bool try_normal(const double block[9], double nx, double ny, Line& out) {
+// stencil: the pixels the misfit is taken over (a bit each, row-major; all nine by default).
+bool try_normal(const double block[9], double nx, double ny, Line& out, int stencil = 0777) {
     const double norm = std::abs(nx) + std::abs(ny);
     if (!(norm > 1e-12)) return false;
     nx /= norm;
     ny /= norm;
     const double t = offset_of_area(block[4], std::abs(nx), std::abs(ny)) - 0.5;
     double err = 0.0;
+    int count = 0;
     for (int dy = -1; dy <= 1; ++dy)
         for (int dx = -1; dx <= 1; ++dx) {
-            const double v = pixel_area(t - (nx * dx + ny * dy), nx, ny) - block[(dy + 1) * 3 + dx + 1];
+            const int k = (dy + 1) * 3 + dx + 1;
+            if (!(stencil >> k & 1)) continue;
+            const double v = pixel_area(t - (nx * dx + ny * dy), nx, ny) - block[k];
             err += v * v;
+            ++count;
         }
-    out = Line{nx, ny, t, std::sqrt(err / 9.0)};
+    out = Line{nx, ny, t, std::sqrt(err / count)};
     return true;
 }
 
@@ -108,6 +123,63 @@ double line_area(double angle, double t, double curvature, int dx, int dy) {
     return pixel_area(t + 0.5 * curvature * s * s / norm - (nx * dx + ny * dy), nx, ny);
 }
 
+// The (angle, offset) p of a line bent by `curvature` whose areas best fit the block's
+// coverages, weighted, from p as given: fit_two over line_area; the weighted sum of squares.
+double fit_line_areas(double p[2], const double weight[9], const double coverage[9], double curvature, int iterations) {
+    return fit_two(p, weight, iterations, [&](int k, double angle, double t, double* jacobian) {
+        const int dx = k % 3 - 1, dy = k / 3 - 1;
+        if (jacobian) {  // numerically: the angle moves the normal's L1 scaling too
+            const double h = 1e-5;
+            jacobian[0] = (line_area(angle + h, t, curvature, dx, dy) - line_area(angle - h, t, curvature, dx, dy)) / (2 * h);
+            jacobian[1] = (line_area(angle, t + h, curvature, dx, dy) - line_area(angle, t - h, curvature, dx, dy)) / (2 * h);
+        }
+        return line_area(angle, t, curvature, dx, dy) - coverage[k];
+    });
+}
+
+// Whether a curved boundary (a parabola, of curvature up to kMaxBend either way) explains
+// the block where no line does: a small disc's side, not a corner. From the best line.
+bool bends_through(const double block[9], const Line& start) {
+    const double unit[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
+    for (double curvature = -kMaxBend; curvature <= kMaxBend + 1e-9; curvature += kMaxBend / 4) {
+        if (curvature == 0) continue;
+        double p[2] = {std::atan2(start.ny, start.nx), start.t};
+        if (std::sqrt(fit_line_areas(p, unit, block, curvature, 6) / 9.0) <= kBendFit) return true;
+    }
+    return false;
+}
+
+// Beside a corner no line fits the whole block, and the best (`best`) misfits alike on
+// both sides of the corner, tilted towards it; a one-sided difference is exact for the
+// line over its own two columns (or rows), the side away from the corner (as ENO schemes
+// choose their stencils). True, with that line in `out` (its misfit over its six pixels),
+// where it is taken (see kOneSidedFit). g: Youngs' gradient; cols, rows: the block's sums.
+bool one_sided_line(const double block[9], double gx, double gy, const double cols[3], const double rows[3],
+                    const Line& best, Line& out) {
+    out.rms = std::numeric_limits<double>::infinity();
+    int stencil_taken = 0;
+    const auto consider = [&](double nx, double ny, int stencil) {
+        if (nx * -gx + ny * -gy < 0) nx = -nx, ny = -ny;
+        Line l;
+        if (try_normal(block, nx, ny, l, stencil) && l.rms < out.rms) out = l, stencil_taken = stencil;
+    };
+    const double sy = gy < 0 ? -1.0 : 1.0, sx = gx < 0 ? -1.0 : 1.0;
+    consider(sy * (cols[1] - cols[0]), 1.0, 0333);  // columns 0 and 1
+    consider(sy * (cols[2] - cols[1]), 1.0, 0666);  // columns 1 and 2
+    consider(1.0, sx * (rows[1] - rows[0]), 0077);  // rows 0 and 1
+    consider(1.0, sx * (rows[2] - rows[1]), 0770);  // rows 1 and 2
+    if (!(out.rms <= kOneSidedFit && out.rms * kOneSidedGain < best.rms)) return false;
+    double off = 0;      // the line's largest misfit over the pixels it left out
+    bool mixed = false;  // and whether one of them mixes the colours
+    for (int k = 0; k < 9; ++k)
+        if (!(stencil_taken >> k & 1)) {
+            const int dx = k % 3 - 1, dy = k / 3 - 1;
+            off = std::max(off, std::abs(pixel_area(out.t - (out.nx * dx + out.ny * dy), out.nx, out.ny) - block[k]));
+            mixed = mixed || (block[k] > kPureShare && block[k] < 1 - kPureShare);
+        }
+    return off >= kCornerOff && mixed && !bends_through(block, best);
+}
+
 }  // namespace
 
 Line fit_line(const double block[9], const double* raw, double noise) {
@@ -142,6 +214,12 @@ Line fit_line(const double block[9], const double* raw, double noise) {
     const double sy = gy < 0 ? -1.0 : 1.0, sx = gx < 0 ? -1.0 : 1.0;
     for (const double d : {cols[1] - cols[0], cols[2] - cols[1], 0.5 * (cols[2] - cols[0])}) consider(sy * d, 1.0);
     for (const double d : {rows[1] - rows[0], rows[2] - rows[1], 0.5 * (rows[2] - rows[0])}) consider(1.0, sx * d);
+    // Beside a corner, in clean pixels (in noise six pixels fit anything as well), the line
+    // of the side away from it.
+    Line one_sided;
+    if (std::isfinite(best.rms) && !(raw && noise > kLowNoise) &&
+        one_sided_line(block, gx, gy, cols, rows, best, one_sided))
+        return one_sided;
     // In noise one pixel fixes the offset poorly: the whole block's raw coverages fit it.
     if (!std::isfinite(best.rms) || !raw || !(noise > kLowNoise)) return best;
     return fit_line_in_noise(best, raw, noise, 0.0);
@@ -153,15 +231,7 @@ Line fit_line_in_noise(const Line& start, const double raw[9], double noise, dou
     double weight[9];
     for (int k = 0; k < 9; ++k) weight[k] = 1.0 / (noise * noise + (k == 4 ? 0.0 : kModelError * kModelError));
     double p[2] = {std::atan2(start.ny, start.nx), start.t};  // angle, offset
-    fit_two(p, weight, 8, [&](int k, double angle, double t, double* jacobian) {
-        const int dx = k % 3 - 1, dy = k / 3 - 1;
-        if (jacobian) {  // numerically: the angle moves the normal's L1 scaling too
-            const double h = 1e-5;
-            jacobian[0] = (line_area(angle + h, t, curvature, dx, dy) - line_area(angle - h, t, curvature, dx, dy)) / (2 * h);
-            jacobian[1] = (line_area(angle, t + h, curvature, dx, dy) - line_area(angle, t - h, curvature, dx, dy)) / (2 * h);
-        }
-        return line_area(angle, t, curvature, dx, dy) - raw[k];
-    });
+    fit_line_areas(p, weight, raw, curvature, 8);
     const double ex = std::cos(p[0]), ey = std::sin(p[0]), norm = std::abs(ex) + std::abs(ey);
     return Line{ex / norm, ey / norm, p[1], start.rms};  // PLIC's misfit: does one line explain the block
 }

@@ -4,7 +4,8 @@
 // is fixed by its normal and that fraction. The normal is the best of Youngs' gradient and
 // ELVIRA's six slopes (from column and row sums of the 3 x 3 block, exact for lines) at
 // fitting the exact areas of the 3 x 3 block; the offset makes the centre pixel's area
-// exact (in noise, both are fitted to the whole block). A stroke with both sides in the
+// exact (in noise, both are fitted to the whole block). Beside a corner, in clean pixels,
+// a one-sided slope fitting the two columns (or rows) away from it is taken instead. A stroke with both sides in the
 // block is a band between two parallel lines, fitted likewise.
 #pragma once
 
@@ -31,7 +32,7 @@ inline constexpr double kLowNoise = 0.01;
 struct Line {
     double nx = 0, ny = 0;  // outward normal of the covered side, |nx| + |ny| = 1
     double t = 0;           // the covered side is n . (p - centre) <= t
-    double rms = 0;         // root mean square misfit over the 3 x 3 block
+    double rms = 0;         // root mean square misfit over the 3 x 3 block (a one-sided line's: over its six pixels)
 };
 
 // The line of the centre pixel of a 3 x 3 block of coverages (row-major, block[4] the
