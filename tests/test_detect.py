@@ -263,6 +263,24 @@ def test_the_square_ends_of_stems_keep_their_corners():
     assert np.mean(corner_off) <= 0.07 and np.mean(largest) <= 0.12, (np.mean(corner_off), np.mean(largest))
 
 
+def test_low_contrast_stems_have_no_boundary_inside():
+    """A stem of contrast about 0.2, a little off the pixel grid: beside a nearly pure pixel
+    at its side, a smooth pixel's plane tilts, and carried on it put the stem's colour 5% of
+    the contrast off, so a pure pixel inside read as a mixture and took a chord (a spur 1.3
+    px into the stem). A clean pixel the same as its region's pixel beside it is pure."""
+    for seed in range(12):
+        rng = np.random.default_rng(500 + seed)
+        w, h = rng.uniform(3.5, 6), rng.uniform(10, 16)
+        x0, y0 = 20 + rng.uniform(0, 1), 16 + rng.uniform(0, 1)
+        a = rng.uniform(-0.03, 0.03)
+        c = np.array([x0 + w / 2, y0 + h / 2])
+        turn = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+        corners = [c + turn @ (np.array(p) - c) for p in ((x0, y0), (x0 + w, y0), (x0 + w, y0 + h), (x0, y0 + h))]
+        pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.2, 0.15, 0.45)))])
+        d, missed = errors(bixels.detect_boundaries(pixels), truth)
+        assert d.max() <= 0.5 and missed == 0, (seed, d.max(), missed)
+
+
 def test_sides_that_meet_beyond_a_stem_are_not_joined_across_it():
     """A narrowing counter ends at a stem (the lower bowl of a small "g"): its sides' chords
     stop short of the end and, continued, meet beyond the stem in the ground. They were

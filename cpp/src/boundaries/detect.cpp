@@ -562,6 +562,25 @@ private:
         return alpha;
     }
 
+    // Whether a pixel of region `label` (none: -1 and below) beside (x, y), across a side,
+    // holds the same colour as it within their noise.
+    bool same_as_beside(int x, int y, int label) const {
+        if (label < 0) return false;
+        const int C = px_.channels();
+        const float* v = px_.at(x, y);
+        constexpr int kSides[4][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}};
+        for (const auto& side : kSides) {
+            const int qx = x + side[0], qy = y + side[1];
+            if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height() || label_[index(qx, qy)] != label) continue;
+            const float* q = px_.at(qx, qy);
+            double d = 0;
+            for (int c = 0; c < C; ++c) d += (v[c] - q[c]) * (v[c] - q[c]);
+            const double sigma = std::max(sigma_[index(x, y)], sigma_[index(qx, qy)]);
+            if (d <= 9.0 * C * sigma * sigma) return true;
+        }
+        return false;
+    }
+
     // Whether a pair of colours a step apart explains a pixel with this squared residual:
     // within its error and a tenth of the step (a gradient's).
     bool explains(double residual, double sigma, double step) const {
@@ -751,6 +770,14 @@ private:
         for (int c = 0; c < C; ++c) distance += (cb[c] - ca[c]) * (cb[c] - ca[c]);
         // Noise in coverage units, and the margin it asks of a fraction.
         const double tau = std::clamp(3.0 * sigma_[index(x, y)] / std::sqrt(distance), 0.02, 0.3);
+        // A clean pixel the same as a pixel of either region beside it is of that region,
+        // whatever the region's colour carried here says (a low-contrast stem's planes,
+        // tilted by a nearly pure pixel at its side, carried its colour 5% of the contrast
+        // off, and its pure pixels took chords: a spur inside it). In noise, mixtures pass
+        // for the same.
+        if (sigma_[index(x, y)] <= kCapError)
+            for (int k = 0; k < 2; ++k)
+                if (same_as_beside(x, y, colour_label[std::size_t(k ? best_b : best_a)])) alpha = k;
         if (!(alpha > tau && alpha < 1.0 - tau)) {
             // A step to a pure pixel of the other region beside it is put on the pixel side
             // between them (side_chords), within the margin of the truth: where that is small.
