@@ -238,6 +238,18 @@ def test_corners_and_needle_tips_are_found_where_their_sides_meet(seed):
             assert np.hypot(*(points - corner).T).min() <= near
 
 
+def stem_corners(seed: int, tilted: bool) -> list[np.ndarray]:
+    """A stem 3.5 to 6 px wide and 10 to 16 tall at a random sub-pixel place, tilted up to
+    1.7 degrees (or not)."""
+    rng = np.random.default_rng(500 + seed)
+    w, h = rng.uniform(3.5, 6), rng.uniform(10, 16)
+    x0, y0 = 20 + rng.uniform(0, 1), 16 + rng.uniform(0, 1)
+    a = rng.uniform(-0.03, 0.03) if tilted else 0.0
+    c = np.array([x0 + w / 2, y0 + h / 2])
+    turn = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
+    return [c + turn @ (np.array(p) - c) for p in ((x0, y0), (x0 + w, y0), (x0 + w, y0 + h), (x0, y0 + h))]
+
+
 def test_the_square_ends_of_stems_keep_their_corners():
     """A stem's end a few pixels wide (an "i" or "l" of bold type): the 3 x 3 block of a
     pixel beside a corner holds the corner too, and the line fitting the whole block best
@@ -246,13 +258,7 @@ def test_the_square_ends_of_stems_keep_their_corners():
     the two columns away from the corner, is exact there (0.05, 0.27; 0.09)."""
     corner_off, largest = [], []
     for seed in range(12):
-        rng = np.random.default_rng(500 + seed)
-        w, h = rng.uniform(3.5, 6), rng.uniform(10, 16)
-        x0, y0 = 20 + rng.uniform(0, 1), 16 + rng.uniform(0, 1)
-        a = rng.uniform(-0.03, 0.03) if seed % 2 else 0.0  # some a little off the pixel grid
-        c = np.array([x0 + w / 2, y0 + h / 2])
-        turn = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
-        corners = [c + turn @ (np.array(p) - c) for p in ((x0, y0), (x0 + w, y0), (x0 + w, y0 + h), (x0, y0 + h))]
+        corners = stem_corners(seed, tilted=seed % 2 == 1)  # some a little off the pixel grid
         pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.9, 0.85, 0.7)))])
         found = bixels.detect_boundaries(pixels)
         d, missed = errors(found, truth)
@@ -269,13 +275,7 @@ def test_low_contrast_stems_have_no_boundary_inside():
     the contrast off, so a pure pixel inside read as a mixture and took a chord (a spur 1.3
     px into the stem). A clean pixel the same as its region's pixel beside it is pure."""
     for seed in range(12):
-        rng = np.random.default_rng(500 + seed)
-        w, h = rng.uniform(3.5, 6), rng.uniform(10, 16)
-        x0, y0 = 20 + rng.uniform(0, 1), 16 + rng.uniform(0, 1)
-        a = rng.uniform(-0.03, 0.03)
-        c = np.array([x0 + w / 2, y0 + h / 2])
-        turn = np.array([[math.cos(a), -math.sin(a)], [math.sin(a), math.cos(a)]])
-        corners = [c + turn @ (np.array(p) - c) for p in ((x0, y0), (x0 + w, y0), (x0 + w, y0 + h), (x0, y0 + h))]
+        corners = stem_corners(seed, tilted=True)
         pixels, truth = render([scenes.Shape((scenes.polygon(*map(tuple, corners)),), flat((0.2, 0.15, 0.45)))])
         d, missed = errors(bixels.detect_boundaries(pixels), truth)
         assert d.max() <= 0.5 and missed == 0, (seed, d.max(), missed)
