@@ -67,6 +67,24 @@ def test_both_sides_of_strokes_too_thin_for_a_line_a_block_are_found(seed):
     assert d.mean() <= 0.1 and d.max() <= 0.3  # the stroke's colour is its most covered pixel's
 
 
+def test_thin_arcs_are_found_along_their_bends():
+    """Half rings 1 to 1.4 samples wide, of inner radius 1.5 to 3 (the arch of a small "n",
+    the bowl of an "a"): no straight band fits a 3 x 3 block of their bend, and a third of
+    some went missing; a band bent as the ring fits it."""
+    missed = []
+    for seed in range(16):
+        rng = np.random.default_rng(900 + seed)
+        cx, cy = SIZE / 2 + rng.uniform(-0.5, 0.5, 2)
+        r_in, width, a0 = rng.uniform(1.5, 3.0), rng.uniform(1.0, 1.4), rng.uniform(0, 2 * math.pi)
+        ring = scenes.sector(cx, cy, r_in, r_in + width, a0, a0 + math.pi)
+        pixels, truth = render([scenes.Shape((ring,), flat((0.95, 0.9, 0.85)))])
+        d, share = errors(bixels.detect_boundaries(pixels), truth)
+        assert d.mean() <= 0.15, (seed, d.mean())
+        missed.append(share)
+    # Before: 0.097 of their length missed on average, up to a third of one ring.
+    assert np.mean(missed) <= 0.06, np.round(missed, 3)
+
+
 @pytest.mark.parametrize("noise, most_missed", [(0.0, 0.05), (0.01, 0.2)])
 def test_an_outline_between_two_colours_is_found_on_both_sides(noise, most_missed):
     """A dark line 1.2 to 2 px wide between two colours (line art, a cartoon's outline): a

@@ -42,6 +42,9 @@ constexpr double kMaxMisfit = 0.25; // a chord's 3 x 3 block misfit (RMS coverag
 // have a line of their own on each side).
 constexpr double kMaxBandMisfit = 0.1;
 constexpr double kMaxBandWidth = 2.0;
+// A bent band fits a wide shape's corner too, its far side open: a thin stroke's, bent, is
+// taken where the pixels this far (px) beyond both its sides are mostly the ground.
+constexpr double kBeyondSide = 1.0;
 // A thin core's colour is looked for on the way from the region's colour through the
 // pixel's, within this cone (off over along), where the pixel is this far (over the
 // contrast) from the region's colour; nearer, the way is not clear (where strokes are
@@ -831,7 +834,18 @@ private:
             const plic::Band band = plic::fit_band(block);
             // Both sides well inside the block (a side crosses it where |t| < 1.5).
             const bool stroke = std::max(std::abs(band.t0), std::abs(band.t1)) < 1.2;
-            if (stroke && band.rms <= kMaxBandMisfit && band.width() <= kMaxBandWidth) {
+            const auto ground_beyond = [&]() {
+                const double n = std::hypot(band.nx, band.ny);
+                for (const double t : {band.t1 / n + kBeyondSide, band.t0 / n - kBeyondSide}) {
+                    const int qx = int(std::lround(x + t * band.nx / n)), qy = int(std::lround(y + t * band.ny / n));
+                    if (qx < 0 || qy < 0 || qx >= px_.width() || qy >= px_.height()) continue;
+                    double residual;
+                    if (unmix(px_.at(qx, qy), ca, cb, residual, true) > 0.5) return false;
+                }
+                return true;
+            };
+            if (stroke && band.rms <= kMaxBandMisfit && band.width() <= kMaxBandWidth &&
+                (band.curvature == 0 || ground_beyond())) {
                 int sides = 0;
                 for (int k = 0; k < 2; ++k)
                     sides += plic::chord(band.side(k), x, y, out[sides].a.x, out[sides].a.y, out[sides].b.x,

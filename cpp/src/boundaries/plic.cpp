@@ -19,6 +19,14 @@ constexpr double kModelError = 0.05;
 // side of a disc of radius 2.5 or more, which one-sided lines cut short).
 constexpr double kOneSidedFit = 0.005, kOneSidedGain = 4.0, kCornerOff = 0.5, kPureShare = 0.02;
 constexpr double kMaxBend = 0.4, kBendFit = 0.02;
+// A band is bent (curvature up to kMaxBandBend either way, in kBendSteps steps) where
+// straight it misfits by more than kBandFit (RMS coverage), and taken bent where it fits
+// within kBentFit and kBandBendGain times better; bent bands looser than that fit the
+// corners of wide shapes and the tips of wedges. Its two ends hold kEndsAlike of each
+// other's coverage or more (the pixels more than kEndAlong along it from the centre).
+constexpr double kBandFit = 0.03, kBentFit = 0.06, kMaxBandBend = 1.0, kBandBendGain = 2.0;
+constexpr double kEndsAlike = 0.5, kEndAlong = 0.3;
+constexpr int kBendSteps = 4;
 
 double area_below(double alpha, double nx, double ny) {
     const double m1 = std::min(nx, ny), m2 = std::max(nx, ny);
@@ -238,18 +246,21 @@ Line fit_line_in_noise(const Line& start, const double raw[9], double noise, dou
 
 namespace {
 
-// The best band of normal (cos a, sin a), L1-normalised: the offsets of its sides fitted
-// from the centre of the block's coverage along the normal and a width that makes its
-// total.
-Band fit_band_at(const double block[9], double angle) {
+// The best band of normal (cos a, sin a), L1-normalised, both sides bent by `curvature` as
+// line_area's boundary: the offsets of its sides fitted (`iterations` steps) from the
+// centre of the block's coverage along the normal and a width that makes its total.
+Band fit_band_at(const double block[9], double angle, double curvature = 0.0, int iterations = 4) {
     Band b;
     const double c = std::cos(angle), s = std::sin(angle), norm = std::abs(c) + std::abs(s);
     b.nx = c / norm;
     b.ny = s / norm;
-    // Each pixel's centre along the normal.
+    b.curvature = curvature;
+    // Each pixel's centre along the normal, less the bend's height at its place along the band.
     double shift[9], mass = 0, moment = 0;
     for (int k = 0; k < 9; ++k) {
-        shift[k] = b.nx * (k % 3 - 1) + b.ny * (k / 3 - 1);
+        const int dx = k % 3 - 1, dy = k / 3 - 1;
+        const double along = -s * dx + c * dy;
+        shift[k] = b.nx * dx + b.ny * dy - 0.5 * curvature * along * along / norm;
         mass += block[k];
         moment += block[k] * shift[k];
     }
@@ -262,7 +273,7 @@ Band fit_band_at(const double block[9], double angle) {
     double p[2] = {centre - 0.5 * width, centre + 0.5 * width};
     const double unit[9] = {1, 1, 1, 1, 1, 1, 1, 1, 1};
     // From the moments' start, a few steps do (the hot loop of a stroke's pixels).
-    const double err = fit_two(p, unit, 4, [&](int k, double t0, double t1, double* jacobian) {
+    const double err = fit_two(p, unit, iterations, [&](int k, double t0, double t1, double* jacobian) {
         const double u0 = t0 - shift[k] + 0.5, u1 = t1 - shift[k] + 0.5;
         const double sign = t1 >= t0 ? 1.0 : -1.0;
         if (jacobian) jacobian[0] = -sign * area_slope(u0, ax, ay), jacobian[1] = sign * area_slope(u1, ax, ay);
@@ -272,6 +283,18 @@ Band fit_band_at(const double block[9], double angle) {
     b.t1 = std::max(p[0], p[1]);
     b.rms = std::sqrt(err / 9.0);
     return b;
+}
+
+// Whether the band's two ends (the pixels either side of the centre along it) hold alike
+// much of it: a bent band's sides stay apart as a stroke's do, where a thin wedge's close
+// in (a bent band fits a needle's tip too).
+bool carried_alike(const double block[9], const Band& band) {
+    double end[2] = {0, 0};
+    for (int k = 0; k < 9; ++k) {
+        const double along = -band.ny * (k % 3 - 1) + band.nx * (k / 3 - 1);
+        if (std::abs(along) > kEndAlong) end[along > 0] += block[k];
+    }
+    return std::min(end[0], end[1]) >= kEndsAlike * std::max(end[0], end[1]);
 }
 
 }  // namespace
@@ -316,6 +339,27 @@ Band fit_band(const double block[9]) {
     }
     for (const Band& b : {b1, b2})
         if (b.rms < best.rms) best = b;
+    // A small letter's bowl or arch: no straight band fits, a bent one may. Each bend over
+    // normals within 22.5 degrees of the straight band's, each fitted by one step from the
+    // moments' start; the best of them fitted in full.
+    if (best.rms > kBandFit) {
+        const Band straight = best;
+        const double angle = std::atan2(best.ny, best.nx);
+        Band bent;
+        bent.rms = std::numeric_limits<double>::infinity();
+        double bent_angle = angle;
+        for (int step = -kBendSteps; step <= kBendSteps; ++step) {
+            if (step == 0) continue;
+            for (int turn = -4; turn <= 4; ++turn) {
+                const double a = angle + turn * kPi / 32;
+                const Band b = fit_band_at(block, a, kMaxBandBend * step / kBendSteps, 1);
+                if (b.rms < bent.rms && carried_alike(block, b)) bent = b, bent_angle = a;
+            }
+        }
+        if (std::isfinite(bent.rms)) bent = fit_band_at(block, bent_angle, bent.curvature);
+        if (carried_alike(block, bent) && bent.rms * kBandBendGain <= straight.rms && bent.rms <= kBentFit)
+            best = bent;
+    }
     return best;
 }
 

@@ -5,8 +5,9 @@
 // ELVIRA's six slopes (from column and row sums of the 3 x 3 block, exact for lines) at
 // fitting the exact areas of the 3 x 3 block; the offset makes the centre pixel's area
 // exact (in noise, both are fitted to the whole block). Beside a corner, in clean pixels,
-// a one-sided slope fitting the two columns (or rows) away from it is taken instead. A stroke with both sides in the
-// block is a band between two parallel lines, fitted likewise.
+// a one-sided slope fitting the two columns (or rows) away from it is taken instead. A
+// stroke with both sides in the block is a band between two parallel lines (in a small
+// letter's bowl or arch, bent alike), fitted likewise.
 #pragma once
 
 #include <cmath>
@@ -48,12 +49,20 @@ Line fit_line(const double block[9], const double* raw = nullptr, double noise =
 Line fit_line_in_noise(const Line& start, const double raw[9], double noise, double curvature);
 
 // A band between two parallel lines, for strokes thinner than the 3 x 3 block: covered
-// where t0 < n . (p - centre) <= t1. Its sides are the lines {n, t1} and {-n, -t0}.
+// where t0 < n . (p - centre) <= t1. Its sides are the lines {n, t1} and {-n, -t0}. Bent,
+// both sides are moved along the normal by curvature / 2 s^2 |n| at s along the band (as
+// fit_line_in_noise's boundary).
 struct Band {
     double nx = 0, ny = 0;  // |nx| + |ny| = 1
     double t0 = 0, t1 = 0;
+    double curvature = 0;   // both sides bent alike, as fit_line_in_noise's boundary
     double rms = 0;         // root mean square misfit over the 3 x 3 block
-    Line side(int k) const { return k ? Line{-nx, -ny, -t0, rms} : Line{nx, ny, t1, rms}; }
+    // Side k's line through the centre pixel: the bent side's tangent there, moved to its
+    // mean height over the pixel.
+    Line side(int k) const {
+        const double lift = curvature / 24.0 * std::hypot(nx, ny);
+        return k ? Line{-nx, -ny, -(t0 + lift), rms} : Line{nx, ny, t1 + lift, rms};
+    }
     double width() const { return (t1 - t0) / std::hypot(nx, ny); }  // in pixels
 };
 
