@@ -200,6 +200,23 @@ def test_a_diverging_paper_iteration_returns_its_best_iterate():
     assert report.final_residual <= min(report.residuals) * (1 + 1e-3) + 1e-6
 
 
+@pytest.mark.parametrize("seed", range(3))
+def test_a_region_the_display_hardly_sees_does_not_send_the_samples_off(seed):
+    """Two boundaries a hair apart (as detection once left along a stroke) cut a sliver that
+    few of the display's supersamples fall in: D is near singular, and GMRES, short of the
+    pixels, chased the direction it hardly sees to samples of 1e15, garbage when enlarged.
+    Its wildest sample is kept at its pixel value and the rest solved again: every other
+    pixel is shown exactly, and the samples stay near the pixels' range."""
+    one = np.array([(-0.5, 7.29), (1.49, 7.5), (1.62, 6.06), (-0.5, 5.91)])
+    other = np.array([(7.44, 5.48), (6.5, 5.99), (5.46, 6.44), (4.5, 6.74), (3.5, 6.98), (2.5, 7.16),
+                      (1.5, 7.27), (-0.49, 7.49), (-0.63, 6.13), (1.5, 5.92), (2.5, 5.82), (3.5, 5.58)])
+    pixels = np.random.default_rng(seed).uniform(0, 1, (8, 8, 3)).astype(np.float32)
+    img, report = bixels.make(pixels, boundaries=[one, other], return_report=True)
+    assert np.abs(img.samples).max() < 10 and np.abs(bixels.render(img, 8)).max() < 10
+    off = np.abs(bixels.render(img) - pixels).max(-1) > 1e-5
+    assert not report.converged and 0 < off.sum() <= report.unseen_samples <= 3
+
+
 def test_boundaries_labels_and_mask_are_rasterised_as_their_own_functions_do():
     rng = np.random.default_rng(5)
     pixels = rng.uniform(0, 1, (12, 14, 2))

@@ -249,7 +249,7 @@ class MakeReport:
     @property
     def unseen_samples(self) -> int:
         """
-        Under the model "area": samples no pixel's display weighs (their region a sliver no supersample falls in), kept at their pixel values.
+        Under the model "area": samples no pixel's display weighs (their region a sliver no supersample falls in), and samples a solve short of the pixels sent far beyond them (a direction the display hardly sees), kept at their pixel values.
         """
 class ResizeReport:
     """

@@ -136,7 +136,8 @@ void bind_make(py::module_& m) {
                "reads a boundary under \"paper\".")
         .field("unseen_samples", &MakeReport::unseen_samples,
                "Under the model \"area\": samples no pixel's display weighs (their region a sliver no "
-               "supersample falls in), kept at their pixel values.")
+               "supersample falls in), and samples a solve short of the pixels sent far beyond them (a "
+               "direction the display hardly sees), kept at their pixel values.")
         .field("seconds", &MakeReport::seconds, "Time to assemble the operator and solve.")
         .field("final_residual", &MakeReport::final_residual,
                "The residual of the returned float32 samples, relative to the value range; float32 rounding "

@@ -48,8 +48,9 @@ struct MakeReport {
     std::size_t operator_applications = 0;  // products with D or its transpose, in the solve
     std::size_t unknowns = 0;               // samples solved for (per channel)
     // Model Area: samples no pixel's display weighs (their region a sliver no supersample
-    // falls in), kept at their pixel values; D is singular there and the pixels around
-    // them may not all be reproduced.
+    // falls in), and samples a solve short of the pixels sent far beyond them (a direction
+    // D hardly sees), kept at their pixel values; D is singular there and the pixels
+    // around them may not all be reproduced.
     std::size_t unseen_samples = 0;
     double seconds = 0;                     // assembling D and solving
     // Of the returned samples: float32 rounding can leave it above the tolerance when the

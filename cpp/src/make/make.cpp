@@ -76,6 +76,11 @@ void channel_axpy(const double* scale, const std::vector<double>& x, double keep
 constexpr int kGmresRestart = 30;
 constexpr int kStall = 60;  // iterations without progress before a solve gives up
 constexpr double kMaxRounding = 1e-4;
+// Samples this many times the pixels' magnitude (or range) are far beyond them (F^-1 alone
+// amplifies by at most 4); the wildest is kept and the rest solved again, kWildRounds
+// times at most (one or two do: each such direction of D has a sample or two in it).
+constexpr double kFarOff = 100.0;
+constexpr int kWildRounds = 8;
 
 class Solver {
 public:
@@ -302,6 +307,28 @@ double shown_residual(const LinearSystem& sys, const Image& samples, const Image
     return worst / range;
 }
 
+// Marks in `unseen` the wildest sample of `out` (non-finite, or farthest beyond `limit`
+// in a channel) among those the band of boundary pixels holds, where the system can keep
+// it; false when there is none.
+bool pin_wildest_sample(const Image& out, double limit, const DisplayOperator& residue, std::vector<bool>& unseen) {
+    if (unseen.empty()) unseen.assign(out.sample_count(), false);
+    const std::size_t C = std::size_t(out.channels());
+    std::size_t wildest = 0;
+    double worst = limit;
+    for (std::size_t i = 0; i < residue.rows(); ++i) {
+        const std::uint32_t q = residue.row_pixel(i);
+        if (unseen[q]) continue;
+        const float* v = out.samples() + std::size_t(q) * C;
+        for (std::size_t c = 0; c < C; ++c) {
+            const double m = std::isfinite(v[c]) ? std::abs(double(v[c])) : INFINITY;
+            if (m > worst) worst = m, wildest = q;
+        }
+    }
+    if (!(worst > limit)) return false;
+    unseen[wildest] = true;
+    return true;
+}
+
 }  // namespace
 
 int default_max_iterations(MakeMethod method) { return method == MakeMethod::Paper ? 20000 : 2000; }
@@ -356,9 +383,26 @@ void make(Image& dst, const Image& pixels, const MakeOptions& opt, MakeReport* r
             sys->size() > 0 ? Solver(*sys, opt, opt.method, range, report).solve() : sys->start();
         sys->samples(x, out, opt.threads);
         report.final_residual = shown_residual(*sys, out, pixels, range, opt.threads);
+        // A solve short of the pixels whose samples went far beyond them chased a direction
+        // D hardly sees (a sliver of a region few supersamples fall in), and enlarged it
+        // shows wild: its wildest sample is kept at its pixel value, as unseen ones are, and
+        // the rest solved again (pinning every wild one kept pixels from being shown).
+        const double wild = kFarOff * std::max(max_magnitude(pixels), range);
+        for (int round = 0; round < kWildRounds && opt.model == DisplayModel::Area && !whole && sys->size() > 0;
+             ++round) {
+            if (!(report.final_residual > opt.tolerance) || !pin_wildest_sample(out, wild, residue, unseen)) break;
+            sys = std::make_unique<AreaSystem>(residue, pixels, opt.filter, opt.threads, unseen);
+            MakeReport again;
+            sys->samples(Solver(*sys, opt, opt.method, range, again).solve(), out, opt.threads);
+            report.final_residual = shown_residual(*sys, out, pixels, range, opt.threads);
+            report.operator_applications += again.operator_applications;
+            report.residuals.insert(report.residuals.end(), again.residuals.begin() + 1, again.residuals.end());
+            report.unseen_samples = std::size_t(std::count(unseen.begin(), unseen.end(), true));
+            report.unknowns = pixels.sample_count() - report.unseen_samples;
+        }
+        // GMRES sent off by a D so near singular that the display overflowed: least
+        // squares from the start (CGLS) leave the directions D hardly sees where they began.
         if (!std::isfinite(report.final_residual) && opt.method == MakeMethod::Gmres && sys->size() > 0) {
-            // GMRES sent off by a D so near singular that the display overflowed: least
-            // squares from the start (CGLS) leave the directions D hardly sees where they began.
             MakeReport second;
             second.method = MakeMethod::ConjugateGradient;
             sys->samples(Solver(*sys, opt, second.method, range, second).solve(), out, opt.threads);
