@@ -26,6 +26,7 @@ using refinement::kMaxPixels;
 constexpr int kChainHalf = 2;        // neighbours on each side of a point in its local chain
 constexpr int kGeometryExtra = 2;    // further points on each side shaping the chain's areas
 constexpr double kReach = 2.0;       // pixels whose centre is this near the chain take part
+constexpr double kHalfDiagonal = 0.7072;  // a pixel square's farthest point from its centre (a little more)
 constexpr double kForeign = 0.75;    // a pixel this near another boundary is mixed with a third colour
 constexpr double kMaxTurn = 2.2;     // radians a point's geometry chain may turn, end to end
 constexpr double kDuplicate = 0.1;   // a segment this near a chain all along is a copy of it
@@ -52,11 +53,14 @@ struct Vec {
 Vec sub(Point a, Point b) { return {a.x - b.x, a.y - b.y}; }
 double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
 
+// (Distances by sqrt, not std::hypot: these run for every pixel near every chain, and
+// hypot's guard against overflow cost a tenth of refinement's time.)
 double segment_distance(Point p, Point a, Point b) {
     const Vec ab = sub(b, a), ap = sub(p, a);
     const double len2 = dot(ab, ab);
     const double s = len2 > 0 ? std::clamp(dot(ap, ab) / len2, 0.0, 1.0) : 0.0;
-    return std::hypot(ap.x - s * ab.x, ap.y - s * ab.y);
+    const Vec off{ap.x - s * ab.x, ap.y - s * ab.y};
+    return std::sqrt(dot(off, off));
 }
 
 // True when p lies within kReach of the chain and beside it rather than past its ends,
@@ -68,10 +72,11 @@ bool beside(Point p, const Point* chain, int count) {
         const Vec ab = sub(chain[k + 1], chain[k]), ap = sub(p, chain[k]);
         const double len2 = dot(ab, ab);
         const double raw = len2 > 0 ? dot(ap, ab) / len2 : 0.0, s = std::clamp(raw, 0.0, 1.0);
-        const double d = std::hypot(ap.x - s * ab.x, ap.y - s * ab.y);
-        if (d < best) best = d, past_end = (k == 0 && raw < 0) || (k + 2 == count && raw > 1);
+        const Vec off{ap.x - s * ab.x, ap.y - s * ab.y};
+        const double d2 = dot(off, off);
+        if (d2 < best) best = d2, past_end = (k == 0 && raw < 0) || (k + 2 == count && raw > 1);
     }
-    return best <= kReach && !past_end;
+    return best <= kReach * kReach && !past_end;
 }
 
 // The geometry chain [first, last] around point `middle`, shortened (from alternate ends,
@@ -386,15 +391,26 @@ private:
             }
         if (pixels < kMinPixels) return PointFit{};
 
-        std::array<double, kMaxPixels> area;
+        // The geometry moved by t along the normal has the side polygon moved so: each
+        // pixel's area is the unmoved polygon's in its square moved back. A pixel whose
+        // square lies beyond t of the polygon's sides keeps its area.
+        const refinement::SidePolygon side = refinement::side_polygon(geometry.data(), geometry_count, kReach);
+        std::array<double, kMaxPixels> area, unmoved, clear;  // clear: how far its square is from the sides
+        for (int i = 0; i < pixels; ++i) {
+            const Point c = centres[std::size_t(i)];
+            unmoved[std::size_t(i)] = refinement::covered_area(side, c.x, c.y);
+            double d = INFINITY;
+            for (int k = 0; k + 1 < geometry_count + 2; ++k)
+                d = std::min(d, segment_distance(c, side.corners[std::size_t(k)], side.corners[std::size_t(k) + 1]));
+            clear[std::size_t(i)] = d - kHalfDiagonal;
+        }
         const auto loss_at = [&](double t, refinement::TwoColourFit* fit_out = nullptr) {
-            std::array<Point, kMaxChain> moved;
-            for (int k = 0; k < geometry_count; ++k)
-                moved[std::size_t(k)] = Point{geometry[std::size_t(k)].x + t * out.normal.x,
-                                              geometry[std::size_t(k)].y + t * out.normal.y};
-            const refinement::SidePolygon side = refinement::side_polygon(moved.data(), geometry_count, kReach);
-            for (int i = 0; i < pixels; ++i)
-                area[std::size_t(i)] = refinement::covered_area(side, centres[std::size_t(i)].x, centres[std::size_t(i)].y);
+            for (int i = 0; i < pixels; ++i) {
+                const Point c = centres[std::size_t(i)];
+                area[std::size_t(i)] = clear[std::size_t(i)] > std::abs(t)
+                                           ? unmoved[std::size_t(i)]
+                                           : refinement::covered_area(side, c.x - t * out.normal.x, c.y - t * out.normal.y);
+            }
             const refinement::TwoColourFit f = refinement::fit_two_colours(area.data(), values.data(), pixels, c_, delta_);
             if (fit_out) *fit_out = f;
             return f.ok ? f.loss : 1e300;

@@ -128,10 +128,10 @@ TwoColourFit fit_two_colours(const double* area, const float* const* values, int
                 squared[std::size_t(i)] += r * r;
             }
         }
-        for (int i = 0; i < count; ++i) {
-            const double r = std::sqrt(squared[std::size_t(i)]);
-            weight[std::size_t(i)] = delta > 0 && r > delta ? delta / r : 1.0;
-        }
+        for (int i = 0; i < count; ++i)  // (the root only for outliers: the hot loop of refinement)
+            weight[std::size_t(i)] = delta > 0 && squared[std::size_t(i)] > delta * delta
+                                         ? delta / std::sqrt(squared[std::size_t(i)])
+                                         : 1.0;
     }
     fit.ok = true;
     fit.contrast = std::sqrt(fit.contrast);
