@@ -340,6 +340,22 @@ def test_a_counter_with_corners_between_a_curve_and_a_straight_side_is_closed():
     assert np.mean(missed) <= 0.06, np.round(missed, 2)  # was 0.21
 
 
+def test_a_stroke_end_on_a_pixel_side_is_found_beside_another_part_of_its_letter():
+    """The lower terminal of the demo's "e" ends on a pixel side: pure pixels of the stroke
+    beside pure pixels of the ground. The ground's pixels there see more than one region of
+    the stroke's colour (the letter's smooth pixels fall apart into several), and took
+    another as their other by chance, so no pixel pair was each pure against the other's
+    region, and the cut (3 px of it) was lost. One of them pure against the other's region
+    places it."""
+    sc = scenes.scene("demo")
+    pixels = (np.round(np.clip(scenes.render_truth(sc), 0, 1) * 255) / 255).astype(np.float32)
+    truth = dense(scenes.boundaries(sc))
+    cut = truth[(np.abs(truth[:, 0] - 64.49) < 0.1) & (truth[:, 1] > 51.3) & (truth[:, 1] < 54.2)]
+    assert len(cut) > 100
+    d, _ = cKDTree(dense(bixels.detect_boundaries(pixels))).query(cut)
+    assert d.max() <= 0.05, d.max()  # before: 1.66
+
+
 @pytest.mark.parametrize("seed", range(4))
 def test_sides_on_pixel_sides_are_found_there(seed):
     """A rectangle whose top and bottom lie within a fiftieth of a pixel side (stems and bars

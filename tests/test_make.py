@@ -202,7 +202,7 @@ def test_a_diverging_paper_iteration_returns_its_best_iterate():
 
 @pytest.mark.parametrize("seed", range(3))
 def test_a_region_the_display_hardly_sees_does_not_send_the_samples_off(seed):
-    """Two boundaries a hair apart (as detection once left along a stroke) cut a sliver that
+    """Two boundaries a hair apart (as a detector can leave along a stroke) cut a sliver that
     few of the display's supersamples fall in: D is near singular, and GMRES, short of the
     pixels, chased the direction it hardly sees to samples of 1e15, garbage when enlarged.
     Its wildest sample is kept at its pixel value and the rest solved again: every other

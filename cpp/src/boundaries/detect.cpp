@@ -923,8 +923,17 @@ private:
         return all;
     }
 
+    // Whether pixels (ax, ay) and (qx, qy) differ by a step of the contrast or more.
+    bool stepped(int ax, int ay, int qx, int qy) const {
+        const int C = px_.channels();
+        thread_local std::vector<double> a, b;
+        a.assign(px_.at(ax, ay), px_.at(ax, ay) + C);
+        b.assign(px_.at(qx, qy), px_.at(qx, qy) + C);
+        return basis_.step(a.data(), b.data(), C) >= opt_.contrast;
+    }
+
     // A step between two pixels side by side, each pure in the region the other is pure
-    // in, lies on the side between them: moved off it by the shares of the other region
+    // in (or one in the other's, across a step), lies on the side between them: moved off it by the shares of the other region
     // in each (the column-sum identity for a boundary along the side). A chord of the
     // left or upper pixel.
     void side_chords(const std::vector<Pure>& pure, std::vector<std::vector<Chord>>& rows) const {
@@ -937,20 +946,28 @@ private:
                     const int qx = x + (across ? 1 : 0), qy = y + (across ? 0 : 1);
                     if (qx >= W || qy >= H) continue;
                     const Pure& q = pure[index(qx, qy)];
-                    // Each pure in the region the other is pure in; beside a stroke's core,
-                    // the region's pixel may be pure against any colour (it holds none); and
+                    // Each pure in the region the other is pure in; or one of them against
+                    // the other's, where the two differ by a step (a pixel pure in the
+                    // ground, beside two regions of a letter's colour, takes either as its
+                    // other by chance: the end of a stroke on a pixel side was lost; without
+                    // the step, pure pixels of false regions in JPEG took steps 6 px off);
                     // a pixel pure in the one region nearby, which took the core's colour
                     // for its other (pure_in_local), beside one pure in another region
                     // against it (a letter's counter, too small for a region of its own,
-                    // the ground's colour from the palette).
-                    const bool pair = q.self == p.other && q.other == p.self;
+                    // the ground's colour from the palette); and beside a stroke's core, the
+                    // region's pixel may be pure against any colour (it holds none).
+                    const bool regions =
+                        p.self >= 0 && q.self >= 0 && p.self != q.self &&
+                        ((q.self == p.other && q.other == p.self) || (p.other == kCoreLabel && q.other == p.self) ||
+                         (q.other == kCoreLabel && p.other == q.self) ||
+                         ((q.self == p.other || q.other == p.self) && stepped(x, y, qx, qy)));
                     const bool beside_core = (q.self == kCoreLabel && q.other == p.self && p.self >= 0) ||
                                              (p.self == kCoreLabel && p.other == q.self && q.self >= 0);
-                    const bool beside_local = p.self >= 0 && q.self >= 0 && p.self != q.self &&
-                                              ((p.other == kCoreLabel && q.other == p.self) ||
-                                               (q.other == kCoreLabel && p.other == q.self));
-                    if (!pair && !beside_core && !beside_local) continue;
-                    const double at = 0.5 + q.share - p.share;  // from the pixel's centre
+                    if (!regions && !beside_core) continue;
+                    // Each one's share of the other's region, where it measured that.
+                    const double p_share = p.other == q.self ? p.share : 0.0;
+                    const double q_share = q.other == p.self ? q.share : 0.0;
+                    const double at = 0.5 + q_share - p_share;  // from the pixel's centre
                     Chord c{x, y, {}, {}};
                     if (across)
                         c.a = {x + at, y - 0.5}, c.b = {x + at, y + 0.5};
