@@ -923,19 +923,10 @@ private:
         return all;
     }
 
-    // Whether pixels (ax, ay) and (qx, qy) differ by a step of the contrast or more.
-    bool stepped(int ax, int ay, int qx, int qy) const {
-        const int C = px_.channels();
-        thread_local std::vector<double> a, b;
-        a.assign(px_.at(ax, ay), px_.at(ax, ay) + C);
-        b.assign(px_.at(qx, qy), px_.at(qx, qy) + C);
-        return basis_.step(a.data(), b.data(), C) >= opt_.contrast;
-    }
-
     // A step between two pixels side by side, each pure in the region the other is pure
-    // in (or one in the other's, across a step), lies on the side between them: moved off it by the shares of the other region
-    // in each (the column-sum identity for a boundary along the side). A chord of the
-    // left or upper pixel.
+    // in (or one in the other's, across a step), lies on the side between them: moved off
+    // it by the shares of the other region in each (the column-sum identity for a boundary
+    // along the side). A chord of the left or upper pixel.
     void side_chords(const std::vector<Pure>& pure, std::vector<std::vector<Chord>>& rows) const {
         const int W = px_.width(), H = px_.height();
         for (int y = 0; y < H; ++y)
@@ -960,7 +951,8 @@ private:
                         p.self >= 0 && q.self >= 0 && p.self != q.self &&
                         ((q.self == p.other && q.other == p.self) || (p.other == kCoreLabel && q.other == p.self) ||
                          (q.other == kCoreLabel && p.other == q.self) ||
-                         ((q.self == p.other || q.other == p.self) && stepped(x, y, qx, qy)));
+                         ((q.self == p.other || q.other == p.self) &&
+                          basis_.step(px_.at(x, y), px_.at(qx, qy), px_.channels()) >= opt_.contrast));
                     const bool beside_core = (q.self == kCoreLabel && q.other == p.self && p.self >= 0) ||
                                              (p.self == kCoreLabel && p.other == q.self && q.self >= 0);
                     if (!regions && !beside_core) continue;

@@ -68,16 +68,17 @@ public:
     }
     // The largest channel difference of two working colours, in the input's channels (back
     // by the transpose) but with their chroma difference still weighed: a step JPEG's chroma
-    // blocks make alone is no boundary.
-    double step(const double* a, const double* b, int channels) const {
+    // blocks make alone is no boundary. (Of doubles, or of floats: pixels as they are.)
+    template <class T>
+    double step(const T* a, const T* b, int channels) const {
         double largest = 0;
         if (!active_) {
-            for (int c = 0; c < channels; ++c) largest = std::max(largest, std::abs(b[c] - a[c]));
+            for (int c = 0; c < channels; ++c) largest = std::max(largest, std::abs(double(b[c]) - double(a[c])));
             return largest;
         }
         for (int c = 0; c < 3; ++c) {
             double d = 0;
-            for (int k = 0; k < 3; ++k) d += rotation_[k][c] * (b[k] - a[k]);
+            for (int k = 0; k < 3; ++k) d += rotation_[k][c] * (double(b[k]) - double(a[k]));
             largest = std::max(largest, std::abs(d));
         }
         return largest;

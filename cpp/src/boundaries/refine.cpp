@@ -393,7 +393,7 @@ private:
 
         // The geometry moved by t along the normal has the side polygon moved so: each
         // pixel's area is the unmoved polygon's in its square moved back. A pixel whose
-        // square lies beyond t of the polygon's sides keeps its area.
+        // square lies beyond t of the polygon's sides keeps its area (so do all, unmoved).
         const refinement::SidePolygon side = refinement::side_polygon(geometry.data(), geometry_count, kReach);
         std::array<double, kMaxPixels> area, unmoved, clear;  // clear: how far its square is from the sides
         for (int i = 0; i < pixels; ++i) {
@@ -407,7 +407,7 @@ private:
         const auto loss_at = [&](double t, refinement::TwoColourFit* fit_out = nullptr) {
             for (int i = 0; i < pixels; ++i) {
                 const Point c = centres[std::size_t(i)];
-                area[std::size_t(i)] = clear[std::size_t(i)] > std::abs(t)
+                area[std::size_t(i)] = t == 0.0 || clear[std::size_t(i)] > std::abs(t)
                                            ? unmoved[std::size_t(i)]
                                            : refinement::covered_area(side, c.x - t * out.normal.x, c.y - t * out.normal.y);
             }
