@@ -85,6 +85,37 @@ def test_thin_arcs_are_found_along_their_bends():
     assert np.mean(missed) <= 0.06, np.round(missed, 3)
 
 
+def elbow(rng) -> np.ndarray:
+    """A stroke 1.2 to 1.8 samples wide bent round a quarter circle of inner radius 0.8 to 2
+    between two straight arms, cut square at both ends (the lower bowl of a small "s", an
+    "L" drawn round)."""
+    c = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2)
+    r_in, width, a0 = rng.uniform(0.8, 2.0), rng.uniform(1.2, 1.8), rng.uniform(0, 2 * math.pi)
+    u, v = np.array([math.cos(a0), math.sin(a0)]), np.array([-math.sin(a0), math.cos(a0)])
+    sides = []
+    for r in (r_in, r_in + width):
+        bend = [c + r * (math.cos(t) * u + math.sin(t) * v) for t in np.linspace(0, math.pi / 2, 24)]
+        sides.append([c + r * u - 6 * v, *bend, c + r * v - 6 * u])
+    return scenes.polygon(*map(tuple, sides[0] + sides[1][::-1]))
+
+
+def test_a_thin_strokes_bend_keeps_its_curves():
+    """Where a thin stroke bends between straight arms, the judges of corners saw its other
+    side in the pixels they weighed and put a corner across the stroke (the "s" of small
+    print); a gap its rounded outside left was closed by its arms' crossing, a pixel out.
+    Corners are now judged without the pixels another boundary comes near, and a gap's
+    crossing only where it explains the pixels better than a straight join."""
+    means, largest = [], []
+    for seed in range(24):
+        pixels, truth = render([scenes.Shape((elbow(np.random.default_rng(1300 + seed)),), flat((0.95, 0.9, 0.85)))])
+        d, missed = errors(bixels.detect_boundaries(pixels), truth)
+        assert missed <= 0.03, (seed, missed)
+        means.append(d.mean()), largest.append(d.max())
+    # Before: 0.035 on average; 0.33 the mean largest error, up to 1.09 px off.
+    assert np.mean(means) <= 0.032, np.mean(means)
+    assert np.mean(largest) <= 0.27 and max(largest) <= 0.8, np.round(largest, 2)
+
+
 @pytest.mark.parametrize("noise, most_missed", [(0.0, 0.05), (0.01, 0.2)])
 def test_an_outline_between_two_colours_is_found_on_both_sides(noise, most_missed):
     """A dark line 1.2 to 2 px wide between two colours (line art, a cartoon's outline): a

@@ -15,6 +15,7 @@
 #include "boundaries/corners.hpp"
 #include "boundaries/pixel_error.hpp"
 #include "boundaries/plic.hpp"
+#include "boundaries/segment_grid.hpp"
 #include "boundaries/two_colour_fit.hpp"
 #include "detail/union_find.hpp"
 
@@ -62,6 +63,9 @@ constexpr double kThirdColourApart = 0.25;
 // sharper than the gap left without it (along an edge near a pixel row, in noise of 0.03).
 constexpr double kSideMargin = 0.15;
 constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell whether it is one
+constexpr int kMinWindow = 6;         // and no fewer tell it
+constexpr int kJoinArm = 2;           // nodes of each arm a join is judged with
+constexpr double kOnChain = 0.1;      // px: a boundary this near a chain (continued) all along is the chain's own
 // RMS residual over contrast: two flat colours either side of a boundary put where no
 // chord shows it (a tip beyond a cut, a corner across a gap) explain the pixels this well
 // (a needle's true tip 0.02, a letter's corner 0.05; a spike put through a stem into the
@@ -1113,11 +1117,12 @@ private:
         // Each polyline finished on the threads (its corners, stubs and length its own; loops,
         // which come last, cost most), kept in order.
         std::vector<Polyline> lines = chain_polylines(graph);
+        const refinement::SegmentGrid found(lines, W, H, 1.0);
         std::vector<char> kept(lines.size(), 0);
         parallel_for_dynamic(0, lines.size(), opt_.threads, 8, [&](std::size_t l0, std::size_t l1) {
             for (std::size_t l = l0; l < l1; ++l) {
                 Polyline& line = lines[l];
-                corners::sharpen(line, [this](const Point* cut, int nc, Point* sharp, int ns, int corner) {
+                corners::sharpen(line, [this, &found](const Point* cut, int nc, Point* sharp, int ns, int corner) {
                     // A needle's tip turns too far for one side polygon (its arms, continued,
                     // cross): taken as it is, as its arms' length and straightness tell, unless
                     // the pixel halfway from its cut to it is smooth (a short stroke's sides lean
@@ -1131,15 +1136,15 @@ private:
                         if (x >= 0 && y >= 0 && x < px_.width() && y < px_.height() && smooth_[index(x, y)]) return false;
                         return tip_explained(a, tip, b);
                     }
-                    return place_corner(cut, nc, sharp, ns, corner);
+                    return place_corner(cut, nc, sharp, ns, corner, found);
                 });
-                square_stubs(line);
+                square_stubs(line, found);
                 if (line.size() > 8 && line.front() == line.back() && !junction(line.front())) {
                     // A loop's stub may straddle where it starts: so too with it started halfway.
                     line.pop_back();
                     std::rotate(line.begin(), line.begin() + std::ptrdiff_t(line.size() / 2), line.end());
                     line.push_back(line.front());
-                    square_stubs(line);
+                    square_stubs(line, found);
                 }
                 double length = 0;
                 for (std::size_t k = 1; k < line.size(); ++k) length += dist(line[k - 1], line[k]);
@@ -1193,27 +1198,67 @@ private:
         return std::sqrt(fit.loss / count) <= kShapeMisfit * fit.contrast + 2.0 * noise;
     }
 
-    // How well two flat colours either side of `chain` explain the pixels within
-    // kCornerReach of `centre`: their misfit as refinement fits them (plain least squares),
-    // infinite where the areas cannot part the colours.
-    double chain_misfit(const Point* chain, int n, Point centre, double* relative = nullptr) const {
+    // Whether a boundary other than `chain` (continued straight past its ends, as its side
+    // polygon is) passes within refinement::kForeign of p.
+    static bool foreign_near(Point p, const Point* chain, int n, const refinement::SegmentGrid& others) {
+        using refinement::segment_distance;
+        const double reach = kCornerReach + 1.0;
+        const auto continued = [&](Point from, Point to) {  // to, moved on `reach` away from `from`
+            const double d = dist(from, to);
+            return d > 1e-9 ? Point{to.x + reach * (to.x - from.x) / d, to.y + reach * (to.y - from.y) / d} : to;
+        };
+        const Point before = continued(chain[1], chain[0]), after = continued(chain[n - 2], chain[n - 1]);
+        const auto on_chain = [&](Point q) {
+            if (segment_distance(q, before, chain[0]) < kOnChain || segment_distance(q, chain[n - 1], after) < kOnChain)
+                return true;
+            for (int k = 0; k + 1 < n; ++k)
+                if (segment_distance(q, chain[k], chain[k + 1]) < kOnChain) return true;
+            return false;
+        };
+        return others.foreign_near(p, [&](int, int, Point a, Point b) { return on_chain(a) && on_chain(b); });
+    }
+
+    // The pixels whose centres lie within kCornerReach of `centre`, those another boundary
+    // than `chain` comes near (foreign_near) left out where `others` is given: they mix in
+    // a third colour (a thin stroke's other side), and two flat colours do not explain them.
+    struct Window {
+        int count = 0;
+        std::array<int, refinement::kMaxPixels> x, y;
+    };
+    Window window(Point centre, const Point* chain, int n, const refinement::SegmentGrid* others) const {
+        Window w;
+        for (int y = int(std::ceil(centre.y - kCornerReach)); y <= int(std::floor(centre.y + kCornerReach)); ++y)
+            for (int x = int(std::ceil(centre.x - kCornerReach)); x <= int(std::floor(centre.x + kCornerReach)); ++x) {
+                if (x < 0 || y < 0 || x >= px_.width() || y >= px_.height() || w.count == refinement::kMaxPixels) continue;
+                if (std::hypot(x - centre.x, y - centre.y) > kCornerReach) continue;
+                if (others && foreign_near(Point{double(x), double(y)}, chain, n, *others)) continue;
+                w.x[std::size_t(w.count)] = x, w.y[std::size_t(w.count++)] = y;
+            }
+        return w;
+    }
+
+    // How well two flat colours either side of `chain` explain the pixels of `window`:
+    // their misfit as refinement fits them (plain least squares), infinite where the areas
+    // cannot part the colours; relative: its RMS over their contrast.
+    double chain_misfit(const Point* chain, int n, const Window& window, double* relative = nullptr) const {
         using namespace refinement;
-        if (n > kMaxChain) return INFINITY;
+        if (n > kMaxChain || window.count < kMinWindow) return INFINITY;
         const SidePolygon side = side_polygon(chain, n, kCornerReach + 1.0);
         std::array<double, kMaxPixels> area;
         std::array<const float*, kMaxPixels> values;
-        int count = 0;
-        for (int y = int(std::ceil(centre.y - kCornerReach)); y <= int(std::floor(centre.y + kCornerReach)); ++y)
-            for (int x = int(std::ceil(centre.x - kCornerReach)); x <= int(std::floor(centre.x + kCornerReach)); ++x) {
-                if (x < 0 || y < 0 || x >= px_.width() || y >= px_.height() || count == kMaxPixels) continue;
-                if (std::hypot(x - centre.x, y - centre.y) > kCornerReach) continue;
-                area[std::size_t(count)] = covered_area(side, x, y);
-                if (!std::isfinite(area[std::size_t(count)])) return INFINITY;
-                values[std::size_t(count++)] = px_.at(x, y);
-            }
-        const TwoColourFit fit = fit_two_colours(area.data(), values.data(), count, px_.channels(), 0.0);
-        if (relative) *relative = fit.ok && fit.contrast > 0 ? std::sqrt(fit.loss / count) / fit.contrast : INFINITY;
+        for (int i = 0; i < window.count; ++i) {
+            const int x = window.x[std::size_t(i)], y = window.y[std::size_t(i)];
+            area[std::size_t(i)] = covered_area(side, x, y);
+            if (!std::isfinite(area[std::size_t(i)])) return INFINITY;
+            values[std::size_t(i)] = px_.at(x, y);
+        }
+        const TwoColourFit fit = fit_two_colours(area.data(), values.data(), window.count, px_.channels(), 0.0);
+        if (relative) *relative = fit.ok && fit.contrast > 0 ? std::sqrt(fit.loss / window.count) / fit.contrast : INFINITY;
         return fit.ok ? fit.loss : INFINITY;
+    }
+    // The same over every pixel within kCornerReach of `centre`.
+    double chain_misfit(const Point* chain, int n, Point centre, double* relative = nullptr) const {
+        return chain_misfit(chain, n, window(centre, chain, n, nullptr), relative);
     }
 
     // A stub on a straight side, less than a pixel deep (a crossbar's end beside its stem,
@@ -1221,7 +1266,7 @@ private:
     // out in a wedge. Where the side runs on straight before it and comes back to its line
     // within kMaxStub after, the bulge is put square (a rectangle off the side, placed on a
     // grid of kStubStep, then of kCornerStep) where that misfits the pixels less.
-    void square_stubs(Polyline& line) const {
+    void square_stubs(Polyline& line, const refinement::SegmentGrid& others) const {
         int n = int(line.size());
         for (int i = 2; i + 3 < n; ++i) {
             // The arm: back from line[i] for corners::kMinArm, straight.
@@ -1260,7 +1305,8 @@ private:
             Point chain[refinement::kMaxChain];
             int nc = 0;
             for (int k = i - 1; k <= back + 1; ++k) chain[nc++] = line[std::size_t(k)];
-            const double bulge = chain_misfit(chain, nc, mid);
+            const Window pixels = window(mid, chain, nc, &others);
+            const double bulge = chain_misfit(chain, nc, pixels);
             const double end = along(line[std::size_t(back)]);
             if (!(bulge < INFINITY)) continue;
             Point stub[8] = {line[std::size_t(i - 1)], o, {}, {}, {}, {}, line[std::size_t(back)], line[std::size_t(back + 1)]};
@@ -1270,7 +1316,7 @@ private:
                 stub[3] = {stub[2].x + d * nrm.x, stub[2].y + d * nrm.y};
                 stub[5] = {o.x + s2 * t.x, o.y + s2 * t.y};
                 stub[4] = {stub[5].x + d * nrm.x, stub[5].y + d * nrm.y};
-                return chain_misfit(stub, 8, mid);
+                return chain_misfit(stub, 8, pixels);
             };
             double best = INFINITY, b1 = 0, b2 = 0, bd = 0;
             // Its corners apart from the side's points (s1 > 0, s2 < end).
@@ -1303,18 +1349,21 @@ private:
     // is off): where chain_misfit is least, over a grid of kCornerStep. True when that
     // misfits less than the cut: a rounded corner's cut between straight arms is no cut
     // corner.
-    bool place_corner(const Point* cut, int nc, Point* sharp, int ns, int corner) const {
+    bool place_corner(const Point* cut, int nc, Point* sharp, int ns, int corner,
+                      const refinement::SegmentGrid& others) const {
         const Point at = sharp[corner];
+        const Window pixels = window(at, cut, nc, &others);
         double best = INFINITY;
         Point best_at = at;
         for (int j = -kCornerSteps; j <= kCornerSteps; ++j)
             for (int i = -kCornerSteps; i <= kCornerSteps; ++i) {
                 sharp[corner] = {at.x + i * kCornerStep, at.y + j * kCornerStep};
-                const double m = chain_misfit(sharp, ns, at);
+                const double m = chain_misfit(sharp, ns, pixels);
                 if (m < best) best = m, best_at = sharp[corner];
             }
         sharp[corner] = best_at;
-        return best < chain_misfit(cut, nc, at);
+        // A corner near another boundary changes pixels the window left out: not told.
+        return best < chain_misfit(cut, nc, pixels) && !foreign_near(best_at, cut, nc, others);
     }
 
     // The end of a stroke whose sides' chords stop short of it: dangling ends p and q of
@@ -1345,6 +1394,41 @@ private:
             if (misfit < best) best = misfit, cap_a = a, cap_b = b;
         }
         return best < INFINITY;
+    }
+
+    // The misfit (chain_misfit over `pixels`) of dangling ends a and b joined through the
+    // `count` points `via`, each end's arm from its node `skip` nodes behind the end back
+    // kJoinArm nodes (or to a junction or an end): the last chords bend towards the gap,
+    // and the side polygon runs on along the chain's end segments.
+    double join_misfit(const PointGraph& graph, const std::vector<std::vector<int>>& next, int a, int b, int skip,
+                       const Point* via, int count, const Window& pixels) const {
+        const auto arm = [&](int end, Point* out) {  // from the end back
+            int n = 0;
+            for (int prev = -1, node = end, k = 0; n <= kJoinArm; ++k) {
+                if (k >= skip) out[n++] = graph.nodes[std::size_t(node)];
+                const auto& around = next[std::size_t(node)];
+                if ((prev < 0 && around.size() != 1) || (prev >= 0 && around.size() != 2)) break;
+                const int following = node_after(next, prev, node);
+                prev = node, node = following;
+            }
+            return n;
+        };
+        Point from_a[kJoinArm + 1], from_b[kJoinArm + 1], chain[2 * kJoinArm + 4];
+        const int na = arm(a, from_a), nb = arm(b, from_b);
+        int n = 0;
+        for (int k = na - 1; k >= 0; --k) chain[n++] = from_a[k];
+        for (int k = 0; k < count; ++k) chain[n++] = via[k];
+        for (int k = 0; k < nb; ++k) chain[n++] = from_b[k];
+        return chain_misfit(chain, n, pixels);
+    }
+
+    // Whether a corner at `at` joining dangling ends a and b explains the pixels around it
+    // better than the straight join (a rounded corner's pixel that no chord crossed leaves
+    // a gap that its straight arms, continued, cross a pixel beyond).
+    bool sharper_than_straight(const PointGraph& graph, const std::vector<std::vector<int>>& next, int a, int b,
+                               Point at) const {
+        const Window pixels = window(at, nullptr, 0, nullptr);
+        return join_misfit(graph, next, a, b, 0, &at, 1, pixels) < join_misfit(graph, next, a, b, 0, nullptr, 0, pixels);
     }
 
     // Where the last chords out of dangling ends a and b, continued, cross within reach of
@@ -1380,8 +1464,10 @@ private:
 
     // Joins pairs of dangling ends, nearest first, at the crossing of their lines when it
     // lies ahead of both (a corner PLIC cut, a needle's tip its chords stop short of): of
-    // their straight arms within kArmGapRadius, of their last chords within kGapRadius; else
-    // straight, within 0.8. Then those still dangling, within kLooseGapRadius.
+    // their straight arms within kArmGapRadius, of their last chords within kGapRadius;
+    // with a cap across side by side arms (a stroke's end); straight where that explains
+    // the pixels better than those, or within 0.8. Then those still dangling, within
+    // kLooseGapRadius.
     // next: each node's neighbours, kept up to date.
     void close_gaps(PointGraph& graph, std::vector<int>& degree, std::vector<std::vector<int>>& next) const {
         std::vector<int> ends;
@@ -1418,22 +1504,44 @@ private:
             for (int skip = 0; skip < 3 && !crossed; ++skip)
                 if (straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w))
                     crossed = corners::turns(u, w) && corners::crossing(pa, u, qb, w, corners::kMaxReach, at) &&
-                              tip_explained(p, at, q);
+                              tip_explained(p, at, q) && sharper_than_straight(graph, next, pr.a, pr.b, at);
+            const bool arms_crossed = crossed;
             if (!crossed && pr.d < kGapRadius) crossed = last_chords_cross(graph, next, pr.a, pr.b, 1.0, at);
             // Side by side and a stroke's width apart, the arms end in a cap.
             Point cap_a, cap_b;
             bool capped = false;
             int skip = 0;
-            if (!crossed && pr.d >= kMinCapWidth && clean(p) && clean(q))
+            if (!arms_crossed && pr.d >= kMinCapWidth && clean(p) && clean(q))
                 for (; skip < 3 && !capped; skip += capped ? 0 : 1)
                     capped = straight_arm(graph, next, pr.a, skip, pa, u) && straight_arm(graph, next, pr.b, skip, qb, w) &&
                              u.x * w.x + u.y * w.y >= kCapCosine && place_cap(pa, u, qb, w, cap_a, cap_b);
             // Sides too short for straight arms (a crossbar's end beside its stem, a hyphen):
             // the cap along their last chords, where those run on side by side.
-            if (!crossed && !capped && pr.d >= kMinCapWidth && clean(p) && clean(q) &&
+            if (!arms_crossed && !capped && pr.d >= kMinCapWidth && clean(p) && clean(q) &&
                 last_chord(graph, next, pr.a, u) && last_chord(graph, next, pr.b, w) &&
                 u.x * w.x + u.y * w.y >= kCapCosine && place_cap(p, u, q, w, cap_a, cap_b))
                 capped = true, skip = 0;
+            // Whichever of the tip (the last chords' crossing), the cap and a straight join
+            // explains the pixels around the gap best: a rounded end's pixel that no chord
+            // crossed leaves a gap its last chords cross a pixel beyond, and a cap cuts it
+            // square.
+            bool straight = false;
+            if (!arms_crossed && (crossed || capped)) {
+                const Window pixels = window({0.5 * (p.x + q.x), 0.5 * (p.y + q.y)}, nullptr, 0, nullptr);
+                const Point cap[2] = {cap_a, cap_b};
+                const double as_tip = crossed ? join_misfit(graph, next, pr.a, pr.b, 0, &at, 1, pixels) : INFINITY;
+                const double as_cap = capped ? join_misfit(graph, next, pr.a, pr.b, skip, cap, 2, pixels) : INFINITY;
+                const double as_line = join_misfit(graph, next, pr.a, pr.b, 0, nullptr, 0, pixels);
+                // Where a join's misfit is infinite, the pixels cannot tell (the chains of a tiny
+                // shape wind round it): the tip, else the cap.
+                if (as_line < INFINITY && (!crossed || as_tip < INFINITY) && (!capped || as_cap < INFINITY)) {
+                    crossed = as_tip < as_line && as_tip <= as_cap;
+                    capped = as_cap < as_line && !crossed;
+                    straight = !crossed && !capped;
+                } else if (crossed) {
+                    capped = false;
+                }
+            }
             if (capped) {
                 // The skipped nodes, bent towards the corners, are put evenly on the arms
                 // (from the end back).
@@ -1454,7 +1562,7 @@ private:
                 next.push_back({pr.a, b}), next.push_back({a, pr.b});
             } else if (crossed) {
                 join_via(graph, degree, next, pr.a, pr.b, at);  // the arms run on through (the next pair's may)
-            } else if (pr.d <= 0.8) {
+            } else if (straight || pr.d <= 0.8) {
                 graph.edges.emplace_back(pr.a, pr.b);
                 next[std::size_t(pr.a)].push_back(pr.b), next[std::size_t(pr.b)].push_back(pr.a);
             } else {

@@ -13,6 +13,7 @@
 #include "bixels/parallel.hpp"
 #include "bixels/render.hpp"
 #include "boundaries/pixel_error.hpp"
+#include "boundaries/segment_grid.hpp"
 #include "boundaries/two_colour_fit.hpp"
 #include "detail/finite_pixels.hpp"
 
@@ -22,12 +23,13 @@ namespace {
 
 using refinement::kMaxChain;
 using refinement::kMaxPixels;
+using refinement::segment_distance;
+using refinement::SegmentGrid;
 
 constexpr int kChainHalf = 2;        // neighbours on each side of a point in its local chain
 constexpr int kGeometryExtra = 2;    // further points on each side shaping the chain's areas
 constexpr double kReach = 2.0;       // pixels whose centre is this near the chain take part
 constexpr double kHalfDiagonal = 0.7072;  // a pixel square's farthest point from its centre (a little more)
-constexpr double kForeign = 0.75;    // a pixel this near another boundary is mixed with a third colour
 constexpr double kMaxTurn = 2.2;     // radians a point's geometry chain may turn, end to end
 constexpr double kDuplicate = 0.1;   // a segment this near a chain all along is a copy of it
 constexpr double kSpacing = 1.5;     // points at least this dense along the boundaries, in samples (tile points lie up to sqrt 2 apart)
@@ -52,16 +54,6 @@ struct Vec {
 };
 Vec sub(Point a, Point b) { return {a.x - b.x, a.y - b.y}; }
 double dot(Vec a, Vec b) { return a.x * b.x + a.y * b.y; }
-
-// (Distances by sqrt, not std::hypot: these run for every pixel near every chain, and
-// hypot's guard against overflow cost a tenth of refinement's time.)
-double segment_distance(Point p, Point a, Point b) {
-    const Vec ab = sub(b, a), ap = sub(p, a);
-    const double len2 = dot(ab, ab);
-    const double s = len2 > 0 ? std::clamp(dot(ap, ab) / len2, 0.0, 1.0) : 0.0;
-    const Vec off{ap.x - s * ab.x, ap.y - s * ab.y};
-    return std::sqrt(dot(off, off));
-}
 
 // True when p lies within kReach of the chain and beside it rather than past its ends,
 // where the boundary, no longer the chain's, bends away from the chain's continuation.
@@ -104,62 +96,6 @@ void limit_turning(const PointAt& point, int middle, int& first, int& last) {
     }
     first = a, last = b;
 }
-
-// Segments bucketed by the unit cells they come within kForeign of, for the question "is
-// another boundary near this pixel".
-class SegmentGrid {
-public:
-    SegmentGrid(const std::vector<Polyline>& lines, int width, int height)
-        : x0_(-int(kMargin) - 2), y0_(-int(kMargin) - 2), w_(width + 2 * (int(kMargin) + 2)),
-          h_(height + 2 * (int(kMargin) + 2)) {
-        std::vector<std::pair<int, int>> entries;  // (cell, segment)
-        for (int l = 0; l < int(lines.size()); ++l)
-            for (int s = 0; s + 1 < int(lines[l].size()); ++s) {
-                const Point a = lines[l][s], b = lines[l][s + 1];
-                // Cells clamped in floating point first: points may lie far off the image.
-                const auto cell = [](double v, int origin, int size) {
-                    return int(std::floor(std::clamp(v - origin, -1.0, double(size))));
-                };
-                const int cx0 = std::max(0, cell(std::min(a.x, b.x) - kForeign, x0_, w_));
-                const int cx1 = std::min(w_ - 1, cell(std::max(a.x, b.x) + kForeign, x0_, w_));
-                const int cy0 = std::max(0, cell(std::min(a.y, b.y) - kForeign, y0_, h_));
-                const int cy1 = std::min(h_ - 1, cell(std::max(a.y, b.y) + kForeign, y0_, h_));
-                for (int cy = cy0; cy <= cy1; ++cy)
-                    for (int cx = cx0; cx <= cx1; ++cx) entries.emplace_back(cy * w_ + cx, int(segments_.size()));
-                segments_.push_back({l, s, a, b});
-            }
-        start_.assign(std::size_t(w_) * std::size_t(h_) + 1, 0);
-        for (const auto& e : entries) ++start_[std::size_t(e.first) + 1];
-        for (std::size_t k = 1; k < start_.size(); ++k) start_[k] += start_[k - 1];
-        ids_.resize(entries.size());
-        std::vector<int> fill(start_.begin(), start_.end() - 1);
-        for (const auto& e : entries) ids_[std::size_t(fill[std::size_t(e.first)]++)] = e.second;
-    }
-
-    // True when a segment other than those `own` accepts (line, segment index, ends)
-    // passes within kForeign of p.
-    template <class Own>
-    bool foreign_near(Point p, const Own& own) const {
-        const int cx = int(std::floor(p.x)) - x0_, cy = int(std::floor(p.y)) - y0_;
-        if (cx < 0 || cy < 0 || cx >= w_ || cy >= h_) return false;
-        const std::size_t cell = std::size_t(cy) * std::size_t(w_) + std::size_t(cx);
-        for (int k = start_[cell]; k < start_[cell + 1]; ++k) {
-            const Segment& s = segments_[std::size_t(ids_[std::size_t(k)])];
-            if (segment_distance(p, s.a, s.b) < kForeign && !own(s.line, s.index, s.a, s.b)) return true;
-        }
-        return false;
-    }
-
-private:
-    struct Segment {
-        int line, index;
-        Point a, b;
-    };
-    int x0_, y0_, w_, h_;
-    std::vector<Segment> segments_;
-    std::vector<int> start_, ids_;
-};
-
 
 // The polylines cut at every junction (a vertex where another polyline ends, or that
 // several share: a T drawn as a line and an arm ending on it, a figure 8), so that each
@@ -305,7 +241,7 @@ public:
     // Fits every point of `lines` in place; search: also the best move along the normal.
     std::vector<PointFit> fit(const std::vector<Polyline>& lines, const std::vector<FitPoint>& points,
                               const std::vector<Polyline>& origin, const std::vector<char>& search) const {
-        const SegmentGrid grid(lines, w_, h_);
+        const SegmentGrid grid(lines, w_, h_, kMargin);
         std::vector<PointFit> fits(points.size());
         parallel_for(0, points.size(), opt_.threads, 16, [&](std::size_t b, std::size_t e) {
             for (std::size_t k = b; k < e; ++k) fits[k] = fit_point(lines, grid, points[k], origin, search[k] != 0);
