@@ -493,6 +493,29 @@ def test_strokes_too_short_for_straight_sides_are_capped():
     assert np.mean(missed_all) <= 0.06 and closed >= 7, (np.mean(missed_all), closed)  # were 0.49 and 1
 
 
+def test_corners_of_squares_whose_sides_lie_just_inside_pixels_are_put_where_the_pixels_show():
+    """Squares whose sides lie 0.02 to 0.15 samples inside a pixel column or row (a letter's
+    stem drawn on the pixel grid), flat and shaded: the corner's vertex, where the chords of
+    the pixels beside it met, cut it by up to 0.1 px. Each vertex turning 30 degrees or more
+    is moved along its bisector to where the pixels put it, no farther than 0.2 px past where
+    its neighbours' lines cross (in shading, two flat colours took a spike 0.4 px out for a
+    corner)."""
+    largest = []
+    for seed in range(32):
+        rng = np.random.default_rng(1700 + seed)
+        a, half = rng.uniform(-0.01, 0.01), float(rng.integers(4, 8))
+        c = np.array([SIZE / 2, SIZE / 2]) + 0.5 + rng.uniform(0.02, 0.15, 2) * rng.choice([-1, 1], 2)
+        t, n = np.array([math.cos(a), math.sin(a)]), np.array([-math.sin(a), math.cos(a)])
+        corners = [c + half * (sx * t + sy * n) for sx, sy in ((-1, -1), (1, -1), (1, 1), (-1, 1))]
+        fill = (scenes.Gradient((0, 0), (SIZE, SIZE * 0.3), (0.1, 0.1, 0.45), (0.45, 0.05, 0.2)) if seed % 2
+                else flat((0.15, 0.1, 0.4)))
+        pixels, _ = render([scenes.Shape((scenes.polygon(*map(tuple, corners)),), fill)])
+        found = cKDTree(dense(bixels.detect_boundaries(pixels)))
+        largest.append(max(found.query(k)[0] for k in corners))
+    # Before: 0.058 on average (now 0.042); the spike put the largest at 0.4.
+    assert np.mean(largest) <= 0.048 and max(largest) <= 0.15, (np.mean(largest), np.round(largest, 2))
+
+
 def test_a_stub_off_a_straight_side_is_put_square():
     """A stub less than a pixel deep off a stem's side (a crossbar's end beside its stem,
     a serif): each pixel's chord follows the stub's mean depth over it, so the side bulged

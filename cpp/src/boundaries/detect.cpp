@@ -64,6 +64,12 @@ constexpr double kThirdColourApart = 0.25;
 constexpr double kSideMargin = 0.15;
 constexpr double kCornerReach = 2.0;  // pixels this near a corner put back tell whether it is one
 constexpr int kMinWindow = 6;         // and no fewer tell it
+// A vertex (place_vertices) is looked for from this many steps of kCornerStep behind where
+// the chords put it to this many on.
+constexpr int kVertexStepsBack = 5, kVertexSteps = 10;
+constexpr double kVertexTurn = 0.5236;  // radians (30 degrees): a vertex turning this much is placed
+constexpr double kVertexGain = 0.8;     // where the pixels take its new place this much better
+constexpr int kVertexOvershoot = 2;     // steps past its neighbours' lines' crossing, at most
 constexpr int kJoinArm = 2;           // nodes of each arm a join is judged with
 constexpr double kOnChain = 0.1;      // px: a boundary this near a chain (continued) all along is the chain's own
 // RMS residual over contrast: two flat colours either side of a boundary put where no
@@ -1138,6 +1144,7 @@ private:
                     }
                     return place_corner(cut, nc, sharp, ns, corner, found);
                 });
+                place_vertices(line, found, junction(line.front()));
                 square_stubs(line, found);
                 if (line.size() > 8 && line.front() == line.back() && !junction(line.front())) {
                     // A loop's stub may straddle where it starts: so too with it started halfway.
@@ -1364,6 +1371,66 @@ private:
         sharp[corner] = best_at;
         // A corner near another boundary changes pixels the window left out: not told.
         return best < chain_misfit(cut, nc, pixels) && !foreign_near(best_at, cut, nc, others);
+    }
+
+    // Each vertex where the line turns kVertexTurn or more (a corner whose chords met in the
+    // corner pixel, a notch where two curves meet) moved along its bisector to where the
+    // pixels put it: where two flat colours either side of it and its two neighbours each
+    // way, over the pixels no other boundary comes near, misfit least, from kVertexStepsBack
+    // steps of kCornerStep behind it to kVertexSteps on. Taken where that misfits
+    // kVertexGain times less, within kShapeMisfit. A line's ends stay (junctions share
+    // them), and so does a loop's start where it is a junction (`fixed_front`).
+    void place_vertices(Polyline& line, const refinement::SegmentGrid& others, bool fixed_front) const {
+        const bool closed = line.size() > 3 && line.front() == line.back();
+        const int n = int(line.size()) - (closed ? 1 : 0);
+        if (n < 3) return;
+        const auto at = [&](int k) -> Point& { return line[std::size_t(closed ? (k % n + n) % n : k)]; };
+        for (int k = closed && !fixed_front ? 0 : 1; k < (closed ? n : n - 1); ++k) {
+            const Point a = at(k - 1), v = at(k), b = at(k + 1);
+            const double ux = v.x - a.x, uy = v.y - a.y, wx = v.x - b.x, wy = v.y - b.y;
+            const double lu = std::hypot(ux, uy), lw = std::hypot(wx, wy);
+            if (!(lu > 1e-9 && lw > 1e-9) || -(ux * wx + uy * wy) / (lu * lw) > std::cos(kVertexTurn)) continue;
+            const double ox = ux / lu + wx / lw, oy = uy / lu + wy / lw, lo = std::hypot(ox, oy);
+            if (!(lo > 1e-9)) continue;
+            const Point out{ox / lo, oy / lo};  // out of the corner, away from its neighbours
+            Point chain[5];
+            int nc = 0, middle = 0;
+            for (int j = k - 2; j <= k + 2; ++j) {
+                if (!closed && (j < 0 || j >= n)) continue;
+                if (j == k) middle = nc;
+                chain[nc++] = at(j);
+            }
+            const Window pixels = window(v, chain, nc, &others);
+            const double misfit = chain_misfit(chain, nc, pixels);
+            if (!(misfit < INFINITY)) continue;
+            double best = misfit;
+            Point best_v = v;
+            // No farther out than kVertexOvershoot steps past where the lines of its
+            // neighbours' segments cross (a corner's arms run on to it, a curve's bend further
+            // on): in shading, two flat colours take a spike for the corner.
+            int steps = kVertexSteps;
+            if (middle >= 2 && middle + 2 < nc) {
+                Point cross;
+                const Point p0 = chain[middle - 2], p1 = chain[middle - 1], q0 = chain[middle + 2], q1 = chain[middle + 1];
+                const double lp = dist(p0, p1), lq = dist(q0, q1);
+                if (lp > 1e-9 && lq > 1e-9 &&
+                    corners::crossing(p1, {(p1.x - p0.x) / lp, (p1.y - p0.y) / lp}, q1, {(q1.x - q0.x) / lq, (q1.y - q0.y) / lq},
+                                      corners::kMaxReach, cross))
+                    steps = std::min(steps, int(std::ceil(((cross.x - v.x) * out.x + (cross.y - v.y) * out.y) / kCornerStep)) + kVertexOvershoot);
+            }
+            for (int j = -kVertexStepsBack; j <= steps; ++j) {
+                chain[middle] = {v.x + j * kCornerStep * out.x, v.y + j * kCornerStep * out.y};
+                const double m = chain_misfit(chain, nc, pixels);
+                if (m < best) best = m, best_v = chain[middle];
+            }
+            double relative = INFINITY;
+            chain[middle] = best_v;
+            chain_misfit(chain, nc, pixels, &relative);
+            if (best < kVertexGain * misfit && relative <= kShapeMisfit && !foreign_near(best_v, chain, nc, others)) {
+                at(k) = best_v;
+                if (closed && k == 0) line.back() = best_v;
+            }
+        }
     }
 
     // The end of a stroke whose sides' chords stop short of it: dangling ends p and q of
