@@ -67,7 +67,6 @@ constexpr int kMinWindow = 6;         // and no fewer tell it
 // A vertex (place_vertices) is looked for from this many steps of kCornerStep behind where
 // the chords put it to this many on.
 constexpr int kVertexStepsBack = 5, kVertexSteps = 10;
-constexpr double kVertexTurn = 0.5236;  // radians (30 degrees): a vertex turning this much is placed
 constexpr double kVertexGain = 0.8;     // where the pixels take its new place this much better
 constexpr int kVertexOvershoot = 2;     // steps past its neighbours' lines' crossing, at most
 constexpr int kJoinArm = 2;           // nodes of each arm a join is judged with
@@ -129,6 +128,16 @@ bool on_the_way(const Q* q, const double* from, const T* to, int channels) {
 int node_after(const std::vector<std::vector<int>>& next, int prev, int node) {
     const std::vector<int>& around = next[std::size_t(node)];
     return around[0] == prev ? around.back() : around[0];
+}
+
+// On along an arm from `node`, reached from `prev` (-1: `node` is the arm's end), to the
+// node after it; false at a junction or an end.
+bool step_along(const std::vector<std::vector<int>>& next, int& prev, int& node) {
+    const std::size_t degree = next[std::size_t(node)].size();
+    if (prev >= 0 ? degree != 2 : degree != 1) return false;
+    const int following = node_after(next, prev, node);
+    prev = node, node = following;
+    return true;
 }
 
 struct Chord {
@@ -1205,28 +1214,37 @@ private:
         return std::sqrt(fit.loss / count) <= kShapeMisfit * fit.contrast + 2.0 * noise;
     }
 
-    // Whether a boundary other than `chain` (continued straight past its ends, as its side
-    // polygon is) passes within refinement::kForeign of p.
-    static bool foreign_near(Point p, const Point* chain, int n, const refinement::SegmentGrid& others) {
-        using refinement::segment_distance;
-        const double reach = kCornerReach + 1.0;
-        const auto continued = [&](Point from, Point to) {  // to, moved on `reach` away from `from`
-            const double d = dist(from, to);
-            return d > 1e-9 ? Point{to.x + reach * (to.x - from.x) / d, to.y + reach * (to.y - from.y) / d} : to;
-        };
-        const Point before = continued(chain[1], chain[0]), after = continued(chain[n - 2], chain[n - 1]);
-        const auto on_chain = [&](Point q) {
+    // A chain continued straight past its ends, as its side polygon is: what of the
+    // boundaries near it is its own.
+    struct OwnChain {
+        const Point* chain;
+        int n;
+        Point before{}, after{};
+        OwnChain(const Point* c, int count) : chain(c), n(count) {
+            if (n < 2) return;
+            const double reach = kCornerReach + 1.0;
+            const auto continued = [&](Point from, Point to) {  // to, moved on `reach` away from `from`
+                const double d = dist(from, to);
+                return d > 1e-9 ? Point{to.x + reach * (to.x - from.x) / d, to.y + reach * (to.y - from.y) / d} : to;
+            };
+            before = continued(chain[1], chain[0]), after = continued(chain[n - 2], chain[n - 1]);
+        }
+        bool on(Point q) const {
+            using refinement::segment_distance;
             if (segment_distance(q, before, chain[0]) < kOnChain || segment_distance(q, chain[n - 1], after) < kOnChain)
                 return true;
             for (int k = 0; k + 1 < n; ++k)
                 if (segment_distance(q, chain[k], chain[k + 1]) < kOnChain) return true;
             return false;
-        };
-        return others.foreign_near(p, [&](int, int, Point a, Point b) { return on_chain(a) && on_chain(b); });
-    }
+        }
+        // Whether a boundary other than the chain passes within refinement::kForeign of p.
+        bool foreign_near(Point p, const refinement::SegmentGrid& others) const {
+            return others.foreign_near(p, [&](int, int, Point a, Point b) { return on(a) && on(b); });
+        }
+    };
 
     // The pixels whose centres lie within kCornerReach of `centre`, those another boundary
-    // than `chain` comes near (foreign_near) left out where `others` is given: they mix in
+    // than `chain` comes near (OwnChain::foreign_near) left out where `others` is given: they mix in
     // a third colour (a thin stroke's other side), and two flat colours do not explain them.
     struct Window {
         int count = 0;
@@ -1234,11 +1252,12 @@ private:
     };
     Window window(Point centre, const Point* chain, int n, const refinement::SegmentGrid* others) const {
         Window w;
+        const OwnChain own(chain, others ? n : 0);  // (no chain without others)
         for (int y = int(std::ceil(centre.y - kCornerReach)); y <= int(std::floor(centre.y + kCornerReach)); ++y)
             for (int x = int(std::ceil(centre.x - kCornerReach)); x <= int(std::floor(centre.x + kCornerReach)); ++x) {
                 if (x < 0 || y < 0 || x >= px_.width() || y >= px_.height() || w.count == refinement::kMaxPixels) continue;
                 if (std::hypot(x - centre.x, y - centre.y) > kCornerReach) continue;
-                if (others && foreign_near(Point{double(x), double(y)}, chain, n, *others)) continue;
+                if (others && own.foreign_near(Point{double(x), double(y)}, *others)) continue;
                 w.x[std::size_t(w.count)] = x, w.y[std::size_t(w.count++)] = y;
             }
         return w;
@@ -1370,12 +1389,12 @@ private:
             }
         sharp[corner] = best_at;
         // A corner near another boundary changes pixels the window left out: not told.
-        return best < chain_misfit(cut, nc, pixels) && !foreign_near(best_at, cut, nc, others);
+        return best < chain_misfit(cut, nc, pixels) && !OwnChain(cut, nc).foreign_near(best_at, others);
     }
 
-    // Each vertex where the line turns kVertexTurn or more (a corner whose chords met in the
-    // corner pixel, a notch where two curves meet) moved along its bisector to where the
-    // pixels put it: where two flat colours either side of it and its two neighbours each
+    // Each vertex where the line turns 30 degrees or more (corners::turns; a corner whose
+    // chords met in the corner pixel, a notch where two curves meet) moved along its
+    // bisector to where the pixels put it: where two flat colours either side of it and its two neighbours each
     // way, over the pixels no other boundary comes near, misfit least, from kVertexStepsBack
     // steps of kCornerStep behind it to kVertexSteps on. Taken where that misfits
     // kVertexGain times less, within kShapeMisfit. A line's ends stay (junctions share
@@ -1387,10 +1406,11 @@ private:
         const auto at = [&](int k) -> Point& { return line[std::size_t(closed ? (k % n + n) % n : k)]; };
         for (int k = closed && !fixed_front ? 0 : 1; k < (closed ? n : n - 1); ++k) {
             const Point a = at(k - 1), v = at(k), b = at(k + 1);
-            const double ux = v.x - a.x, uy = v.y - a.y, wx = v.x - b.x, wy = v.y - b.y;
-            const double lu = std::hypot(ux, uy), lw = std::hypot(wx, wy);
-            if (!(lu > 1e-9 && lw > 1e-9) || -(ux * wx + uy * wy) / (lu * lw) > std::cos(kVertexTurn)) continue;
-            const double ox = ux / lu + wx / lw, oy = uy / lu + wy / lw, lo = std::hypot(ox, oy);
+            const double lu = dist(a, v), lw = dist(b, v);
+            if (!(lu > 1e-9 && lw > 1e-9)) continue;
+            const Point u{(v.x - a.x) / lu, (v.y - a.y) / lu}, w{(v.x - b.x) / lw, (v.y - b.y) / lw};  // into v
+            if (!corners::turns(u, w)) continue;
+            const double ox = u.x + w.x, oy = u.y + w.y, lo = std::hypot(ox, oy);
             if (!(lo > 1e-9)) continue;
             const Point out{ox / lo, oy / lo};  // out of the corner, away from its neighbours
             Point chain[5];
@@ -1426,7 +1446,7 @@ private:
             double relative = INFINITY;
             chain[middle] = best_v;
             chain_misfit(chain, nc, pixels, &relative);
-            if (best < kVertexGain * misfit && relative <= kShapeMisfit && !foreign_near(best_v, chain, nc, others)) {
+            if (best < kVertexGain * misfit && relative <= kShapeMisfit && !OwnChain(chain, nc).foreign_near(best_v, others)) {
                 at(k) = best_v;
                 if (closed && k == 0) line.back() = best_v;
             }
@@ -1473,10 +1493,7 @@ private:
             int n = 0;
             for (int prev = -1, node = end, k = 0; n <= kJoinArm; ++k) {
                 if (k >= skip) out[n++] = graph.nodes[std::size_t(node)];
-                const auto& around = next[std::size_t(node)];
-                if ((prev < 0 && around.size() != 1) || (prev >= 0 && around.size() != 2)) break;
-                const int following = node_after(next, prev, node);
-                prev = node, node = following;
+                if (!step_along(next, prev, node)) break;
             }
             return n;
         };
@@ -1730,14 +1747,7 @@ private:
     bool straight_arm(const PointGraph& graph, const std::vector<std::vector<int>>& next, int end, int skip,
                       Point& at, Point& u) const {
         int prev = -1, node = end;
-        const auto step = [&]() {  // on to the node after `node`, false at a junction or an end
-            const auto& around = next[std::size_t(node)];
-            if (prev >= 0 && around.size() != 2) return false;
-            if (prev < 0 && around.size() != 1) return false;
-            const int following = node_after(next, prev, node);
-            prev = node, node = following;
-            return true;
-        };
+        const auto step = [&]() { return step_along(next, prev, node); };
         for (int k = 0; k < skip; ++k)
             if (!step()) return false;
         Point arm[10] = {graph.nodes[std::size_t(node)]};  // from `at` back
