@@ -183,6 +183,19 @@ def test_the_thin_end_of_a_wedge_takes_its_colour_from_farther_along():
     assert np.mean(means) <= 0.035 and max(means) <= 0.06, np.round(means, 3)  # were 0.093 and 0.21
 
 
+def test_no_boundary_is_found_twice():
+    """Chords of two pixels (a wedge's thin end, both its sides; the notch of an "x") may end
+    at the same two nodes. Each made an edge of its own: the segment was found twice, as
+    lines of two points whose ends became junctions, and the outline they cut lost its
+    corner placement there (an "x"'s notch stayed rounded, 0.16 px off)."""
+    shapes = [scenes.Shape((scenes.wedge((6.3 + 9 * k, 40.2), -math.pi / 2 + 0.05 * k, 34.0, math.radians(3 + k)),),
+                           flat((0.8, 0.15, 0.1))) for k in range(4)]
+    for pixels in (render(shapes)[0], (np.round(np.clip(scenes.render_truth(scenes.scene("demo")), 0, 1) * 255) / 255)):
+        lines = bixels.detect_boundaries(pixels.astype(np.float32))
+        segments = [tuple(sorted((tuple(p), tuple(q)))) for line in lines for p, q in zip(line[:-1], line[1:])]
+        assert len(segments) == len(set(segments)), len(segments) - len(set(segments))
+
+
 def test_a_counter_too_small_for_a_region_keeps_its_sides_on_pixel_sides():
     """A letter's counter 3 or 4 px wide (the ground seen through it) has no smooth pixels
     of its own: its pure pixels take the ground's colour from the palette, the ink's beside

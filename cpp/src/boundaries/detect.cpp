@@ -1111,9 +1111,11 @@ private:
         std::vector<int> degree(graph.nodes.size(), 0);
         std::vector<std::vector<int>> next(graph.nodes.size());  // each node's neighbours
         std::vector<int> edge_of(chords.size(), -1);  // each chord's edge in the graph
+        std::set<std::pair<int, int>> joined;
         for (std::size_t i = 0; i < chords.size(); ++i) {
             const int a = node_of[2 * i], b = node_of[2 * i + 1];
             if (a == b) continue;
+            if (!joined.emplace(std::min(a, b), std::max(a, b)).second) continue;
             edge_of[i] = int(graph.edges.size());
             graph.edges.emplace_back(a, b);
             ++degree[std::size_t(a)];
