@@ -384,6 +384,26 @@ def test_a_counter_with_corners_between_a_curve_and_a_straight_side_is_closed():
     assert np.mean(missed) <= 0.06, np.round(missed, 2)  # was 0.21
 
 
+def test_the_corners_of_small_half_discs_are_put_where_their_sides_meet():
+    """Half-discs of radius 2.5 to 5 at any angle (a "D", the bowl of an "e" meeting its bar):
+    where the arc meets the straight side, a join through two corners, the straight side
+    run on to the corner and a spike of no area out along the arc's last chord, explained
+    the pixels as well as the corner alone, and was taken (1.3 px off); a vertex put out to
+    the corner was refused, its own old segments taken for another boundary."""
+    worst = []
+    for seed in range(24):
+        rng = np.random.default_rng(900 + seed)
+        r, a0 = rng.uniform(2.5, 5), rng.uniform(0, 2 * math.pi)
+        centre = np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2)
+        arc = [tuple(centre + r * np.array([math.cos(t), math.sin(t)])) for t in np.linspace(a0, a0 + math.pi, 200)]
+        pixels, truth = render([scenes.Shape((scenes.polygon(*arc),), flat((0.8, 0.2, 0.1)))])
+        found = dense(bixels.detect_boundaries(pixels))
+        near_corner = np.linalg.norm(found[:, None] - np.array([arc[0], arc[-1]])[None], axis=2).min(1) < 1.5
+        worst.append(cKDTree(dense(truth)).query(found[near_corner])[0].max())
+    # Before: mean 0.36, worst 1.31
+    assert np.mean(worst) <= 0.25 and max(worst) <= 0.6, np.round(worst, 2)
+
+
 def test_a_stroke_end_on_a_pixel_side_is_found_beside_another_part_of_its_letter():
     """The lower terminal of the demo's "e" ends on a pixel side: pure pixels of the stroke
     beside pure pixels of the ground. The ground's pixels there see more than one region of

@@ -68,6 +68,7 @@ constexpr int kMinWindow = 6;         // and no fewer tell it
 // the chords put it to this many on.
 constexpr int kVertexStepsBack = 5, kVertexSteps = 10;
 constexpr double kVertexGain = 0.8;     // where the pixels take its new place this much better
+constexpr double kFarVertexGain = 0.25;  // and this much, where that moves it off its old segments
 constexpr int kVertexOvershoot = 2;     // steps past its neighbours' lines' crossing, at most
 constexpr int kJoinArm = 2;           // nodes of each arm a join is judged with
 constexpr double kOnChain = 0.1;      // px: a boundary this near a chain (continued) all along is the chain's own
@@ -76,6 +77,9 @@ constexpr double kOnChain = 0.1;      // px: a boundary this near a chain (conti
 // (a needle's true tip 0.02, a letter's corner 0.05; a spike put through a stem into the
 // ground beyond 0.9).
 constexpr double kShapeMisfit = 0.1;
+// A join of dangling ends through a corner more than another explains the pixels this
+// many times better (best_join).
+constexpr double kSimplerGain = 0.8;
 constexpr double kMaxJudgedTurn = 2.2;  // radians: corners turning more are not judged (see chain)
 constexpr double kCornerStep = 0.1;     // px: the grid a corner is placed on, around its arms' crossing
 constexpr int kCornerSteps = 3;         // steps each way
@@ -1399,8 +1403,9 @@ private:
     // bisector to where the pixels put it: where two flat colours either side of it and its two neighbours each
     // way, over the pixels no other boundary comes near, misfit least, from kVertexStepsBack
     // steps of kCornerStep behind it to kVertexSteps on. Taken where that misfits
-    // kVertexGain times less, within kShapeMisfit. A line's ends stay (junctions share
-    // them), and so does a loop's start where it is a junction (`fixed_front`).
+    // kVertexGain times less (kFarVertexGain, where its old place is off its new segments),
+    // within kShapeMisfit. A line's ends stay (junctions share them), and so does a loop's
+    // start where it is a junction (`fixed_front`).
     void place_vertices(Polyline& line, const refinement::SegmentGrid& others, bool fixed_front) const {
         const bool closed = line.size() > 3 && line.front() == line.back();
         const int n = int(line.size()) - (closed ? 1 : 0);
@@ -1423,6 +1428,9 @@ private:
                 chain[nc++] = at(j);
             }
             const Window pixels = window(v, chain, nc, &others);
+            Point unmoved[5];  // the chain as it was: its segments near the new place are no other boundary
+            std::copy(chain, chain + nc, unmoved);
+            const OwnChain own(unmoved, nc);
             const double misfit = chain_misfit(chain, nc, pixels);
             if (!(misfit < INFINITY)) continue;
             double best = misfit;
@@ -1448,7 +1456,11 @@ private:
             double relative = INFINITY;
             chain[middle] = best_v;
             chain_misfit(chain, nc, pixels, &relative);
-            if (best < kVertexGain * misfit && relative <= kShapeMisfit && !OwnChain(chain, nc).foreign_near(best_v, others)) {
+            // A move off its old segments (a rounded end's vertex put out to a square corner)
+            // must explain the pixels far better: the chain continues straight past its ends,
+            // where a curve bends away, and a vertex moved out makes up for that too.
+            const double gain = OwnChain(chain, nc).on(v) ? kVertexGain : kFarVertexGain;
+            if (best < gain * misfit && relative <= kShapeMisfit && !own.foreign_near(best_v, others)) {
                 at(k) = best_v;
                 if (closed && k == 0) line.back() = best_v;
             }
@@ -1706,7 +1718,8 @@ private:
     // chord, or with a cap across both lines (a stroke's end), the corners on a grid of
     // kGapCornerStep up to kGapCornerReach on: whichever two flat colours either side fit the
     // pixels around the gap best, where they fit within kShapeMisfit and the pixels beyond
-    // the gap show a corner's tip (tip_explained).
+    // the gap show a corner's tip (tip_explained); a corner more only where it misfits
+    // kSimplerGain times less.
     Join best_join(const PointGraph& graph, const std::vector<std::vector<int>>& next, int a, int b) const {
         const Point p = graph.nodes[std::size_t(a)], q = graph.nodes[std::size_t(b)];
         const Point pp = graph.nodes[std::size_t(next[std::size_t(a)][0])];
@@ -1714,31 +1727,35 @@ private:
         Point u, w;
         if (!last_chord(graph, next, a, u) || !last_chord(graph, next, b, w)) return {};
         const Point middle{0.5 * (p.x + q.x), 0.5 * (p.y + q.y)};
-        Point chain[6] = {pp, p, q, qq}, best_chain[6];
-        double relative = INFINITY;
-        double best = chain_misfit(chain, 4, middle, &relative);
-        int best_count = 4;
-        std::copy(chain, chain + 4, best_chain);
-        const auto consider = [&](int count, bool tip) {
+        // The least misfit through 0, 1 and 2 new corners, and those corners.
+        double best[3] = {INFINITY, INFINITY, INFINITY}, relative[3] = {INFINITY, INFINITY, INFINITY};
+        Point via[3][2];
+        const auto consider = [&](const Point* corners, int count, bool tip) {
+            Point chain[6] = {pp, p};
+            std::copy(corners, corners + count, chain + 2);
+            chain[2 + count] = q, chain[3 + count] = qq;
             double r = INFINITY;
-            const double misfit = chain_misfit(chain, count, middle, &r);
-            if (misfit < best && (!tip || tip_explained(p, chain[2], q)))
-                best = misfit, relative = r, best_count = count, std::copy(chain, chain + count, best_chain);
+            const double misfit = chain_misfit(chain, 4 + count, middle, &r);
+            if (misfit < best[count] && (!tip || tip_explained(p, corners[0], q))) {
+                best[count] = misfit, relative[count] = r;
+                std::copy(corners, corners + count, via[count]);
+            }
         };
+        consider(nullptr, 0, false);
         for (int k = 1; k * kGapCornerStep <= kGapCornerReach + 1e-9; ++k) {
             const double s = k * kGapCornerStep;
-            const Point from_p{p.x + s * u.x, p.y + s * u.y}, from_q{q.x + s * w.x, q.y + s * w.y};
-            for (const Point c : {from_p, from_q}) {
-                chain[0] = pp, chain[1] = p, chain[2] = c, chain[3] = q, chain[4] = qq;
-                consider(5, true);
-            }
-            chain[0] = pp, chain[1] = p, chain[2] = from_p, chain[3] = from_q, chain[4] = q, chain[5] = qq;
-            consider(6, false);
+            const Point corners[2] = {{p.x + s * u.x, p.y + s * u.y}, {q.x + s * w.x, q.y + s * w.y}};
+            consider(corners, 1, true);
+            consider(corners + 1, 1, true);
+            consider(corners, 2, false);
         }
+        // Two about equally good (a spike of no area beside a corner) mean the simpler one.
+        int count = best[1] < kSimplerGain * best[0] ? 1 : 0;
+        if (best[2] < kSimplerGain * best[count]) count = 2;
         Join join;
-        join.ok = relative <= kShapeMisfit;
-        join.count = best_count - 4;
-        std::copy(best_chain + 2, best_chain + 2 + join.count, join.via);
+        join.ok = relative[count] <= kShapeMisfit;
+        join.count = count;
+        std::copy(via[count], via[count] + count, join.via);
         return join;
     }
 
