@@ -38,6 +38,31 @@ def test_discs_are_one_closed_loop_on_the_circle(radius):
     assert missed == 0
 
 
+def test_small_discs_enlarge_as_their_curves_not_as_polygons():
+    """Each edge pixel's chord matches its area, so a small disc's polyline has its vertices
+    outside the circle (by half the sagitta) and its chords' middles inside; rasterised, its
+    tile points fitted the polygon's corners, not the circle. Vertices on tight curves are
+    pulled in and the curve through them drawn: discs of radius 2.5 to 6 enlarge (8x, edge
+    band) 2.2 -> 1.6 dB short of their true outlines, radial RMS 0.021 -> 0.016 px."""
+    from bixels import quality
+
+    short, rms = [], []
+    for seed in range(12):
+        rng = np.random.default_rng(300 + seed)
+        r, (cx, cy) = rng.uniform(2.5, 6), np.array([SIZE / 2, SIZE / 2]) + rng.uniform(-0.5, 0.5, 2)
+        scene = scenes.Scene("disc", SIZE, SIZE, flat((0.2, 0.3, 0.6)),
+                             (scenes.Shape((scenes.disk(cx, cy, r),), flat((0.8, 0.2, 0.1))),))
+        pixels = (np.round(np.clip(scenes.render_truth(scene), 0, 1) * 255) / 255).astype(np.float32)
+        truth = scenes.render_truth(scene, scale=8)
+        band = quality.edge_band(scenes.boundaries(scene), truth.shape[:2], 8)
+        found = bixels.detect_boundaries(pixels)
+        psnr = {name: quality.psnr(bixels.render(bixels.make(pixels, boundaries=lines), 8), truth, band)
+                for name, lines in (("found", found), ("true", scenes.boundaries(scene)))}
+        short.append(psnr["true"] - psnr["found"])
+        rms.append(np.sqrt(np.mean((np.hypot(*(dense(found) - (cx, cy)).T) - r) ** 2)))
+    assert np.mean(short) <= 1.95 and np.mean(rms) <= 0.019, (np.mean(short), np.mean(rms))
+
+
 @pytest.mark.parametrize("width", [1.5, 3.0])
 def test_close_parallel_edges_are_both_found(width):
     a = 0.3

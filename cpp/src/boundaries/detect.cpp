@@ -13,6 +13,7 @@
 #include "bixels/output_size.hpp"
 #include "bixels/parallel.hpp"
 #include "boundaries/corners.hpp"
+#include "boundaries/curve_through.hpp"
 #include "boundaries/pixel_error.hpp"
 #include "boundaries/plic.hpp"
 #include "boundaries/segment_grid.hpp"
@@ -241,6 +242,13 @@ public:
 
 private:
     std::size_t index(int x, int y) const { return std::size_t(y) * px_.width() + x; }
+    // Whether the pixel under p errs by no more than `error` (by default kCapError: 8-bit
+    // quantisation, no noise nor compression).
+    bool clean(Point p, double error = kCapError) const {
+        const int x = std::clamp(int(std::lround(p.x)), 0, px_.width() - 1);
+        const int y = std::clamp(int(std::lround(p.y)), 0, px_.height() - 1);
+        return sigma_[index(x, y)] <= error;
+    }
 
     // Each pixel's error (standard deviation): the noise, and the error that lossy
     // compression adds near strong steps.
@@ -1115,10 +1123,12 @@ private:
         std::vector<int> degree(graph.nodes.size(), 0);
         std::vector<std::vector<int>> next(graph.nodes.size());  // each node's neighbours
         std::vector<int> edge_of(chords.size(), -1);  // each chord's edge in the graph
-        std::set<std::pair<int, int>> joined;
+        std::set<std::pair<int, int>> joined;  // node pairs with an edge
         for (std::size_t i = 0; i < chords.size(); ++i) {
             const int a = node_of[2 * i], b = node_of[2 * i + 1];
             if (a == b) continue;
+            // Chords between the same two nodes (both sides of a wedge's thin end, two
+            // pixels' chords at a notch) are one edge: two would make both nodes junctions.
             if (!joined.emplace(std::min(a, b), std::max(a, b)).second) continue;
             edge_of[i] = int(graph.edges.size());
             graph.edges.emplace_back(a, b);
@@ -1173,6 +1183,7 @@ private:
                 // Short pieces are noise, but for those between two junctions: the graph's own.
                 const bool linking = line.front() != line.back() && junction(line.front()) && junction(line.back());
                 kept[l] = length >= opt_.min_length || linking;
+                if (kept[l]) line = curves::through_curve(line, [&](Point p) { return junction(p) || !clean(p, curves::kMaxError); });
             }
         });
         for (std::size_t l = 0; l < lines.size(); ++l)
@@ -1587,11 +1598,6 @@ private:
             }
         std::sort(pairs.begin(), pairs.end(), [](const Pair& a, const Pair& b) { return a.d < b.d; });
         // Caps only in clean pixels: in noise, the ends of broken lines side by side are capped falsely.
-        const auto clean = [&](Point e) {
-            const int x = std::clamp(int(std::lround(e.x)), 0, px_.width() - 1);
-            const int y = std::clamp(int(std::lround(e.y)), 0, px_.height() - 1);
-            return sigma_[index(x, y)] <= kCapError;
-        };
         for (const Pair& pr : pairs) {
             if (degree[pr.a] != 1 || degree[pr.b] != 1) continue;
             const Point p = graph.nodes[pr.a], q = graph.nodes[pr.b];

@@ -12,6 +12,7 @@
 #include "bixels/error.hpp"
 #include "bixels/parallel.hpp"
 #include "bixels/render.hpp"
+#include "boundaries/curve_through.hpp"
 #include "boundaries/pixel_error.hpp"
 #include "boundaries/segment_grid.hpp"
 #include "boundaries/two_colour_fit.hpp"
@@ -237,6 +238,8 @@ public:
     }
 
     double noise() const { return noise_; }
+    // A pixel's error: the noise and its compression error together (as the detector's).
+    double error_at(int x, int y) const { return std::hypot(noise_, double(compression_[std::size_t(y) * w_ + x])); }
 
     // Fits every point of `lines` in place; search: also the best move along the normal.
     std::vector<PointFit> fit(const std::vector<Polyline>& lines, const std::vector<FitPoint>& points,
@@ -613,6 +616,19 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
         rep.largest_shift = std::max(rep.largest_shift, shift);
     }
     rep.mean_shift = rep.points ? total / rep.points : 0.0;
+    // The refined points, as detection's, are a polygon whose areas match the pixels: in
+    // clean pixels, the curve through them (the ends and junctions stay).
+    std::set<std::pair<double, double>> ends;
+    for (const EndGroup& g : groups) {
+        const Point p = lines[std::size_t(g.ends[0].first)][std::size_t(g.ends[0].second)];
+        ends.emplace(p.x, p.y);
+    }
+    for (Polyline& line : lines)
+        line = curves::through_curve(line, [&](Point p) {
+            const int x = std::clamp(int(std::lround(p.x)), 0, width - 1);
+            const int y = std::clamp(int(std::lround(p.y)), 0, height - 1);
+            return ends.count({p.x, p.y}) > 0 || refiner.error_at(x, y) > curves::kMaxError;
+        });
     out = std::move(lines);
     if (report) *report = rep;
 }
