@@ -18,7 +18,9 @@
 // in the block, the band that fits it, whose sides give the pixel two chords. The pixels'
 // chords are joined
 // where their ends meet, dangling ends facing each other across a corner at their lines'
-// crossing, into polylines; short ones are dropped.
+// crossing, into polylines; short ones are dropped. Along tight curves in clean pixels the
+// polylines are the curves their chords imply (boundaries/curve_through.hpp), a few points
+// a pixel.
 //
 // Known gaps: JPEG input (block edges and ringing are taken for boundaries), junctions
 // (the arms of a T are found, their meeting point is not always joined), aliased input
