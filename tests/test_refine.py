@@ -182,6 +182,23 @@ def test_refining_detected_small_print_moves_it_no_farther_off():
     assert after <= 1.02 * before, (before, after)
 
 
+def test_refining_detected_bixels_keeps_their_curves():
+    """Refining bixels refits the boundaries read from their codes, a polygon through tile
+    points. Returned as that polygon, the demo's letters enlarged less sharply than before
+    refinement (23.69 against 23.80 dB at 8x); in clean pixels the refined points come back as
+    the curve through them, as detection's do (23.91)."""
+    from bixels import quality
+
+    scene = scenes.scene("demo")
+    pixels = (np.round(np.clip(scenes.render_truth(scene), 0, 1) * 255) / 255).astype(np.float32)
+    truth = scenes.render_truth(scene, scale=8)
+    band = quality.edge_band(scenes.boundaries(scene), truth.shape[:2], 8)
+    detected = bixels.make(pixels, boundaries="detect")
+    refined = bixels.refine(detected, pixels)
+    before, after = (quality.psnr(bixels.render(img, 8), truth, band) for img in (detected, refined))
+    assert after >= before, (before, after)
+
+
 @settings(max_examples=25, deadline=None)
 @given(st.floats(0, 2 * math.pi), st.floats(-0.5, 0.5), st.floats(2.0, 14.0), st.floats(-0.45, 0.45),
        st.floats(-0.45, 0.45), st.sampled_from([0.0, 0.01, 0.05]), st.integers(0, 2**16))
