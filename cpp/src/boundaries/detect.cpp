@@ -1123,13 +1123,13 @@ private:
         std::vector<int> degree(graph.nodes.size(), 0);
         std::vector<std::vector<int>> next(graph.nodes.size());  // each node's neighbours
         std::vector<int> edge_of(chords.size(), -1);  // each chord's edge in the graph
-        std::set<std::pair<int, int>> joined;  // node pairs with an edge
         for (std::size_t i = 0; i < chords.size(); ++i) {
             const int a = node_of[2 * i], b = node_of[2 * i + 1];
             if (a == b) continue;
             // Chords between the same two nodes (both sides of a wedge's thin end, two
             // pixels' chords at a notch) are one edge: two would make both nodes junctions.
-            if (!joined.emplace(std::min(a, b), std::max(a, b)).second) continue;
+            const auto& around = next[std::size_t(a)];
+            if (std::find(around.begin(), around.end(), b) != around.end()) continue;
             edge_of[i] = int(graph.edges.size());
             graph.edges.emplace_back(a, b);
             ++degree[std::size_t(a)];
@@ -1342,9 +1342,7 @@ private:
             if (back < 0 || back + 1 >= n || back - i < 2 || deepest < kStubMinDepth || back - i + 3 > refinement::kMaxChain)
                 continue;
             const Point mid = line[std::size_t((i + back) / 2)];
-            const int cx = std::clamp(int(std::lround(mid.x)), 0, px_.width() - 1);
-            const int cy = std::clamp(int(std::lround(mid.y)), 0, px_.height() - 1);
-            if (sigma_[index(cx, cy)] > kCapError) continue;
+            if (!clean(mid)) continue;
             Point chain[refinement::kMaxChain];
             int nc = 0;
             for (int k = i - 1; k <= back + 1; ++k) chain[nc++] = line[std::size_t(k)];

@@ -238,8 +238,12 @@ public:
     }
 
     double noise() const { return noise_; }
-    // A pixel's error: the noise and its compression error together (as the detector's).
-    double error_at(int x, int y) const { return std::hypot(noise_, double(compression_[std::size_t(y) * w_ + x])); }
+    // Whether the pixel under p errs, noise and compression together, by no more than
+    // curves::kMaxError (as the detector judges it).
+    bool clean(Point p) const {
+        const int x = std::clamp(int(std::lround(p.x)), 0, w_ - 1), y = std::clamp(int(std::lround(p.y)), 0, h_ - 1);
+        return std::hypot(noise_, double(compression_[std::size_t(y) * w_ + x])) <= curves::kMaxError;
+    }
 
     // Fits every point of `lines` in place; search: also the best move along the normal.
     std::vector<PointFit> fit(const std::vector<Polyline>& lines, const std::vector<FitPoint>& points,
@@ -624,11 +628,7 @@ void refine_boundaries(std::vector<Polyline>& out, const std::vector<Polyline>& 
         ends.emplace(p.x, p.y);
     }
     for (Polyline& line : lines)
-        line = curves::through_curve(line, [&](Point p) {
-            const int x = std::clamp(int(std::lround(p.x)), 0, width - 1);
-            const int y = std::clamp(int(std::lround(p.y)), 0, height - 1);
-            return ends.count({p.x, p.y}) > 0 || refiner.error_at(x, y) > curves::kMaxError;
-        });
+        line = curves::through_curve(line, [&](Point p) { return ends.count({p.x, p.y}) > 0 || !refiner.clean(p); });
     out = std::move(lines);
     if (report) *report = rep;
 }
